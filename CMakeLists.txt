@@ -47,7 +47,6 @@ set(EXABOT_FOLDERS
   components/teleop
   components/simulator
   components/mission
-  tools
 )
 foreach(folder IN LISTS EXABOT_FOLDERS)
   if(EXABOT_ONLY AND NOT folder IN_LIST EXABOT_ONLY)
@@ -56,6 +55,20 @@ foreach(folder IN LISTS EXABOT_FOLDERS)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${folder}/CMakeLists.txt)
     add_subdirectory(${folder})
   endif()
+  if(EXISTS ${PROJECT_SOURCE_DIR}/tests/${folder}/CMakeLists.txt)
+    add_subdirectory(tests/${folder} ${PROJECT_BINARY_DIR}/tests_build/${folder})
+  endif()
+endforeach()
+
+# Every tools/<name>/ with a CMakeLists.txt is a program (or a few); selectable as tools/<name>.
+file(GLOB _tool_lists RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/*/CMakeLists.txt)
+list(SORT _tool_lists)
+foreach(tool_list IN LISTS _tool_lists)
+  get_filename_component(folder ${tool_list} DIRECTORY)
+  if(EXABOT_ONLY AND NOT folder IN_LIST EXABOT_ONLY)
+    continue()
+  endif()
+  add_subdirectory(${folder})
   if(EXISTS ${PROJECT_SOURCE_DIR}/tests/${folder}/CMakeLists.txt)
     add_subdirectory(tests/${folder} ${PROJECT_BINARY_DIR}/tests_build/${folder})
   endif()

@@ -1,0 +1,113 @@
+// Configuration of the segmentation-based path detector (thesis Ch. 4).
+// Every field has a default (the thesis value where the thesis gives one, otherwise the value
+// tuned on data/camvid_val and named as such), a unit and a valid range; validate() rejects
+// anything outside the range with ConfigError naming the field.
+#pragma once
+
+#include <array>
+#include <stdexcept>
+#include <string>
+
+namespace exabot::path_follower {
+
+// Thrown by validate(): what() is "<field>: <reason>".
+class ConfigError : public std::invalid_argument {
+ public:
+  ConfigError(const std::string& field, const std::string& reason);
+  const std::string& field() const noexcept { return field_; }
+
+ private:
+  std::string field_;
+};
+
+// Horizon detection (thesis 4.4): Sobel-Y of the intensity, Otsu, erosion, stripe histogram.
+struct HorizonConfig {
+  bool enabled = true;            // false: the whole frame is searched (horizon_row = 0)
+  int stripe_count = 10;          // stripes per pass, [2, 100]; thesis: 10 (two passes, 2nd offset by half)
+  int erosion_size_px = 3;        // square erosion kernel side in px at 320 px width, [1, 15]
+  // Ours: the horizon is only searched in the upper part of the frame, [0.1, 1.0] of the
+  // height; the ROI in front of the robot is never above it. 1.0 = thesis (whole frame).
+  double search_fraction = 0.6;
+  // Ours: which row of the winning stripe is the crop line, [0, 1]: 0 = stripe top (keeps all
+  // of the stripe, i.e. never cuts the far path), 0.5 = stripe middle.
+  double row_in_stripe = 0.0;
+  void validate() const;
+};
+
+// Median blur before segmentation (thesis 4.5).
+struct BlurConfig {
+  int median_kernel_px = 5;       // odd, [1, 15]; 1 = no blur. The lab detector used 7.
+  void validate() const;
+};
+
+enum class SegmentationMethod {
+  kGraph,        // ours: Felzenszwalb-Huttenlocher graph-based, integer weights, counting sort
+  kQuickShift,   // ours: Quick shift on the CPU (thesis 4.5.2)
+  kOpenCvGraph,  // OpenCV ximgproc's Felzenszwalb (reference, slower)
+};
+
+struct SegmentationConfig {
+  SegmentationMethod method = SegmentationMethod::kGraph;
+  double graph_k = 140.0;         // Felzenszwalb threshold k, (0, 1e5]; thesis: 140
+  int graph_min_size_px = 20;     // segments smaller than this are merged, [1, 10000] grid cells
+  int graph_grid_step = 1;        // segment on a grid subsampled by this factor, [1, 4]
+  double quickshift_sigma = 2.0;  // Quick shift kernel sigma in px, (0, 10]; thesis: 2
+  double quickshift_tau = 8.0;    // Quick shift max link distance in px, (0, 30]; thesis: 8
+  double quickshift_ratio = 0.5;  // weight of colour (0..255 units) against position, (0, 10]
+  void validate() const;
+};
+
+// Path class model (thesis 4.6.2) and classification (4.6 eq. 4.3, 4.4).
+// Colour space: H in degrees [0, 360) (circular), S and V in [0, 255].
+struct PathModelConfig {
+  double roi_width_fraction = 0.5;    // ROI width / image width, (0, 1]; lab detector: 0.5
+  double roi_height_fraction = 0.2;   // ROI height / image height, (0, 1]; lab detector: 0.2
+  double roi_bottom_margin_fraction = 0.0;  // gap between ROI and frame bottom / height, [0, 0.5)
+  double coverage_fraction = 0.3;     // thesis c: a mixture element must cover > c of the ROI, [0, 1)
+  // Ours: when no element reaches the coverage rule, keep the element covering most of the
+  // ROI instead of reporting no path (the lab detector lost 1 of 9 trail frames to this).
+  bool keep_best_if_none_covers = true;
+  // Minimum eigenvalues T of eq. 4.4 (H deg^2, S^2, V^2), each [0, 1e5].
+  std::array<double, 3> group_min_variance = {100.0, 100.0, 100.0};
+  std::array<double, 3> classify_min_variance = {400.0, 400.0, 400.0};
+  double group_threshold = 1.0;       // eq. 4.3 bound for grouping, (0, 100]; thesis: 1
+  double classify_threshold = 1.0;    // eq. 4.3 bound for classification, (0, 100]; thesis: 1
+  // Ours: hue deviations are scaled by saturation/255 when building covariances and
+  // distances, so that the (meaningless) hue of grey pixels does not dominate. false = thesis.
+  bool saturation_weighted_hue = true;
+  void validate() const;
+};
+
+// Contour extraction (thesis 4.7).
+struct ContourConfig {
+  // Opening disc diameter as a fraction of the image width, [0, 0.2]; the lab detector used
+  // a 10 px disc at 320 px (0.03125). 0 = no opening.
+  double opening_diameter_fraction = 0.03125;
+  // Ours: fill holes of the chosen region (obstacle-free interior), true; false = thesis.
+  bool fill_holes = true;
+  double min_area_fraction = 0.005;   // smaller final regions mean "no path", [0, 1)
+  void validate() const;
+};
+
+// Control law (thesis 4.8) in resolution-free form: with x~_i = (x_i - w/2)/(w/2) and h the
+// image height, angular = -alpha * sum(x~_i)/h and linear = beta * n/h - |angular|, clamped
+// to [-1, 1] and [0, 1]. Positive angular turns left (counter-clockwise, REP 103), so a path
+// on the right gives a negative (clockwise) command; the thesis' alpha carries that sign.
+struct ControlConfig {
+  double alpha = 2.0;                 // angular gain, [0, 100]
+  double beta = 2.0;                  // linear gain, [0, 100]
+  int row_step_px = 1;                // one middle point every this many rows, [1, 64]
+  void validate() const;
+};
+
+struct PathFollowerConfig {
+  HorizonConfig horizon;
+  BlurConfig blur;
+  SegmentationConfig segmentation;
+  PathModelConfig model;
+  ContourConfig contour;
+  ControlConfig control;
+  void validate() const;
+};
+
+}  // namespace exabot::path_follower

@@ -1,0 +1,55 @@
+#pragma once
+// Parameters of the teach and replay cores. Every field: default, unit, valid range.
+// validate() throws ConfigError naming the field and the reason (never clamps).
+
+#include <stdexcept>
+#include <string>
+
+namespace exabot::teach_replay {
+
+class ConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// Algorithm 4 (learn one segment).
+struct TeachConfig {
+  float ratio = 0.8F;              // ratio test best < ratio * second; (0, 1]; thesis 5.3.3
+  unsigned min_count_to_keep = 1;  // landmarks seen in fewer images are not stored; [1, 1000];
+                                   // 1 = keep all, as the thesis
+  void validate() const;
+};
+
+// Algorithm 5 (traverse one segment) and histogram voting (thesis 5.3.5).
+struct ReplayConfig {
+  float ratio = 0.8F;                  // ratio test; (0, 1]
+  int histogram_bins = 31;             // odd, [3, 1001]; thesis 5.3.5
+  float bin_width_px = 20.0F;          // (0, 1000]; thesis 5.3.5 (bins cover +-310 px)
+  float mode_window_px = 30.0F;        // mode = mean of differences within this of the highest
+                                       // bin's centre; (0, 1000]; thesis 5.3.5
+  int min_votes = 1;                   // fewer votes in the window -> no mode; [1, 100000]
+  unsigned min_landmark_count = 1;     // landmarks with k below are ignored; [1, 1000]; 1 = thesis
+  float max_vertical_difference_px = -1.0F;  // reject pairs whose predicted and current y differ
+                                             // more; < 0 = off (thesis: off); else [0, 10000]
+  double frame_budget_ms = 0.0;        // per-frame matching budget; 0 = unlimited; [0, 10000].
+                                       // Landmarks are processed by decreasing k (thesis 5.3.5)
+  int deadline_check_interval = 16;    // landmarks between clock reads; [1, 4096]
+  void validate() const;
+};
+
+// The sequence of segments (thesis 5.3.4) and the steering law omega = c * mode.
+struct NavigatorConfig {
+  ReplayConfig replay{};
+  double forward_speed_mps = 0.2;              // while following a segment; (0, 1.3] (ExaBot max)
+  double steering_gain_radps_per_px = 0.002;   // c: omega = c * mode_px; [0, 1]; with the camera's
+                                               // x to the right, mode > 0 (map features right of
+                                               // the current ones) means turn left (omega > 0)
+  double max_angular_speed_radps = 0.6;        // |omega| limit while following; (0, 5]
+  double turn_gain_per_s = 1.5;                // turning in place: omega = gain * heading error;
+                                               // (0, 20]
+  double max_turn_speed_radps = 0.6;           // (0, 5]
+  double turn_tolerance_rad = 0.03;            // turn done below this heading error; (0, 0.5]
+  void validate() const;
+};
+
+}  // namespace exabot::teach_replay

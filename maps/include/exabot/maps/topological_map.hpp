@@ -1,0 +1,130 @@
+#pragma once
+// Topological map of the hybrid system (thesis Ch. 5.3.2 and Ch. 7): a directed graph whose
+// edges are either landmark segments (Ch. 5, open areas) or path-following stretches (Ch. 4,
+// navigable paths with an odometric length). Plain data, no OpenCV, no middleware.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace exabot::maps {
+
+// BRIEF-32 descriptors (thesis Ch. 6.5.1: 256 binary tests packed in 32 bytes).
+inline constexpr std::size_t kDescriptorBytes = 32;
+using Descriptor = std::array<std::uint8_t, kDescriptorBytes>;
+
+// Image position in pixels (x to the right, y down; origin at the top-left pixel corner).
+struct ImagePoint {
+  float x_px = 0.0F;
+  float y_px = 0.0F;
+  friend bool operator==(const ImagePoint&, const ImagePoint&) = default;
+};
+
+// One landmark, the tuple (e, k, u, v, f, g) of thesis Table 5.1 / Algorithm 4.
+struct Landmark {
+  Descriptor descriptor{};            // e: descriptor of the first sighting
+  std::uint32_t count = 1;            // k: number of images the landmark was seen in (>= 1)
+  ImagePoint first_position{};        // u: position at the first sighting
+  ImagePoint last_position{};         // v: position at the last sighting
+  double first_distance_m = 0.0;      // f: distance from the segment start at the first sighting
+  double last_distance_m = 0.0;       // g: distance at the last sighting (g >= f)
+  friend bool operator==(const Landmark&, const Landmark&) = default;
+};
+
+// A straight segment learnt in turn-move teaching (thesis Ch. 5.3.2).
+struct LandmarkSegment {
+  // alpha: odometric heading at the segment start, relative to the heading at the start of
+  // teaching (the map frame), radians, counter-clockwise positive, in (-pi, pi].
+  double azimuth_rad = 0.0;
+  double length_m = 0.0;              // s: odometric length, >= 0
+  std::vector<Landmark> landmarks;    // L
+  friend bool operator==(const LandmarkSegment&, const LandmarkSegment&) = default;
+};
+
+// A stretch traversed by the path follower (thesis Ch. 7): only its odometric length is
+// recorded; optional named numeric parameters (e.g. "max_speed_mps") tune the primitive.
+struct PathFollowingEdge {
+  double length_m = 0.0;                      // odometric length, > 0
+  std::map<std::string, double> parameters;   // names: [A-Za-z0-9_]+, values finite
+  friend bool operator==(const PathFollowingEdge&, const PathFollowingEdge&) = default;
+};
+
+using NodeId = std::uint32_t;
+using EdgeId = std::uint32_t;
+
+// An open area or a junction. Names are free text (one line).
+struct Node {
+  NodeId id = 0;
+  std::string name;
+  friend bool operator==(const Node&, const Node&) = default;
+};
+
+using EdgeKind = std::variant<LandmarkSegment, PathFollowingEdge>;
+
+struct Edge {
+  EdgeId id = 0;
+  NodeId from = 0;
+  NodeId to = 0;
+  EdgeKind kind;
+  friend bool operator==(const Edge&, const Edge&) = default;
+};
+
+// Thrown by TopologicalMap operations and validate() for a graph that breaks an invariant.
+class MapError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class TopologicalMap {
+ public:
+  // Name of the descriptor the landmarks carry, stored in the index (e.g. "star_brief32").
+  explicit TopologicalMap(std::string descriptor_type = "star_brief32");
+
+  const std::string& descriptor_type() const { return descriptor_type_; }
+  void set_descriptor_type(std::string type);
+
+  NodeId add_node(std::string name = {});
+  // Adds a directed edge; throws MapError if a node is unknown or the edge content is invalid.
+  EdgeId add_edge(NodeId from, NodeId to, EdgeKind kind);
+  // Teach-and-replay convenience (thesis Ch. 5: a map is a chain of segments): adds a node
+  // (and a start node if the map is empty) and an edge from the last added node to it.
+  EdgeId append_edge(EdgeKind kind);
+
+  const std::vector<Node>& nodes() const { return nodes_; }
+  const std::vector<Edge>& edges() const { return edges_; }
+  const Node& node(NodeId id) const;     // throws MapError if unknown
+  const Edge& edge(EdgeId id) const;     // throws MapError if unknown
+  Edge& edge(EdgeId id);
+  std::vector<EdgeId> out_edges(NodeId id) const;
+  // Edges in the order of the chain starting at the first node (following the only outgoing
+  // edge of each node); throws MapError where the graph branches or loops before its end.
+  std::vector<EdgeId> chain() const;
+
+  // Used by the loader: inserts a node/edge with a given id (ids must be unique).
+  void insert_node(Node node);
+  void insert_edge(Edge edge);
+
+  // Checks every invariant (unique ids, edge endpoints exist, finite lengths, landmark
+  // k >= 1 and f <= g <= s...); throws MapError naming the edge/landmark and the reason.
+  void validate() const;
+
+  friend bool operator==(const TopologicalMap&, const TopologicalMap&) = default;
+
+ private:
+  std::string descriptor_type_;
+  std::vector<Node> nodes_;
+  std::vector<Edge> edges_;
+  NodeId next_node_id_ = 0;
+  EdgeId next_edge_id_ = 0;
+};
+
+// Checks one edge's content; throws MapError with `where` as prefix.
+void validate_edge_kind(const EdgeKind& kind, const std::string& where);
+
+}  // namespace exabot::maps

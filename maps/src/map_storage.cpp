@@ -1,0 +1,316 @@
+#include "exabot/maps/map_storage.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "exabot/maps/landmark_file.hpp"
+
+namespace exabot::maps {
+namespace fs = std::filesystem;
+
+MapStorageError::MapStorageError(fs::path file, long record, const std::string& reason)
+    : std::runtime_error(file.string() + (record >= 0 ? ", record " + std::to_string(record) : std::string()) +
+                         ": " + reason),
+      file_(std::move(file)),
+      record_(record),
+      reason_(reason) {}
+
+namespace {
+
+constexpr const char* kChecksumPrefix = "# crc32: ";
+constexpr const char* kKindSegment = "landmark_segment";
+constexpr const char* kKindPath = "path_following";
+
+std::string errno_text() { return std::strerror(errno); }
+
+class Fd {
+ public:
+  explicit Fd(int fd) : fd_(fd) {}
+  ~Fd() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
+  int get() const { return fd_; }
+  int release() { return std::exchange(fd_, -1); }
+
+ private:
+  int fd_;
+};
+
+void fsync_directory(const fs::path& dir) {
+  Fd fd(::open(dir.c_str(), O_RDONLY | O_DIRECTORY));
+  if (fd.get() < 0) throw MapIoError(dir, -1, "cannot open directory for fsync: " + errno_text());
+  if (::fsync(fd.get()) != 0) throw MapIoError(dir, -1, "fsync of directory failed: " + errno_text());
+}
+
+// Write to <path>.tmp, fsync, rename over <path>, fsync the directory.
+void write_file_atomically(const fs::path& path, std::span<const std::uint8_t> bytes) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+    if (fd.get() < 0) throw MapIoError(tmp, -1, "cannot create: " + errno_text());
+    std::size_t written = 0;
+    while (written < bytes.size()) {
+      const ssize_t n = ::write(fd.get(), bytes.data() + written, bytes.size() - written);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        throw MapIoError(tmp, -1, "write failed: " + errno_text());
+      }
+      written += static_cast<std::size_t>(n);
+    }
+    if (::fsync(fd.get()) != 0) throw MapIoError(tmp, -1, "fsync failed: " + errno_text());
+    if (::close(fd.release()) != 0) throw MapIoError(tmp, -1, "close failed: " + errno_text());
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    throw MapIoError(path, -1, "rename from " + tmp.filename().string() + " failed: " + errno_text());
+  }
+  fsync_directory(path.parent_path().empty() ? fs::path(".") : path.parent_path());
+}
+
+std::vector<std::uint8_t> read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MapIoError(path, -1, "cannot open for reading");
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw MapIoError(path, -1, "read failed");
+  return bytes;
+}
+
+const std::regex& landmark_file_pattern() {
+  static const std::regex pattern(R"(edge_(\d+)\.g(\d+)\.lmk)");
+  return pattern;
+}
+
+// Highest generation among the landmark files present (0 when none): the next save uses a
+// higher one, so it never overwrites a file the current index refers to.
+std::uint64_t highest_generation(const fs::path& dir) {
+  std::uint64_t highest = 0;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    std::smatch m;
+    const std::string name = entry.path().filename().string();
+    if (std::regex_match(name, m, landmark_file_pattern())) {
+      highest = std::max<std::uint64_t>(highest, std::stoull(m[2].str()));
+    }
+  }
+  return highest;
+}
+
+std::string hex32(std::uint32_t v) {
+  char buf[9];
+  std::snprintf(buf, sizeof buf, "%08x", v);
+  return buf;
+}
+
+// Parses a YAML scalar as T or throws a MapFormatError naming the field.
+template <typename T>
+T field(const YAML::Node& parent, const std::string& key, const std::string& where, const fs::path& file) {
+  const YAML::Node node = parent[key];
+  if (!node) throw MapFormatError(file, -1, where + ": missing field '" + key + "'");
+  try {
+    return node.as<T>();
+  } catch (const YAML::Exception&) {
+    throw MapFormatError(file, -1, where + ": field '" + key + "' has a bad value");
+  }
+}
+
+}  // namespace
+
+void save_map(const TopologicalMap& map, const fs::path& dir) {
+  map.validate();
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw MapIoError(dir, -1, "cannot create directory: " + ec.message());
+
+  const std::uint64_t generation = highest_generation(dir) + 1;
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::BeginMap;
+  out << YAML::Key << "format_version" << YAML::Value << kIndexFormatVersion;
+  out << YAML::Key << "descriptor_type" << YAML::Value << map.descriptor_type();
+  out << YAML::Key << "descriptor_bytes" << YAML::Value << kDescriptorBytes;
+  out << YAML::Key << "generation" << YAML::Value << generation;
+  out << YAML::Key << "nodes" << YAML::Value << YAML::BeginSeq;
+  for (const Node& n : map.nodes()) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "id" << YAML::Value << n.id << YAML::Key << "name"
+        << YAML::Value << YAML::DoubleQuoted << n.name << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  out << YAML::Key << "edges" << YAML::Value << YAML::BeginSeq;
+  std::set<std::string> written;
+  for (const Edge& e : map.edges()) {
+    out << YAML::BeginMap;
+    out << YAML::Key << "id" << YAML::Value << e.id;
+    out << YAML::Key << "from" << YAML::Value << e.from;
+    out << YAML::Key << "to" << YAML::Value << e.to;
+    if (const auto* segment = std::get_if<LandmarkSegment>(&e.kind)) {
+      const std::string name = "edge_" + std::to_string(e.id) + ".g" + std::to_string(generation) + ".lmk";
+      const std::vector<std::uint8_t> bytes = encode_landmarks(segment->landmarks);
+      write_file_atomically(dir / name, bytes);
+      written.insert(name);
+      out << YAML::Key << "kind" << YAML::Value << kKindSegment;
+      out << YAML::Key << "azimuth_rad" << YAML::Value << segment->azimuth_rad;
+      out << YAML::Key << "length_m" << YAML::Value << segment->length_m;
+      out << YAML::Key << "landmark_count" << YAML::Value << segment->landmarks.size();
+      out << YAML::Key << "file" << YAML::Value << name;
+      out << YAML::Key << "file_bytes" << YAML::Value << bytes.size();
+      out << YAML::Key << "file_crc32" << YAML::Value << hex32(crc32(bytes));
+    } else {
+      const auto& path = std::get<PathFollowingEdge>(e.kind);
+      out << YAML::Key << "kind" << YAML::Value << kKindPath;
+      out << YAML::Key << "length_m" << YAML::Value << path.length_m;
+      out << YAML::Key << "parameters" << YAML::Value << YAML::Flow << YAML::BeginMap;
+      for (const auto& [key, value] : path.parameters) out << YAML::Key << key << YAML::Value << value;
+      out << YAML::EndMap;
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq << YAML::EndMap;
+  if (!out.good()) throw MapIoError(dir / kIndexFileName, -1, "YAML emitter: " + out.GetLastError());
+
+  std::string text = "# exabot topological map index (thesis Ch. 5 and 7). Checksummed: edit with care.\n";
+  text += out.c_str();
+  text += "\n";
+  text += kChecksumPrefix + hex32(crc32(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()))) + "\n";
+  write_file_atomically(dir / kIndexFileName,
+                        std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+
+  // The new index is durable: files of older generations are garbage now.
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    const bool old_landmarks = std::regex_match(name, landmark_file_pattern()) && written.count(name) == 0;
+    const bool stale_tmp = name.size() > 4 && name.ends_with(".tmp");
+    if (old_landmarks || stale_tmp) fs::remove(entry.path(), ec);
+  }
+}
+
+TopologicalMap load_map(const fs::path& dir) {
+  const fs::path index_path = dir / kIndexFileName;
+  const std::vector<std::uint8_t> raw = read_file(index_path);
+  const std::string text(raw.begin(), raw.end());
+
+  // Last line: "# crc32: xxxxxxxx" over every byte before it.
+  if (text.empty() || text.back() != '\n') throw MapFormatError(index_path, -1, "index does not end with a newline");
+  const std::size_t last_line = text.rfind('\n', text.size() - 2);
+  const std::size_t body_end = last_line == std::string::npos ? 0 : last_line + 1;
+  const std::string checksum_line = text.substr(body_end, text.size() - 1 - body_end);
+  const std::string prefix = kChecksumPrefix;
+  if (checksum_line.size() != prefix.size() + 8 || checksum_line.compare(0, prefix.size(), prefix) != 0 ||
+      checksum_line.find_first_not_of("0123456789abcdef", prefix.size()) != std::string::npos) {
+    throw MapFormatError(index_path, -1, "missing or malformed last line '# crc32: xxxxxxxx'");
+  }
+  const std::string body = text.substr(0, body_end);
+  const std::uint32_t stored = static_cast<std::uint32_t>(std::stoul(checksum_line.substr(prefix.size()), nullptr, 16));
+  if (stored != crc32(std::span(reinterpret_cast<const std::uint8_t*>(body.data()), body.size()))) {
+    throw MapFormatError(index_path, -1, "index checksum mismatch (file corrupted or edited)");
+  }
+
+  YAML::Node root;
+  try {
+    root = YAML::Load(body);
+  } catch (const YAML::Exception& e) {
+    throw MapFormatError(index_path, -1, std::string("not valid YAML: ") + e.what());
+  }
+  if (!root.IsMap()) throw MapFormatError(index_path, -1, "top level is not a mapping");
+  const auto version = field<std::uint32_t>(root, "format_version", "index", index_path);
+  if (version != kIndexFormatVersion) {
+    throw MapFormatError(index_path, -1, "unsupported format_version " + std::to_string(version) +
+                                             " (this build reads " + std::to_string(kIndexFormatVersion) + ")");
+  }
+  const auto descriptor_bytes = field<std::uint32_t>(root, "descriptor_bytes", "index", index_path);
+  if (descriptor_bytes != kDescriptorBytes) {
+    throw MapFormatError(index_path, -1, "descriptor_bytes " + std::to_string(descriptor_bytes) + ", expected " +
+                                             std::to_string(kDescriptorBytes));
+  }
+  TopologicalMap map;
+  try {
+    map.set_descriptor_type(field<std::string>(root, "descriptor_type", "index", index_path));
+    const YAML::Node nodes = root["nodes"];
+    const YAML::Node edges = root["edges"];
+    if (!nodes || !nodes.IsSequence()) throw MapFormatError(index_path, -1, "'nodes' must be a sequence");
+    if (!edges || !edges.IsSequence()) throw MapFormatError(index_path, -1, "'edges' must be a sequence");
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const std::string where = "nodes[" + std::to_string(i) + "]";
+      map.insert_node(Node{field<NodeId>(nodes[i], "id", where, index_path),
+                           field<std::string>(nodes[i], "name", where, index_path)});
+    }
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      const YAML::Node y = edges[i];
+      const std::string where = "edges[" + std::to_string(i) + "]";
+      Edge edge;
+      edge.id = field<EdgeId>(y, "id", where, index_path);
+      edge.from = field<NodeId>(y, "from", where, index_path);
+      edge.to = field<NodeId>(y, "to", where, index_path);
+      const auto kind = field<std::string>(y, "kind", where, index_path);
+      if (kind == kKindSegment) {
+        LandmarkSegment segment;
+        segment.azimuth_rad = field<double>(y, "azimuth_rad", where, index_path);
+        segment.length_m = field<double>(y, "length_m", where, index_path);
+        const auto count = field<std::size_t>(y, "landmark_count", where, index_path);
+        const auto name = field<std::string>(y, "file", where, index_path);
+        const auto file_bytes = field<std::size_t>(y, "file_bytes", where, index_path);
+        const auto file_crc = field<std::string>(y, "file_crc32", where, index_path);
+        if (!std::regex_match(name, landmark_file_pattern())) {
+          throw MapFormatError(index_path, -1, where + ": file name '" + name + "' is not edge_<id>.g<gen>.lmk");
+        }
+        const fs::path file = dir / name;
+        const std::vector<std::uint8_t> bytes = read_file(file);
+        if (bytes.size() != file_bytes) {
+          throw MapFormatError(file, -1, "size " + std::to_string(bytes.size()) + " bytes, index says " +
+                                             std::to_string(file_bytes));
+        }
+        if (hex32(crc32(bytes)) != file_crc) {
+          throw MapFormatError(file, -1, "checksum " + hex32(crc32(bytes)) + ", index says " + file_crc);
+        }
+        segment.landmarks = decode_landmarks(bytes, file);
+        if (segment.landmarks.size() != count) {
+          throw MapFormatError(file, -1, std::to_string(segment.landmarks.size()) + " records, index says " +
+                                             std::to_string(count));
+        }
+        for (std::size_t r = 0; r < segment.landmarks.size(); ++r) {
+          const Landmark& l = segment.landmarks[r];
+          if (l.count < 1) throw MapFormatError(file, static_cast<long>(r), "count k is 0 (must be >= 1)");
+          if (!(l.first_distance_m >= 0.0 && l.first_distance_m <= l.last_distance_m &&
+                l.last_distance_m <= segment.length_m * (1.0 + 1e-9) + 1e-9)) {
+            throw MapFormatError(file, static_cast<long>(r), "distances break 0 <= f <= g <= s");
+          }
+        }
+        edge.kind = std::move(segment);
+      } else if (kind == kKindPath) {
+        PathFollowingEdge path;
+        path.length_m = field<double>(y, "length_m", where, index_path);
+        const YAML::Node parameters = y["parameters"];
+        if (parameters) {
+          if (!parameters.IsMap()) throw MapFormatError(index_path, -1, where + ": 'parameters' must be a mapping");
+          for (const auto& kv : parameters) {
+            const auto key = kv.first.as<std::string>();
+            path.parameters[key] = field<double>(parameters, key, where + ".parameters", index_path);
+          }
+        }
+        edge.kind = std::move(path);
+      } else {
+        throw MapFormatError(index_path, -1, where + ": unknown kind '" + kind + "'");
+      }
+      map.insert_edge(std::move(edge));
+    }
+    map.validate();
+  } catch (const MapError& e) {
+    throw MapFormatError(index_path, -1, e.what());
+  } catch (const YAML::Exception& e) {
+    throw MapFormatError(index_path, -1, std::string("bad YAML content: ") + e.what());
+  }
+  return map;
+}
+
+}  // namespace exabot::maps

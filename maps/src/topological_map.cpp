@@ -1,0 +1,172 @@
+#include "exabot/maps/topological_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <utility>
+
+namespace exabot::maps {
+namespace {
+
+bool valid_parameter_name(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+  });
+}
+
+bool single_line(const std::string& text) {
+  return text.find_first_of("\n\r") == std::string::npos;
+}
+
+}  // namespace
+
+void validate_edge_kind(const EdgeKind& kind, const std::string& where) {
+  if (const auto* segment = std::get_if<LandmarkSegment>(&kind)) {
+    if (!std::isfinite(segment->azimuth_rad) || std::abs(segment->azimuth_rad) > std::numbers::pi + 1e-9) {
+      throw MapError(where + ": azimuth_rad must be finite and within [-pi, pi]");
+    }
+    if (!std::isfinite(segment->length_m) || segment->length_m < 0.0) {
+      throw MapError(where + ": length_m must be finite and >= 0");
+    }
+    // Landmarks are seen inside the segment: 0 <= f <= g <= s (a small slack for rounding).
+    const double slack_m = 1e-9 * std::max(1.0, segment->length_m);
+    for (std::size_t i = 0; i < segment->landmarks.size(); ++i) {
+      const Landmark& l = segment->landmarks[i];
+      const std::string at = where + ", landmark " + std::to_string(i);
+      if (l.count < 1) throw MapError(at + ": count k must be >= 1");
+      if (!std::isfinite(l.first_distance_m) || !std::isfinite(l.last_distance_m) ||
+          l.first_distance_m < -slack_m || l.last_distance_m < l.first_distance_m ||
+          l.last_distance_m > segment->length_m + slack_m) {
+        throw MapError(at + ": distances must satisfy 0 <= f <= g <= s");
+      }
+      for (float v : {l.first_position.x_px, l.first_position.y_px, l.last_position.x_px,
+                      l.last_position.y_px}) {
+        if (!std::isfinite(v)) throw MapError(at + ": image positions must be finite");
+      }
+    }
+  } else {
+    const auto& path = std::get<PathFollowingEdge>(kind);
+    if (!std::isfinite(path.length_m) || path.length_m <= 0.0) {
+      throw MapError(where + ": path-following length_m must be finite and > 0");
+    }
+    for (const auto& [name, value] : path.parameters) {
+      if (!valid_parameter_name(name)) {
+        throw MapError(where + ": parameter name '" + name + "' must match [A-Za-z0-9_]+");
+      }
+      if (!std::isfinite(value)) throw MapError(where + ": parameter '" + name + "' must be finite");
+    }
+  }
+}
+
+TopologicalMap::TopologicalMap(std::string descriptor_type) {
+  set_descriptor_type(std::move(descriptor_type));
+}
+
+void TopologicalMap::set_descriptor_type(std::string type) {
+  if (type.empty() || !valid_parameter_name(type)) {
+    throw MapError("descriptor_type '" + type + "' must match [A-Za-z0-9_]+");
+  }
+  descriptor_type_ = std::move(type);
+}
+
+NodeId TopologicalMap::add_node(std::string name) {
+  insert_node(Node{next_node_id_, std::move(name)});
+  return nodes_.back().id;
+}
+
+EdgeId TopologicalMap::add_edge(NodeId from, NodeId to, EdgeKind kind) {
+  insert_edge(Edge{next_edge_id_, from, to, std::move(kind)});
+  return edges_.back().id;
+}
+
+EdgeId TopologicalMap::append_edge(EdgeKind kind) {
+  if (nodes_.empty()) add_node("start");
+  const NodeId from = nodes_.back().id;
+  validate_edge_kind(kind, "appended edge");
+  const NodeId to = add_node();
+  return add_edge(from, to, std::move(kind));
+}
+
+void TopologicalMap::insert_node(Node node) {
+  if (!single_line(node.name)) throw MapError("node " + std::to_string(node.id) + ": name must be one line");
+  for (const Node& n : nodes_) {
+    if (n.id == node.id) throw MapError("node id " + std::to_string(node.id) + " is used twice");
+  }
+  next_node_id_ = std::max(next_node_id_, node.id + 1);
+  nodes_.push_back(std::move(node));
+}
+
+void TopologicalMap::insert_edge(Edge edge) {
+  const std::string where = "edge " + std::to_string(edge.id);
+  for (const Edge& e : edges_) {
+    if (e.id == edge.id) throw MapError(where + ": id is used twice");
+  }
+  (void)node(edge.from);
+  (void)node(edge.to);
+  validate_edge_kind(edge.kind, where);
+  next_edge_id_ = std::max(next_edge_id_, edge.id + 1);
+  edges_.push_back(std::move(edge));
+}
+
+const Node& TopologicalMap::node(NodeId id) const {
+  for (const Node& n : nodes_) {
+    if (n.id == id) return n;
+  }
+  throw MapError("unknown node id " + std::to_string(id));
+}
+
+const Edge& TopologicalMap::edge(EdgeId id) const {
+  for (const Edge& e : edges_) {
+    if (e.id == id) return e;
+  }
+  throw MapError("unknown edge id " + std::to_string(id));
+}
+
+Edge& TopologicalMap::edge(EdgeId id) {
+  return const_cast<Edge&>(std::as_const(*this).edge(id));
+}
+
+std::vector<EdgeId> TopologicalMap::out_edges(NodeId id) const {
+  (void)node(id);
+  std::vector<EdgeId> out;
+  for (const Edge& e : edges_) {
+    if (e.from == id) out.push_back(e.id);
+  }
+  return out;
+}
+
+std::vector<EdgeId> TopologicalMap::chain() const {
+  std::vector<EdgeId> order;
+  if (nodes_.empty()) return order;
+  std::set<NodeId> visited;
+  NodeId current = nodes_.front().id;
+  while (true) {
+    visited.insert(current);
+    const std::vector<EdgeId> out = out_edges(current);
+    if (out.empty()) return order;
+    if (out.size() > 1) throw MapError("node " + std::to_string(current) + " branches: not a chain");
+    order.push_back(out.front());
+    current = edge(out.front()).to;
+    if (visited.count(current) != 0) throw MapError("the chain loops back to node " + std::to_string(current));
+  }
+}
+
+void TopologicalMap::validate() const {
+  std::set<NodeId> node_ids;
+  for (const Node& n : nodes_) {
+    if (!node_ids.insert(n.id).second) throw MapError("node id " + std::to_string(n.id) + " is used twice");
+    if (!single_line(n.name)) throw MapError("node " + std::to_string(n.id) + ": name must be one line");
+  }
+  std::set<EdgeId> edge_ids;
+  for (const Edge& e : edges_) {
+    const std::string where = "edge " + std::to_string(e.id);
+    if (!edge_ids.insert(e.id).second) throw MapError(where + ": id is used twice");
+    if (node_ids.count(e.from) == 0 || node_ids.count(e.to) == 0) {
+      throw MapError(where + ": endpoint node does not exist");
+    }
+    validate_edge_kind(e.kind, where);
+  }
+}
+
+}  // namespace exabot::maps
