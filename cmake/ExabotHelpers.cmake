@@ -71,3 +71,13 @@ function(exabot_add_benchmark name)
   target_compile_definitions(${name} PRIVATE EXABOT_SHARED_DIR="${EXABOT_SHARED_DIR}")
   exabot_target_defaults(${name})
 endfunction()
+
+# exabot_add_component(<library> SOURCES ... [LIBS ...]): a component shared library
+# lib<library>.so in build/lib that exabot_executor loads by name. Name it exabot_<x>_component
+# so that `exabot_executor --list` finds it.
+function(exabot_add_component name)
+  cmake_parse_arguments(A "" "" "SOURCES;LIBS" ${ARGN})
+  add_library(${name} SHARED ${A_SOURCES})
+  target_link_libraries(${name} PRIVATE exabot_runtime ${A_LIBS})
+  exabot_target_defaults(${name})
+endfunction()

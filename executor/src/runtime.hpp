@@ -1,0 +1,239 @@
+#pragma once
+// Internals of the component runtime: the DDS participant, topics, the intra-process manager,
+// the strand dispatcher and the timer thread. Not part of the component API.
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "exabot/executor/context.hpp"
+#include "exabot/executor/runtime_options.hpp"
+
+namespace exabot::detail {
+
+namespace dds = eprosima::fastdds::dds;
+
+// Runs posted work on a pool of threads; work posted to one strand runs one item at a time,
+// in order (a mutually exclusive callback group).
+class Dispatcher {
+ public:
+  struct Strand {
+    std::deque<std::function<void()>> queue;
+    bool scheduled = false;  // in the ready queue or being run
+  };
+
+  explicit Dispatcher(int threads) : thread_count_(threads < 1 ? 1 : threads) {}
+  ~Dispatcher() { stop(); }
+  std::shared_ptr<Strand> make_strand() { return std::make_shared<Strand>(); }
+  void post(const std::shared_ptr<Strand>& strand, std::function<void()> work);
+  void start();
+  // Stops the threads after the items running now; items still queued are dropped.
+  void stop();
+  bool running() const { return running_; }
+
+ private:
+  void run();
+  int thread_count_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<std::shared_ptr<Strand>> ready_;
+  std::vector<std::thread> threads_;
+  bool running_ = false;
+  bool stopping_ = false;
+};
+
+class TimerImpl {
+ public:
+  std::chrono::nanoseconds period{};
+  bool sim_time = false;        // period measured on the context clock (simulated time)
+  int64_t next_ns = 0;          // steady-clock ns (wall timers) or clock ns (sim timers)
+  std::function<void()> callback;
+  std::shared_ptr<Dispatcher::Strand> strand;
+  std::atomic<bool> cancelled{false};
+  std::atomic<bool> in_flight{false};  // a tick is queued or running: never pile up ticks
+  class TimerManager* manager = nullptr;
+};
+
+// One thread that fires every timer of the executor onto its component's strand.
+class TimerManager {
+ public:
+  TimerManager(Dispatcher& dispatcher, const Clock& clock) : dispatcher_(dispatcher), clock_(clock) {}
+  ~TimerManager() { stop(); }
+  void add(const std::shared_ptr<TimerImpl>& timer);
+  void reset(TimerImpl& timer);
+  void start();
+  void stop();
+  void notify_clock();  // simulated time advanced
+
+ private:
+  void run();
+  int64_t now_for(const TimerImpl& t) const;
+  Dispatcher& dispatcher_;
+  const Clock& clock_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::vector<std::shared_ptr<TimerImpl>> timers_;
+  std::thread thread_;
+  bool running_ = false;
+  bool clock_changed_ = false;
+};
+
+class Runtime;
+class ComponentNode;
+struct TopicEntry;
+
+class SubscriptionImpl : public dds::DataReaderListener {
+ public:
+  SubscriptionImpl(Runtime& rt, ComponentNode& node, std::string topic, TypeOps ops, QoS qos,
+                   std::function<void(const std::shared_ptr<const void>&)> callback);
+  ~SubscriptionImpl() override;
+  // Intra-process delivery: queue (KEEP_LAST depth) and schedule on the component's strand.
+  void deliver(const std::shared_ptr<const void>& msg);
+  void on_data_available(dds::DataReader* reader) override;
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override;
+  void close();
+
+  const std::string topic_;
+  const TypeOps ops_;
+  const QoS qos_;
+  dds::DataReader* reader_ = nullptr;
+  std::atomic<int> matched_remote_{0};
+  std::atomic<uint64_t> dropped_{0};
+  std::shared_ptr<TopicEntry> entry_;
+
+ private:
+  void drain();
+  void take_all();
+  Runtime& rt_;
+  ComponentNode& node_;
+  std::function<void(const std::shared_ptr<const void>&)> callback_;
+  std::mutex mutex_;
+  std::deque<std::shared_ptr<const void>> pending_;
+  bool drain_posted_ = false;
+  std::atomic<bool> take_posted_{false};
+  std::atomic<bool> closed_{false};
+};
+
+class PublisherImpl : public dds::DataWriterListener {
+ public:
+  PublisherImpl(Runtime& rt, std::string topic, TypeOps ops, QoS qos);
+  ~PublisherImpl() override;
+  void publish(std::shared_ptr<const void> msg);
+  std::size_t subscription_count() const;
+  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override;
+  void close();
+
+  const std::string topic_;
+  const TypeOps ops_;
+  const QoS qos_;
+  dds::DataWriter* writer_ = nullptr;
+  std::atomic<int> matched_remote_{0};
+
+ private:
+  Runtime& rt_;
+  std::shared_ptr<TopicEntry> entry_;
+};
+
+// A topic of this process: the DDS topic and the local subscriptions of it.
+struct TopicEntry {
+  std::string ros_name;
+  std::string type_name;
+  dds::Topic* topic = nullptr;
+  std::mutex mutex;
+  std::vector<SubscriptionImpl*> local_subscriptions;
+  std::atomic<int> local_publishers{0};
+};
+
+// One component's share of the runtime.
+class ComponentNode {
+ public:
+  ComponentNode(Runtime& rt, std::string name, std::string ns, YAML::Node params,
+                std::map<std::string, std::string> remaps, std::map<std::string, YAML::Node> qos);
+  Runtime& runtime() { return rt_; }
+  std::string name;
+  std::string ns;
+  Logger logger;
+  YAML::Node given_params;                     // from the composition and --set
+  std::set<std::string> consumed_params;
+  std::vector<ParamDeclaration> declarations;
+  std::map<std::string, std::string> remaps;   // from -> to, as written in the composition
+  std::map<std::string, YAML::Node> qos_overrides;
+  std::shared_ptr<Dispatcher::Strand> strand;
+  std::vector<std::shared_ptr<PublisherImpl>> publishers;
+  std::vector<std::shared_ptr<SubscriptionImpl>> subscriptions;
+  std::vector<std::shared_ptr<TimerImpl>> timers;
+
+  std::string resolve(const std::string& topic) const;
+  QoS effective_qos(const std::string& requested_name, const std::string& resolved, QoS qos) const;
+
+ private:
+  Runtime& rt_;
+};
+
+class Runtime {
+ public:
+  explicit Runtime(const RuntimeOptions& options);
+  ~Runtime();
+
+  dds::DomainParticipant* participant() { return participant_; }
+  std::shared_ptr<TopicEntry> topic(const std::string& ros_name, const TypeOps& ops);
+  bool is_local(const dds::InstanceHandle_t& handle) const;
+  Dispatcher& dispatcher() { return dispatcher_; }
+  TimerManager& timers() { return timers_; }
+  Clock& clock() { return clock_; }
+  const RuntimeOptions& options() const { return options_; }
+  dds::Publisher* dds_publisher() { return publisher_; }
+  dds::Subscriber* dds_subscriber() { return subscriber_; }
+
+  void start_sim_clock();
+  // Publishes ros_discovery_info (ParticipantEntitiesInfo) describing the components.
+  void announce_graph(const std::vector<ComponentNode*>& nodes);
+
+  void request_shutdown(const std::string& reason, int exit_code);
+  // Blocks until request_shutdown or a signal; returns the exit code.
+  int wait_for_shutdown();
+  bool shutdown_requested() const { return shutdown_.load(); }
+  void close_entities(ComponentNode& node);
+
+ private:
+  RuntimeOptions options_;
+  Clock clock_;
+  Dispatcher dispatcher_;
+  TimerManager timers_;
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::mutex topics_mutex_;
+  std::map<std::string, std::shared_ptr<TopicEntry>> topics_;
+  std::unique_ptr<ComponentNode> clock_node_;
+  std::shared_ptr<SubscriptionImpl> clock_sub_;
+  dds::Topic* graph_topic_ = nullptr;
+  dds::DataWriter* graph_writer_ = nullptr;
+  std::mutex shutdown_mutex_;
+  std::condition_variable shutdown_cv_;
+  std::atomic<bool> shutdown_{false};
+  int exit_code_ = 0;
+};
+
+dds::DataWriterQos to_writer_qos(const QoS& q);
+dds::DataReaderQos to_reader_qos(const QoS& q);
+// "/camera/image_raw" -> "rt/camera/image_raw"
+std::string dds_topic_name(const std::string& ros_name);
+// Throws TopicNameError when `name` is not a valid ROS 2 topic name.
+void validate_topic_name(const std::string& name, const std::string& where);
+
+}  // namespace exabot::detail
