@@ -41,13 +41,13 @@ class Logger {
 }  // namespace exabot
 
 // Stream-style helpers: EXABOT_INFO(ctx.logger(), "x = " << x);
-#define EXABOT_LOG_STREAM_(logger, level, expr) \
-  do {                                          \
-    if ((level) >= ::exabot::Logger::level()) { \
-      std::ostringstream exabot_log_os_;        \
-      exabot_log_os_ << expr;                   \
-      (logger).log((level), exabot_log_os_.str()); \
-    }                                           \
+#define EXABOT_LOG_STREAM_(logger_, lvl_, expr)       \
+  do {                                                \
+    if ((lvl_) >= ::exabot::Logger::level()) {        \
+      std::ostringstream exabot_log_os_;              \
+      exabot_log_os_ << expr;                         \
+      (logger_).log((lvl_), exabot_log_os_.str());    \
+    }                                                 \
   } while (0)
 #define EXABOT_DEBUG(logger, expr) EXABOT_LOG_STREAM_(logger, ::exabot::LogLevel::Debug, expr)
 #define EXABOT_INFO(logger, expr) EXABOT_LOG_STREAM_(logger, ::exabot::LogLevel::Info, expr)

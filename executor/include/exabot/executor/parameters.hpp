@@ -17,12 +17,22 @@ using ParamValue = std::variant<bool, int64_t, double, std::string, std::vector<
                                 std::vector<int64_t>, std::vector<std::string>>;
 
 // Everything said about a parameter besides its name, type and default.
+// E.g. {"Hz", "frames per second", 0.1, 240.0} or ParamInfo("", "encoding").one_of({"rgb8", "mono8"}).
 struct ParamInfo {
   std::string unit;                  // "m", "ms", "rad/s", "px", "" for none
   std::string description;           // one sentence: what it does
   std::optional<double> min;         // inclusive bounds, for numbers (each element of a list)
   std::optional<double> max;
   std::vector<std::string> choices;  // allowed values, for strings (empty: any)
+
+  ParamInfo() = default;
+  ParamInfo(std::string unit_in, std::string description_in)
+      : unit(std::move(unit_in)), description(std::move(description_in)) {}
+  ParamInfo(std::string unit_in, std::string description_in, double min_in, double max_in)
+      : unit(std::move(unit_in)), description(std::move(description_in)), min(min_in), max(max_in) {}
+  ParamInfo& at_least(double lo) { min = lo; return *this; }
+  ParamInfo& at_most(double hi) { max = hi; return *this; }
+  ParamInfo& one_of(std::vector<std::string> allowed) { choices = std::move(allowed); return *this; }
 };
 
 // A declared parameter, as listed by `exabot_executor --describe` and in READMEs.

@@ -1,0 +1,81 @@
+#include "exabot/image_source/frame_source.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace exabot::image_source {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> list_images(const std::string& folder) {
+  static const std::vector<std::string> exts{".png", ".jpg", ".jpeg", ".bmp", ".ppm", ".pgm"};
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec)) {
+    if (!e.is_regular_file()) continue;
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (std::find(exts.begin(), exts.end(), ext) != exts.end()) files.push_back(e.path().string());
+  }
+  if (ec) throw SourceError("folder '" + folder + "': " + ec.message());
+  if (files.empty()) throw SourceError("folder '" + folder + "' holds no image files (.png, .jpg, .bmp, .ppm)");
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+FrameSource::FrameSource(const std::string& path, bool loop) : path_(path), loop_(loop) {
+  if (path.empty()) throw SourceError("no path given (a folder, a video file or a camera such as /dev/video0)");
+  std::error_code ec;
+  bool is_index = std::all_of(path.begin(), path.end(), [](unsigned char c) { return std::isdigit(c); });
+  if (is_index || path.rfind("/dev/video", 0) == 0) {
+    kind_ = SourceKind::Camera;
+    if (!is_index && !fs::exists(path, ec)) throw SourceError("camera '" + path + "' does not exist");
+    bool ok = is_index ? capture_.open(std::stoi(path), cv::CAP_V4L2) : capture_.open(path, cv::CAP_V4L2);
+    if (!ok || !capture_.isOpened()) throw SourceError("camera '" + path + "' could not be opened (V4L2)");
+  } else if (fs::is_directory(path, ec)) {
+    kind_ = SourceKind::Folder;
+    files_ = list_images(path);
+  } else if (fs::is_regular_file(path, ec)) {
+    kind_ = SourceKind::VideoFile;
+    if (!capture_.open(path) || !capture_.isOpened()) throw SourceError("video file '" + path + "' could not be opened");
+  } else {
+    throw SourceError("path '" + path + "' is neither a folder, a video file nor a camera device");
+  }
+}
+
+std::string FrameSource::current_name() const {
+  if (kind_ != SourceKind::Folder || files_.empty()) return path_;
+  return files_[(index_ + files_.size() - 1) % files_.size()];
+}
+
+bool FrameSource::next(cv::Mat& bgr) {
+  if (kind_ == SourceKind::Folder) {
+    if (index_ >= files_.size()) {
+      if (!loop_) {
+        error_ = "end of folder";
+        return false;
+      }
+      index_ = 0;
+    }
+    bgr = cv::imread(files_[index_++], cv::IMREAD_UNCHANGED);
+    if (bgr.empty()) {
+      error_ = "cannot read image '" + files_[index_ - 1] + "'";
+      return false;
+    }
+    if (bgr.channels() == 4) cv::cvtColor(bgr, bgr, cv::COLOR_BGRA2BGR);
+    return true;
+  }
+  if (!capture_.read(bgr) || bgr.empty()) {
+    if (kind_ == SourceKind::VideoFile && loop_) {
+      capture_.set(cv::CAP_PROP_POS_FRAMES, 0);
+      if (capture_.read(bgr) && !bgr.empty()) return true;
+    }
+    error_ = kind_ == SourceKind::Camera ? "camera '" + path_ + "' stopped delivering frames" : "end of video";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace exabot::image_source

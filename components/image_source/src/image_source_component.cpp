@@ -1,0 +1,96 @@
+// image_source: publishes sensor_msgs/Image on `image_raw` (remap to /camera/image_raw) from a
+// camera, a video file or a folder of images.
+#include <opencv2/imgproc.hpp>
+
+#include "exabot/executor/component.hpp"
+#include "exabot/image_source/frame_source.hpp"
+
+namespace exabot::image_source {
+
+class ImageSource : public Component {
+ public:
+  explicit ImageSource(Context& ctx) : ctx_(ctx) {
+    path_ = ctx.declare<std::string>("path", "", {"", "folder of images, video file, or camera (/dev/video0 or 0)"});
+    rate_hz_ = ctx.declare<double>("rate_hz", 10.0, {"Hz", "frames published per second", 0.1, 240.0});
+    loop_ = ctx.declare<bool>("loop", true, {"", "start again at the end of a folder or video"});
+    encoding_ = ctx.declare<std::string>("encoding", "rgb8",
+                                         ParamInfo("", "published pixel encoding").one_of({"rgb8", "bgr8", "mono8"}));
+    width_ = ctx.declare<int64_t>("width", 0, {"px", "resize to this width (0: keep)", 0, 8192});
+    height_ = ctx.declare<int64_t>("height", 0, {"px", "resize to this height (0: keep)", 0, 8192});
+    frame_id_ = ctx.declare<std::string>("frame_id", "camera_optical_frame", {"", "header.frame_id of the images"});
+    publisher_ = ctx.create_publisher<sensor_msgs::msg::Image>("image_raw", QoS::camera());
+    timer_ = ctx.create_timer(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_)), [this] { tick(); });
+  }
+
+  void start() override {
+    try {
+      source_ = std::make_unique<FrameSource>(path_, loop_);
+    } catch (const SourceError& e) {
+      throw ComponentError("component '" + ctx_.name() + "': parameter 'path'", e.what());
+    }
+    EXABOT_INFO(ctx_.logger(), "publishing " << path_ << " on " << publisher_->topic() << " at " << rate_hz_ << " Hz");
+  }
+
+ private:
+  // A small pool of messages: one whose last subscriber has let go is filled again, so the
+  // steady state allocates nothing per frame.
+  std::shared_ptr<sensor_msgs::msg::Image> take_message() {
+    for (auto& m : pool_) {
+      if (m.use_count() == 1) return m;
+    }
+    auto m = std::make_shared<sensor_msgs::msg::Image>();
+    if (pool_.size() < 4) pool_.push_back(m);
+    return m;
+  }
+
+  void tick() {
+    if (!source_ || finished_) return;
+    if (!source_->next(frame_)) {
+      finished_ = true;
+      ctx_.logger().warn("no more frames: " + source_->error());
+      return;
+    }
+    if (width_ > 0 && height_ > 0 && (frame_.cols != width_ || frame_.rows != height_)) {
+      cv::resize(frame_, frame_, cv::Size(static_cast<int>(width_), static_cast<int>(height_)), 0, 0, cv::INTER_AREA);
+    }
+    auto msg = take_message();
+    msg->header().stamp(ctx_.now().to_msg());
+    msg->header().frame_id(frame_id_);
+    msg->height(static_cast<uint32_t>(frame_.rows));
+    msg->width(static_cast<uint32_t>(frame_.cols));
+    msg->encoding(encoding_);
+    msg->is_bigendian(0);
+    int channels = encoding_ == "mono8" ? 1 : 3;
+    msg->step(static_cast<uint32_t>(frame_.cols * channels));
+    auto& data = msg->data();
+    data.resize(static_cast<std::size_t>(frame_.rows) * frame_.cols * channels);
+    cv::Mat out(frame_.rows, frame_.cols, channels == 1 ? CV_8UC1 : CV_8UC3, data.data());
+    if (frame_.channels() == 1) {
+      if (channels == 1) frame_.copyTo(out);
+      else cv::cvtColor(frame_, out, cv::COLOR_GRAY2RGB);
+    } else if (encoding_ == "rgb8") {
+      cv::cvtColor(frame_, out, cv::COLOR_BGR2RGB);
+    } else if (encoding_ == "bgr8") {
+      frame_.copyTo(out);
+    } else {
+      cv::cvtColor(frame_, out, cv::COLOR_BGR2GRAY);
+    }
+    publisher_->publish(std::shared_ptr<const sensor_msgs::msg::Image>(msg));
+  }
+
+  Context& ctx_;
+  std::string path_, encoding_, frame_id_;
+  double rate_hz_;
+  bool loop_;
+  int64_t width_, height_;
+  Publisher<sensor_msgs::msg::Image>::SharedPtr publisher_;
+  Timer::SharedPtr timer_;
+  std::unique_ptr<FrameSource> source_;
+  std::vector<std::shared_ptr<sensor_msgs::msg::Image>> pool_;
+  cv::Mat frame_;
+  bool finished_ = false;
+};
+
+}  // namespace exabot::image_source
+
+EXABOT_REGISTER_COMPONENT(exabot::image_source::ImageSource)
