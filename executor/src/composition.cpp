@@ -87,11 +87,11 @@ CompositionSpec parse_composition(const std::string& yaml_text, const std::strin
     const YAML::Node c = comps[i];
     std::string where = "components[" + std::to_string(i) + "]";
     if (!c.IsMap()) throw CompositionError(source + ": " + where, "expected a map");
-    check_keys(c, {"name", "namespace", "plugin", "parameters", "remappings", "qos"}, where, source);
     ComponentSpec cs;
     if (!c["name"]) throw CompositionError(source + ": " + where, "missing key 'name'");
     cs.name = string_key(c, "name", where, source);
     where = "component '" + cs.name + "'";
+    check_keys(c, {"name", "namespace", "plugin", "parameters", "remappings", "qos"}, where, source);
     if (cs.name.empty() || cs.name.find_first_of("/~. ") != std::string::npos)
       throw CompositionError(source + ": " + where, "name must be non-empty without '/', '~', '.' or spaces");
     if (!names.insert(cs.name).second) throw CompositionError(source + ": " + where, "duplicate component name");

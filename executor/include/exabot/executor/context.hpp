@@ -229,10 +229,13 @@ std::size_t Subscription<Msg>::publisher_count() const {
 
 // One line at the bottom of a component's .cpp:  EXABOT_REGISTER_COMPONENT(exabot::foo::Foo)
 // The class is then loadable by its fully qualified name, as written here.
+#define EXABOT_CONCAT_INNER_(a, b) a##b
+#define EXABOT_CONCAT_(a, b) EXABOT_CONCAT_INNER_(a, b)
 #define EXABOT_REGISTER_COMPONENT(Class)                                                       \
   namespace {                                                                                  \
-  const bool exabot_component_registered_ = ::exabot::detail::register_component(              \
-      #Class, [](::exabot::Context& ctx) -> std::unique_ptr<::exabot::Component> {             \
-        return std::make_unique<Class>(ctx);                                                   \
-      });                                                                                      \
+  const bool EXABOT_CONCAT_(exabot_component_registered_, __LINE__) =                          \
+      ::exabot::detail::register_component(                                                    \
+          #Class, [](::exabot::Context& ctx) -> std::unique_ptr<::exabot::Component> {         \
+            return std::make_unique<Class>(ctx);                                               \
+          });                                                                                  \
   }
