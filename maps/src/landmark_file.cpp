@@ -29,6 +29,9 @@ void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
 void put_u64(std::vector<std::uint8_t>& out, std::uint64_t v) {
   for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
 }
+void put_bytes(std::vector<std::uint8_t>& out, const std::uint8_t* p, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) out.push_back(p[i]);
+}
 void put_f32(std::vector<std::uint8_t>& out, float v) { put_u32(out, std::bit_cast<std::uint32_t>(v)); }
 void put_f64(std::vector<std::uint8_t>& out, double v) { put_u64(out, std::bit_cast<std::uint64_t>(v)); }
 
@@ -53,7 +56,7 @@ std::uint32_t crc32(std::span<const std::uint8_t> bytes, std::uint32_t seed) {
 std::vector<std::uint8_t> encode_landmarks(const std::vector<Landmark>& landmarks) {
   std::vector<std::uint8_t> out;
   out.reserve(kLandmarkHeaderBytes + kLandmarkRecordBytes * landmarks.size() + kLandmarkTrailerBytes);
-  out.insert(out.end(), kMagic.begin(), kMagic.end());
+  put_bytes(out, kMagic.data(), kMagic.size());
   put_u32(out, kLandmarkFileVersion);
   put_u32(out, static_cast<std::uint32_t>(kDescriptorBytes));
   put_u32(out, static_cast<std::uint32_t>(landmarks.size()));
@@ -61,7 +64,7 @@ std::vector<std::uint8_t> encode_landmarks(const std::vector<Landmark>& landmark
   put_u32(out, crc32(std::span(out.data(), out.size())));
   for (const Landmark& l : landmarks) {
     const std::size_t start = out.size();
-    out.insert(out.end(), l.descriptor.begin(), l.descriptor.end());
+    put_bytes(out, l.descriptor.data(), l.descriptor.size());
     put_u32(out, l.count);
     put_f32(out, l.first_position.x_px);
     put_f32(out, l.first_position.y_px);

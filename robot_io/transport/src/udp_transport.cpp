@@ -131,14 +131,14 @@ bool UdpSocket::wait_readable(int timeout_ms) const noexcept {
 }
 
 void UdpLinkConfig::validate() const {
-  parse_endpoint(robot_address, robot_port, "robot_address");
-  parse_endpoint(local_address, local_port, "local_address");
   if (robot_port < 1 || robot_port > 65535) {
     throw TransportError("robot_port: " + std::to_string(robot_port) + " outside 1..65535");
   }
   if (local_port < 0 || local_port > 65535) {
     throw TransportError("local_port: " + std::to_string(local_port) + " outside 0..65535");
   }
+  parse_endpoint(robot_address, robot_port, "robot_address");
+  parse_endpoint(local_address, local_port, "local_address");
 }
 
 UdpRobotLink::UdpRobotLink(const UdpLinkConfig& config) {

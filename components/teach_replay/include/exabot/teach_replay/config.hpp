@@ -27,10 +27,24 @@ struct ReplayConfig {
   float bin_width_px = 20.0F;          // (0, 1000]; thesis 5.3.5 (bins cover +-310 px)
   float mode_window_px = 30.0F;        // mode = mean of differences within this of the highest
                                        // bin's centre; (0, 1000]; thesis 5.3.5
+  // Optional 2-D voting (our extension, not the thesis): the peak is searched over (dx, dy)
+  // cells, dy = p_y - u_y, so that wrong matches, which spread over both axes, dilute less;
+  // the mode is still the mean dx of the votes within mode_window_px of the peak cell centre
+  // in both axes. Justified by pitch/terrain: all correct pairs share one vertical shift too.
+  float vertical_bin_width_px = 0.0F;  // 0 = off (thesis 1-D histogram); else (0, 1000]
+  int vertical_bins = 15;              // odd, [1, 1001]; 15 x 20 px covers +-150 px
+  bool peak_by_window = false;         // pick the peak by the votes within mode_window_px of a
+                                       // cell centre instead of the cell's own votes (our
+                                       // extension; false = thesis "highest bin")
   int min_votes = 1;                   // fewer votes in the window -> no mode; [1, 100000]
   unsigned min_landmark_count = 1;     // landmarks with k below are ignored; [1, 1000]; 1 = thesis
   float max_vertical_difference_px = -1.0F;  // reject pairs whose predicted and current y differ
                                              // more; < 0 = off (thesis: off); else [0, 10000]
+  bool mutual_check = false;           // also require the landmark to be the current feature's
+                                       // nearest among the processed landmarks (cross check);
+                                       // false = thesis. Votes are then cast after the loop
+  double visibility_margin_m = 0.0;    // landmark active when f - margin <= d <= g + margin
+                                       // (prediction clamped to [u, v]); [0, 100]; 0 = thesis
   double frame_budget_ms = 0.0;        // per-frame matching budget; 0 = unlimited; [0, 10000].
                                        // Landmarks are processed by decreasing k (thesis 5.3.5)
   int deadline_check_interval = 16;    // landmarks between clock reads; [1, 4096]

@@ -1,0 +1,61 @@
+#pragma once
+// Histogram voting for the steering correction (thesis 5.3.5): bins of bin_width_px centred on
+// 0 (the middle bin covers [-w/2, w/2)); differences outside all bins are counted as
+// out_of_range and do not vote. The mode is the mean of the votes closer than mode_window_px to
+// the centre of the highest bin (ties: the bin nearest to 0, then the lower one). Optional
+// 2-D voting over (dx, dy) cells: see ReplayConfig::vertical_bin_width_px. It can be
+// read at any time, so a frame cut short by its deadline still has a mode.
+
+#include <cstddef>
+#include <vector>
+
+#include "exabot/teach_replay/config.hpp"
+
+namespace exabot::teach_replay {
+
+struct ModeEstimate {
+  bool valid = false;        // false: fewer than min_votes in the window (or no votes at all)
+  float mode_px = 0.0F;      // mean difference (p_x - u_x of the thesis), pixels
+  int peak_bin = -1;         // index of the highest bin; -1 when no votes
+  int peak_votes = 0;        // votes in the highest bin
+  int window_votes = 0;      // votes averaged into the mode
+  int total_votes = 0;       // votes in all bins
+  int out_of_range = 0;      // differences beyond the outer bins
+  // window_votes / total_votes in [0, 1]: near 1 for a clear peak, about 3/31 for a flat
+  // histogram (thesis 5.3.5: a flat histogram means an unreliable steering value).
+  float confidence = 0.0F;
+};
+
+class DisplacementHistogram {
+ public:
+  // Throws ConfigError via config.validate().
+  explicit DisplacementHistogram(const ReplayConfig& config = {});
+  // Preallocates room for `votes` differences so add() does not allocate.
+  void reserve(std::size_t votes);
+  void reset();
+  // dy_px is used only with 2-D voting (config.vertical_bin_width_px > 0); votes outside the
+  // vertical range then count as out_of_range.
+  void add(float difference_px, float dy_px = 0.0F);
+  ModeEstimate estimate() const;
+
+  const std::vector<int>& bins() const { return bins_; }
+  float bin_centre_px(int bin) const;
+  float bin_width_px() const { return bin_width_px_; }
+
+ private:
+  int bin_of(float difference_px) const;  // -1 outside
+  int vertical_bin_of(float dy_px) const;  // -1 outside
+  std::vector<int> bins_;     // horizontal histogram (the marginal with 2-D voting)
+  std::vector<int> bins2d_;   // [vertical][horizontal] when 2-D voting is on
+  std::vector<float> votes_;
+  std::vector<float> votes_dy_;
+  float vertical_bin_width_px_ = 0.0F;
+  int vertical_bins_ = 1;
+  bool peak_by_window_ = false;
+  float bin_width_px_;
+  float window_px_;
+  int min_votes_;
+  int out_of_range_ = 0;
+};
+
+}  // namespace exabot::teach_replay

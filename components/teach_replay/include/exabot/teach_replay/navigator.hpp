@@ -1,0 +1,63 @@
+#pragma once
+// The replay of a taught map (thesis 5.3.4): for each segment turn in place to its azimuth by
+// odometry, then drive forward steering with omega = c * mode (Algorithm 5) until the odometer
+// says the segment length is done; then the next segment.
+
+#include <optional>
+#include <vector>
+
+#include "exabot/maps/topological_map.hpp"
+#include "exabot/teach_replay/config.hpp"
+#include "exabot/teach_replay/replayer.hpp"
+
+namespace exabot::teach_replay {
+
+enum class NavigationPhase { kIdle, kTurning, kFollowing, kFinished };
+const char* to_string(NavigationPhase phase);
+
+struct NavigationOutput {
+  NavigationPhase phase = NavigationPhase::kIdle;
+  int segment = -1;                 // index in the segment list, -1 when idle
+  double distance_m = 0.0;          // along the current segment (following)
+  double heading_error_rad = 0.0;   // azimuth - heading (turning)
+  double linear_mps = 0.0;          // command to publish on cmd_vel
+  double angular_radps = 0.0;       // counter-clockwise positive
+  std::optional<ReplayResult> replay;  // set when a frame was processed while following
+};
+
+// The landmark segments of a map's chain, in order. Throws maps::MapError if the map is not
+// a chain or holds a non-landmark edge (the hybrid mission hands those to the path follower).
+std::vector<maps::LandmarkSegment> landmark_segments(const maps::TopologicalMap& map);
+
+class Navigator {
+ public:
+  explicit Navigator(const NavigatorConfig& config = {});  // throws ConfigError
+
+  // Loads the segments and starts turning to the first azimuth on the next update.
+  void start(std::vector<maps::LandmarkSegment> segments);
+  void stop();  // back to idle, zero command
+
+  // Odometry only (no image this cycle, or while turning): advances the turn and the segment
+  // end by odometry; while following keeps the last steering command.
+  NavigationOutput update(double odometer_m, double heading_rad);
+  // A camera frame: while following runs Algorithm 5 and sets omega = c * mode (zero when no
+  // valid mode); otherwise as update(odometer_m, heading_rad).
+  NavigationOutput update(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& descriptors,
+                          double odometer_m, double heading_rad,
+                          std::optional<Clock::time_point> deadline = std::nullopt);
+
+  const SegmentReplayer& replayer() const { return replayer_; }
+  NavigationPhase phase() const { return phase_; }
+
+ private:
+  NavigationOutput advance(double odometer_m, double heading_rad);
+  NavigatorConfig config_;
+  SegmentReplayer replayer_;
+  std::vector<maps::LandmarkSegment> segments_;
+  NavigationPhase phase_ = NavigationPhase::kIdle;
+  int segment_ = -1;
+  double segment_start_odometer_m_ = 0.0;
+  double last_angular_radps_ = 0.0;
+};
+
+}  // namespace exabot::teach_replay

@@ -1,0 +1,94 @@
+#pragma once
+// Algorithm 4 of the thesis (learn one segment) and the turn-move teach session around it.
+// Per frame, each tracked landmark (oldest first) takes its nearest current feature if it
+// passes the ratio test: k += 1, v = position, g = d, and that feature is removed from S.
+// Tracks that find no match move to the map L (thesis 5.3.3); the remaining features start
+// new tracks (k = 1, u = v = position, f = g = d). At the segment end s = d and L = L u T.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "exabot/maps/topological_map.hpp"
+#include "exabot/teach_replay/config.hpp"
+
+namespace exabot::teach_replay {
+
+enum class TeachStatus {
+  kOk,
+  kNotLearning,      // no segment started
+  kBadFeatures,      // descriptors not CV_8U x 32 with one row per keypoint
+  kDistanceBackwards // distance decreased more than 1 mm: frame ignored
+};
+const char* to_string(TeachStatus status);
+
+struct TeachFrameResult {
+  TeachStatus status = TeachStatus::kNotLearning;
+  int tracked = 0;      // |T| after the frame
+  int continued = 0;    // tracks that matched in this frame
+  int started = 0;      // new tracks
+  int finished = 0;     // tracks moved to L in this frame
+  int map_landmarks = 0;  // |L| so far
+};
+
+class SegmentTeacher {
+ public:
+  explicit SegmentTeacher(const TeachConfig& config = {});  // throws ConfigError
+
+  // Starts a segment; clears T and L. azimuth_rad in [-pi, pi] (wrapped by the caller).
+  void start(double azimuth_rad);
+  bool learning() const { return learning_; }
+  // distance_m: odometric distance from the segment start (non-decreasing).
+  TeachFrameResult process(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& descriptors,
+                           double distance_m);
+  // Ends the segment: s = max(distance_m, last frame's distance), L = L u T, landmarks with
+  // k < min_count_to_keep dropped. Throws std::logic_error if no segment was started.
+  maps::LandmarkSegment finish(double distance_m);
+
+  std::size_t tracked() const { return tracks_.size(); }
+  std::size_t finished_landmarks() const { return finished_.size(); }
+
+ private:
+  TeachConfig config_;
+  bool learning_ = false;
+  double azimuth_rad_ = 0.0;
+  double last_distance_m_ = 0.0;
+  std::vector<maps::Landmark> tracks_;            // T, oldest first
+  std::vector<std::uint8_t> track_descriptors_;   // T's descriptors, contiguous copy of e
+  std::vector<maps::Landmark> finished_;          // L
+  std::vector<std::uint8_t> taken_;               // per-frame: features already used
+  std::vector<maps::Landmark> next_tracks_;
+  std::vector<std::uint8_t> next_descriptors_;
+};
+
+enum class TeachCommand { kStartSegment, kEndSegment };
+
+// A whole teach run (thesis 5.3.3): commands from the operator (or teleop) start and end
+// segments; the azimuth of a segment is the odometric heading when it starts (odometry is
+// reset at the map start, so the replay's odometry frame equals the teach one when the robot
+// starts at the same pose); distances are odometer differences from the segment start.
+class Mapper {
+ public:
+  explicit Mapper(const TeachConfig& config = {}, std::string descriptor_type = "star_brief32");
+
+  // kStartSegment while learning ends the current segment first; kEndSegment while not
+  // learning is ignored (returns false). Returns true when the command changed the state.
+  bool command(TeachCommand command, double odometer_m, double heading_rad);
+  TeachFrameResult process(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& descriptors,
+                           double odometer_m);
+  bool learning() const { return teacher_.learning(); }
+  std::size_t tracked() const { return teacher_.tracked(); }
+  const maps::TopologicalMap& map() const { return map_; }
+
+ private:
+  SegmentTeacher teacher_;
+  maps::TopologicalMap map_;
+  double segment_start_odometer_m_ = 0.0;
+};
+
+// Wraps an angle to (-pi, pi].
+double wrap_angle_rad(double angle_rad);
+
+}  // namespace exabot::teach_replay

@@ -1,0 +1,217 @@
+// sim_exabot: the simulated ExaBot firmware (robot_io/sim FirmwareEmulator) as a component.
+// Answers on UDP like the PC104 (telemetry to the sender of the latest command) or on a
+// pseudo-terminal like the sensor PIC on RS232 (framed), so robot_io drives it exactly like
+// the real robot. Publishes the true pose on `sim/ground_truth` (geometry_msgs/PoseStamped;
+// /sim/ground_truth with the default namespace: tests and experiments only, DESIGN.md).
+//
+// Time: the emulator advances in whole PID periods (8.1 ms) following the context clock, so
+// with use_sim_time it runs at the pace of /clock. A timer on the context clock catches the
+// emulator up to now() (at most max_catch_up_s per callback, so that a stalled clock or a long
+// pause does not replay seconds of physics at once).
+#include <pty.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "exabot/executor/component.hpp"
+#include "exabot/robot_io/firmware_ports.hpp"
+#include "message_pool.hpp"
+
+namespace exabot::robot_io {
+
+class SimExaBot : public Component {
+ public:
+  explicit SimExaBot(Context& ctx) : ctx_(ctx) {
+    transport_ = ctx.declare<std::string>(
+        "transport", "udp", ParamInfo("", "udp: like the PC104; pty: like the sensor PIC on RS232").one_of({"udp", "pty"}));
+    bind_address_ = ctx.declare<std::string>("bind_address", "0.0.0.0", {"", "UDP bind address (udp)"});
+    port_ = ctx.declare<int>("port", 7654, {"", "UDP port to listen on, 0 = ephemeral (udp)", 0, 65535});
+    pty_link_ = ctx.declare<std::string>(
+        "pty_link", "", {"", "if set, a symlink at this path to the pty slave, for robot_io.device (pty)"});
+    world_path_ = ctx.declare<std::string>("world", "", {"", "obstacle map YAML (empty: open space)"});
+
+    EmulatorConfig& e = config_;
+    e.start_x_m = ctx.declare<double>("start_x_m", e.start_x_m, {"m", "initial true x", -1e6, 1e6});
+    e.start_y_m = ctx.declare<double>("start_y_m", e.start_y_m, {"m", "initial true y", -1e6, 1e6});
+    e.start_theta_rad = ctx.declare<double>("start_theta_rad", e.start_theta_rad, {"rad", "initial true heading", -10, 10});
+    e.errors.right_wheel_scale = ctx.declare<double>(
+        "right_wheel_scale", e.errors.right_wheel_scale, {"", "true / nominal right wheel diameter (odometry error)", 0.5, 1.5});
+    e.errors.left_wheel_scale = ctx.declare<double>(
+        "left_wheel_scale", e.errors.left_wheel_scale, {"", "true / nominal left wheel diameter (odometry error)", 0.5, 1.5});
+    e.errors.track_width_scale = ctx.declare<double>(
+        "track_width_scale", e.errors.track_width_scale, {"", "true / nominal track width (odometry error)", 0.5, 1.5});
+    e.errors.slip_stddev = ctx.declare<double>("slip_stddev", e.errors.slip_stddev,
+                                               {"", "relative random slip per PID period and wheel", 0, 0.5});
+    e.errors.seed = static_cast<std::uint64_t>(ctx.declare<int64_t>("seed", 1, {"", "random slip seed", 0, 9.0e18}));
+    e.telemetry_period_s =
+        ctx.declare<double>("telemetry_period_s", e.telemetry_period_s, {"s", "telemetry interval (~10 Hz on the robot)", 0.03, 1});
+    e.drive.track_width_m =
+        ctx.declare<double>("track_width_m", e.drive.track_width_m, {"m", "nominal track width (as robot_io's)", 0.05, 1});
+    e.drive.negative_speed_encoding =
+        ctx.declare<std::string>("negative_speed_encoding", "twos_complement",
+                                 ParamInfo("", "wire choice, must match robot_io").one_of({"twos_complement", "ones_complement"})) ==
+                "ones_complement"
+            ? NegativeSpeedEncoding::ones_complement
+            : NegativeSpeedEncoding::twos_complement;
+    e.drive.encoder_meaning =
+        ctx.declare<std::string>("encoder_meaning", "delta_since_last_packet",
+                                 ParamInfo("", "wire choice, must match robot_io")
+                                     .one_of({"delta_since_last_packet", "wrapping_counter"})) == "wrapping_counter"
+            ? EncoderMeaning::wrapping_counter
+            : EncoderMeaning::delta_since_last_packet;
+    e.drive.right_wheel_sign = ctx.declare<int>("right_wheel_sign", e.drive.right_wheel_sign,
+                                                {"", "wire choice, must match robot_io (+1 or -1)", -1, 1});
+    e.drive.left_wheel_sign = ctx.declare<int>("left_wheel_sign", e.drive.left_wheel_sign,
+                                               {"", "wire choice, must match robot_io (+1 or -1)", -1, 1});
+    step_period_ms_ = ctx.declare<double>("step_period_ms", 4.0,
+                                          {"ms", "timer period (context clock) that catches the emulator up", 1, 50});
+    max_catch_up_s_ = ctx.declare<double>("max_catch_up_s", 0.25,
+                                          {"s", "most simulated time stepped in one callback", 0.01, 10});
+    const double truth_hz = ctx.declare<double>("ground_truth_rate_hz", 30.0, {"Hz", "rate of /sim/ground_truth", 1, 200});
+    frame_id_ = ctx.declare<std::string>("frame_id", "sim_world", {"", "header.frame_id of the true pose"});
+    try {
+      config_.validate();
+    } catch (const ConfigError& err) {
+      // "sim.errors.right_wheel_scale: ..." -> key "right_wheel_scale"
+      std::string what = err.what();
+      std::string key = what.substr(0, what.find(':'));
+      key = key.substr(key.rfind('.') + 1);
+      throw ParameterError(ctx.name(), key, what);
+    }
+
+    truth_pub_ = ctx.create_publisher<geometry_msgs::msg::PoseStamped>("sim/ground_truth", QoS::default_profile());
+    step_timer_ = ctx.create_timer(std::chrono::microseconds(static_cast<int64_t>(step_period_ms_ * 1000)), [this] { step(); });
+    truth_timer_ = ctx.create_timer(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / truth_hz)), [this] { publish_truth(); });
+  }
+
+  void start() override {
+    try {
+      if (!world_path_.empty()) config_.world = load_world_yaml(world_path_);
+    } catch (const WorldError& e) {
+      throw ComponentError("component '" + ctx_.name() + "': parameter 'world'", e.what());
+    }
+    emulator_.emplace(config_);
+    if (transport_ == "udp") {
+      try {
+        udp_.emplace(bind_address_, port_);
+      } catch (const TransportError& e) {
+        throw ComponentError("component '" + ctx_.name() + "': parameter 'port'", e.what());
+      }
+      EXABOT_INFO(ctx_.logger(), "simulated ExaBot on udp " << bind_address_ << ":" << udp_->port());
+    } else {
+      open_pty();
+      EXABOT_INFO(ctx_.logger(), "simulated ExaBot on pty " << pty_name_ << (pty_link_.empty() ? "" : " (link ")
+                                                           << pty_link_ << (pty_link_.empty() ? "" : ")"));
+    }
+  }
+
+  void stop() override {
+    udp_.reset();
+    stream_.reset();
+    if (slave_fd_ >= 0) ::close(slave_fd_);
+    slave_fd_ = -1;
+    if (!pty_link_.empty() && !pty_name_.empty()) {
+      std::error_code ec;
+      std::filesystem::remove(pty_link_, ec);
+    }
+  }
+
+  ~SimExaBot() override { stop(); }
+
+  // The UDP port actually bound (for port 0), valid after start().
+  int bound_port() const { return udp_ ? udp_->port() : 0; }
+
+ private:
+  void open_pty() {
+    int master = -1;
+    char name[256] = {};
+    if (::openpty(&master, &slave_fd_, name, nullptr, nullptr) != 0) {
+      throw ComponentError("component '" + ctx_.name() + "': parameter 'transport'",
+                           std::string("openpty failed: ") + std::strerror(errno));
+    }
+    pty_name_ = name;
+    stream_.emplace(SerialPort::adopt(master));
+    if (!pty_link_.empty()) {
+      std::error_code ec;
+      std::filesystem::remove(pty_link_, ec);
+      std::filesystem::create_symlink(pty_name_, pty_link_, ec);
+      if (ec) {
+        throw ComponentError("component '" + ctx_.name() + "': parameter 'pty_link'",
+                             "cannot create symlink '" + pty_link_ + "': " + ec.message());
+      }
+    }
+  }
+
+  template <class Port>
+  void advance(Port& port, int periods) {
+    port.poll(*emulator_);
+    for (int i = 0; i < periods; ++i) {
+      if (emulator_->step()) port.send(emulator_->telemetry());
+    }
+  }
+
+  void step() {
+    if (!emulator_) return;
+    const double now_s = ctx_.now().seconds();
+    if (!have_origin_ || now_s < last_now_s_) {  // first call, or the clock went back (bag restart)
+      have_origin_ = true;
+      origin_s_ = now_s - emulator_->sim_time_s();
+    }
+    last_now_s_ = now_s;
+    const double behind_s = (now_s - origin_s_) - emulator_->sim_time_s();
+    const double period_s = emulator_->period_s();
+    int periods = static_cast<int>(std::floor(behind_s / period_s));
+    const int cap = static_cast<int>(std::ceil(max_catch_up_s_ / period_s));
+    if (periods > cap) {
+      ctx_.logger().throttled(LogLevel::Warn, "catch_up", std::chrono::seconds(5),
+                              "clock ran " + std::to_string(behind_s) + " s ahead; skipping the rest");
+      origin_s_ += (periods - cap) * period_s;
+      periods = cap;
+    }
+    if (periods <= 0) return;
+    if (udp_) advance(*udp_, periods);
+    if (stream_) advance(*stream_, periods);
+  }
+
+  void publish_truth() {
+    if (!emulator_) return;
+    const TruePose& p = emulator_->true_pose();
+    auto m = truth_pool_.take();
+    m->header().stamp(ctx_.now().to_msg());
+    m->header().frame_id(frame_id_);
+    m->pose().position().x(p.x_m);
+    m->pose().position().y(p.y_m);
+    m->pose().position().z(0.0);
+    m->pose().orientation().x(0.0);
+    m->pose().orientation().y(0.0);
+    m->pose().orientation().z(std::sin(p.theta_rad / 2));
+    m->pose().orientation().w(std::cos(p.theta_rad / 2));
+    truth_pub_->publish(std::shared_ptr<const geometry_msgs::msg::PoseStamped>(m));
+  }
+
+  Context& ctx_;
+  std::string transport_, bind_address_, pty_link_, world_path_, frame_id_;
+  int port_ = 7654;
+  double step_period_ms_ = 4, max_catch_up_s_ = 0.25;
+  EmulatorConfig config_;
+  std::optional<FirmwareEmulator> emulator_;
+  std::optional<UdpFirmwarePort> udp_;
+  std::optional<StreamFirmwarePort> stream_;
+  int slave_fd_ = -1;
+  std::string pty_name_;
+  bool have_origin_ = false;
+  double origin_s_ = 0, last_now_s_ = 0;
+  Publisher<geometry_msgs::msg::PoseStamped>::SharedPtr truth_pub_;
+  Timer::SharedPtr step_timer_, truth_timer_;
+  MessagePool<geometry_msgs::msg::PoseStamped> truth_pool_;
+};
+
+}  // namespace exabot::robot_io
+
+EXABOT_REGISTER_COMPONENT(exabot::robot_io::SimExaBot)

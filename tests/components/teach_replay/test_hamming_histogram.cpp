@@ -1,0 +1,191 @@
+#include <gtest/gtest.h>
+
+#include <bitset>
+#include <random>
+
+#include "exabot/teach_replay/config.hpp"
+#include "exabot/teach_replay/hamming.hpp"
+#include "exabot/teach_replay/histogram.hpp"
+
+namespace exabot::teach_replay {
+namespace {
+
+int reference_distance(const std::uint8_t* a, const std::uint8_t* b) {
+  int bits = 0;
+  for (std::size_t i = 0; i < kDescriptorBytes; ++i) bits += static_cast<int>(std::bitset<8>(a[i] ^ b[i]).count());
+  return bits;
+}
+
+TEST(Hamming, GivenRandomDescriptorsWhenSearchingThenBestTwoMatchBruteForce) {
+  std::mt19937 rng(42);
+  std::uniform_int_distribution<int> byte(0, 255);
+  const std::size_t n = 300;
+  std::vector<std::uint8_t> rows(n * kDescriptorBytes);
+  for (auto& b : rows) b = static_cast<std::uint8_t>(byte(rng));
+  std::vector<std::uint8_t> excluded(n, 0);
+  for (std::size_t i = 0; i < n; i += 3) excluded[i] = 1;
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<std::uint8_t> q(kDescriptorBytes);
+    for (auto& b : q) b = static_cast<std::uint8_t>(byte(rng));
+    for (const std::uint8_t* mask : {static_cast<const std::uint8_t*>(nullptr), static_cast<const std::uint8_t*>(excluded.data())}) {
+      int best = 257, second = 257, best_i = -1;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (mask != nullptr && mask[i] != 0) continue;
+        const int d = reference_distance(q.data(), rows.data() + i * kDescriptorBytes);
+        EXPECT_EQ(hamming32(q.data(), rows.data() + i * kDescriptorBytes), d);
+        if (d < best) {
+          second = best;
+          best = d;
+          best_i = static_cast<int>(i);
+        } else if (d < second) {
+          second = d;
+        }
+      }
+      const BestTwo m = best_two(q.data(), rows.data(), n, mask);
+      EXPECT_EQ(m.best_index, best_i);
+      EXPECT_EQ(m.best_distance, best);
+      EXPECT_EQ(m.second_distance, second);
+    }
+  }
+}
+
+TEST(Hamming, GivenDuplicateRowsThenSecondEqualsBestAndRatioRejects) {
+  std::vector<std::uint8_t> rows(2 * kDescriptorBytes, 0xA5);
+  std::vector<std::uint8_t> q(kDescriptorBytes, 0xA5);
+  q[0] = 0xA4;  // distance 1 to both
+  const BestTwo m = best_two(q.data(), rows.data(), 2);
+  EXPECT_EQ(m.best_index, 0);  // ties keep the lowest row
+  EXPECT_EQ(m.second_distance, 1);
+  EXPECT_FALSE(passes_ratio(m, 0.8F));
+  EXPECT_FALSE(passes_ratio(best_two(q.data(), rows.data(), 1), 0.8F)) << "a lone row must not pass";
+}
+
+TEST(Histogram, GivenVotesAroundOnePeakThenModeIsTheirMeanWithinThirtyPx) {
+  DisplacementHistogram h;  // thesis: 31 bins x 20 px
+  for (float v : {41.0F, 43.0F, 47.0F, 52.0F, 35.0F}) h.add(v);  // peak bin [30, 50) centred 40
+  h.add(-200.0F);
+  h.add(73.0F);  // in a neighbour-of-neighbour bin, 33 px from 40: outside the window
+  const ModeEstimate m = h.estimate();
+  ASSERT_TRUE(m.valid);
+  EXPECT_EQ(m.peak_bin, 17);
+  EXPECT_FLOAT_EQ(h.bin_centre_px(m.peak_bin), 40.0F);
+  EXPECT_EQ(m.peak_votes, 4);
+  EXPECT_EQ(m.window_votes, 5);
+  EXPECT_NEAR(m.mode_px, (41.0F + 43.0F + 47.0F + 52.0F + 35.0F) / 5.0F, 1e-4);
+  EXPECT_EQ(m.total_votes, 7);
+  EXPECT_NEAR(m.confidence, 5.0F / 7.0F, 1e-6);
+}
+
+TEST(Histogram, GivenBinEdgesAndOutOfRangeValuesThenBinningFollowsTheContract) {
+  DisplacementHistogram h;
+  h.add(-10.0F);   // middle bin [-10, 10)
+  h.add(9.99F);    // middle bin
+  h.add(10.0F);    // next bin
+  h.add(-310.0F);  // first bin [-310, -290)
+  h.add(310.0F);   // beyond the last bin [290, 310): out of range
+  h.add(-311.0F);
+  EXPECT_EQ(h.bins()[15], 2);
+  EXPECT_EQ(h.bins()[16], 1);
+  EXPECT_EQ(h.bins()[0], 1);
+  EXPECT_EQ(h.estimate().out_of_range, 2);
+  h.reset();
+  EXPECT_FALSE(h.estimate().valid);
+  EXPECT_EQ(h.estimate().peak_bin, -1);
+}
+
+TEST(Histogram, GivenEqualBinsThenThePeakNearestZeroWins) {
+  DisplacementHistogram h;
+  h.add(-100.0F);
+  h.add(21.0F);
+  h.add(200.0F);
+  EXPECT_EQ(h.estimate().peak_bin, 16);
+  EXPECT_FLOAT_EQ(h.estimate().mode_px, 21.0F);
+}
+
+TEST(Histogram, GivenMinVotesThenTooFewVotesGiveNoMode) {
+  ReplayConfig c;
+  c.min_votes = 3;
+  DisplacementHistogram h(c);
+  h.add(5.0F);
+  h.add(6.0F);
+  EXPECT_FALSE(h.estimate().valid);
+  h.add(7.0F);
+  EXPECT_TRUE(h.estimate().valid);
+}
+
+TEST(Histogram, GivenTwoDimensionalVotingThenAVerticallyConsistentClusterBeatsAScatteredOne) {
+  // Four votes at dx ~ -100 spread over dy (wrong matches); three at dx ~ 60 with one dy.
+  const std::vector<std::pair<float, float>> votes = {{-101, -120}, {-99, -40}, {-100, 50}, {-102, 130},
+                                                      {58, 22},     {61, 18},   {63, 25}};
+  ReplayConfig one_d;
+  DisplacementHistogram h1(one_d);
+  ReplayConfig two_d;
+  two_d.vertical_bin_width_px = 20.0F;
+  DisplacementHistogram h2(two_d);
+  for (const auto& [dx, dy] : votes) {
+    h1.add(dx, dy);
+    h2.add(dx, dy);
+  }
+  EXPECT_NEAR(h1.estimate().mode_px, -100.5F, 1e-4);
+  EXPECT_NEAR(h2.estimate().mode_px, (58.0F + 61.0F + 63.0F) / 3.0F, 1e-4);
+  EXPECT_EQ(h2.bins()[10], 4) << "bins() stays the horizontal marginal";
+}
+
+TEST(Histogram, GivenAPeakSplitAcrossTwoBinsThenPeakByWindowFindsIt) {
+  // Two votes either side of the 30 px bin edge vs. three in one bin far away.
+  const std::vector<float> votes = {28, 29, 31, 32, -145, -146, -147};
+  ReplayConfig thesis;
+  ReplayConfig windowed;
+  windowed.peak_by_window = true;
+  DisplacementHistogram a(thesis), b(windowed);
+  for (float v : votes) {
+    a.add(v);
+    b.add(v);
+  }
+  EXPECT_NEAR(a.estimate().mode_px, -146.0F, 1e-4);
+  EXPECT_NEAR(b.estimate().mode_px, 30.0F, 1e-4);
+}
+
+TEST(Config, GivenEachInvalidFieldThenValidateThrowsNamingIt) {
+  const std::vector<std::pair<const char*, void (*)(ReplayConfig&)>> cases = {
+      {"replay.ratio", [](ReplayConfig& c) { c.ratio = 0.0F; }},
+      {"replay.ratio", [](ReplayConfig& c) { c.ratio = 1.5F; }},
+      {"replay.histogram_bins", [](ReplayConfig& c) { c.histogram_bins = 30; }},
+      {"replay.bin_width_px", [](ReplayConfig& c) { c.bin_width_px = -1.0F; }},
+      {"replay.mode_window_px", [](ReplayConfig& c) { c.mode_window_px = 0.0F; }},
+      {"replay.vertical_bin_width_px", [](ReplayConfig& c) { c.vertical_bin_width_px = -2.0F; }},
+      {"replay.vertical_bins", [](ReplayConfig& c) { c.vertical_bins = 4; }},
+      {"replay.min_votes", [](ReplayConfig& c) { c.min_votes = 0; }},
+      {"replay.min_landmark_count", [](ReplayConfig& c) { c.min_landmark_count = 0; }},
+      {"replay.max_vertical_difference_px", [](ReplayConfig& c) { c.max_vertical_difference_px = 1e6F; }},
+      {"replay.visibility_margin_m", [](ReplayConfig& c) { c.visibility_margin_m = -0.1; }},
+      {"replay.frame_budget_ms", [](ReplayConfig& c) { c.frame_budget_ms = -1.0; }},
+      {"replay.deadline_check_interval", [](ReplayConfig& c) { c.deadline_check_interval = 0; }},
+  };
+  for (const auto& [field, breaker] : cases) {
+    ReplayConfig c;
+    EXPECT_NO_THROW(c.validate());
+    breaker(c);
+    try {
+      c.validate();
+      ADD_FAILURE() << field << " not rejected";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
+  TeachConfig t;
+  t.ratio = 2.0F;
+  EXPECT_THROW(t.validate(), ConfigError);
+  t = TeachConfig{};
+  t.min_count_to_keep = 0;
+  EXPECT_THROW(t.validate(), ConfigError);
+  NavigatorConfig n;
+  n.forward_speed_mps = 2.0;
+  EXPECT_THROW(n.validate(), ConfigError);
+  n = NavigatorConfig{};
+  n.replay.ratio = -1.0F;
+  EXPECT_THROW(n.validate(), ConfigError);
+}
+
+}  // namespace
+}  // namespace exabot::teach_replay

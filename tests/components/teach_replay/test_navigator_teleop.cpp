@@ -1,0 +1,184 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numbers>
+
+#include "exabot/maps/topological_map.hpp"
+#include "exabot/teach_replay/navigator.hpp"
+#include "exabot/teach_replay/teacher.hpp"
+#include "exabot/teach_replay/teleop.hpp"
+
+namespace exabot::teach_replay {
+namespace {
+
+// A one-landmark segment whose landmark is at x = 500 over the whole segment.
+maps::LandmarkSegment segment(double azimuth_rad, double length_m) {
+  maps::LandmarkSegment s;
+  s.azimuth_rad = azimuth_rad;
+  s.length_m = length_m;
+  maps::Landmark l;
+  l.descriptor.fill(0x3C);
+  l.first_position = l.last_position = {500.0F, 100.0F};
+  l.last_distance_m = length_m;
+  s.landmarks = {l};
+  return s;
+}
+
+struct FrameWithFeatureAt {
+  explicit FrameWithFeatureAt(float x) : desc(2, 32, CV_8U, cv::Scalar(0x3C)) {
+    kps = {cv::KeyPoint(x, 100.0F, 7.0F), cv::KeyPoint(5.0F, 5.0F, 7.0F)};
+    desc.row(1).setTo(cv::Scalar(0xC3));
+  }
+  std::vector<cv::KeyPoint> kps;
+  cv::Mat desc;
+};
+
+TEST(Navigator, GivenTwoSegmentsThenItTurnsFollowsAndFinishesByOdometry) {
+  NavigatorConfig c;
+  Navigator nav(c);
+  EXPECT_EQ(nav.update(0.0, 0.0).phase, NavigationPhase::kIdle);
+  nav.start({segment(0.5, 2.0), segment(-1.0, 1.0)});
+  NavigationOutput out = nav.update(0.0, 0.0);
+  EXPECT_EQ(out.phase, NavigationPhase::kTurning);
+  EXPECT_GT(out.angular_radps, 0.0) << "azimuth 0.5 rad: turn counter-clockwise";
+  EXPECT_DOUBLE_EQ(out.linear_mps, 0.0);
+  out = nav.update(0.1, 0.49);  // within tolerance: start following, odometer origin 0.1
+  EXPECT_EQ(out.phase, NavigationPhase::kFollowing);
+  EXPECT_EQ(out.segment, 0);
+  EXPECT_DOUBLE_EQ(out.distance_m, 0.0);
+  EXPECT_DOUBLE_EQ(out.linear_mps, c.forward_speed_mps);
+  // The current feature is 40 px left of the map's: mode = p_x - u_x = +40 -> turn left.
+  FrameWithFeatureAt frame(460.0F);
+  out = nav.update(frame.kps, frame.desc, 1.1, 0.5);
+  ASSERT_TRUE(out.replay.has_value());
+  EXPECT_EQ(out.replay->status, ReplayStatus::kOk);
+  EXPECT_NEAR(out.angular_radps, c.steering_gain_radps_per_px * 40.0, 1e-9);
+  EXPECT_NEAR(out.distance_m, 1.0, 1e-12);
+  out = nav.update(1.5, 0.5);  // no image: keeps the last steering
+  EXPECT_NEAR(out.angular_radps, c.steering_gain_radps_per_px * 40.0, 1e-9);
+  out = nav.update(2.1, 0.5);  // 2.0 m done: turn to the second azimuth
+  EXPECT_EQ(out.phase, NavigationPhase::kTurning);
+  EXPECT_EQ(out.segment, 1);
+  EXPECT_LT(out.angular_radps, 0.0);
+  EXPECT_NEAR(out.heading_error_rad, -1.5, 1e-12);
+  EXPECT_EQ(nav.update(2.1, -1.0).phase, NavigationPhase::kFollowing);
+  out = nav.update(3.2, -1.0);
+  EXPECT_EQ(out.phase, NavigationPhase::kFinished);
+  EXPECT_DOUBLE_EQ(out.linear_mps, 0.0);
+  EXPECT_DOUBLE_EQ(out.angular_radps, 0.0);
+}
+
+TEST(Navigator, GivenAHugeModeThenSteeringIsLimitedAndHeadingWrapsAcrossPi) {
+  NavigatorConfig c;
+  c.steering_gain_radps_per_px = 0.01;
+  Navigator nav(c);
+  nav.start({segment(3.0, 5.0)});
+  const NavigationOutput turning = nav.update(0.0, -3.0);  // shortest turn: -0.28 rad, clockwise
+  EXPECT_NEAR(turning.heading_error_rad, 6.0 - 2.0 * std::numbers::pi, 1e-12);
+  EXPECT_LT(turning.angular_radps, 0.0);
+  nav.update(0.0, 3.0);
+  FrameWithFeatureAt frame(200.0F);  // mode +300 px
+  const NavigationOutput out = nav.update(frame.kps, frame.desc, 0.5, 3.0);
+  EXPECT_DOUBLE_EQ(out.angular_radps, c.max_angular_speed_radps);
+}
+
+TEST(Navigator, GivenAMapWithAPathEdgeThenLandmarkSegmentsThrows) {
+  maps::TopologicalMap map;
+  map.append_edge(segment(0.0, 1.0));
+  EXPECT_EQ(landmark_segments(map).size(), 1U);
+  map.append_edge(maps::PathFollowingEdge{3.0, {}});
+  EXPECT_THROW((void)landmark_segments(map), maps::MapError);
+}
+
+TEST(Mapper, GivenTeachCommandsThenTheMapIsAChainOfSegmentsWithOdometricAzimuthAndLength) {
+  Mapper mapper;
+  std::vector<cv::KeyPoint> kps = {cv::KeyPoint(10, 10, 7), cv::KeyPoint(20, 20, 7)};
+  cv::Mat desc(2, 32, CV_8U, cv::Scalar(1));
+  desc.row(1).setTo(cv::Scalar(0xFE));
+  EXPECT_FALSE(mapper.command(TeachCommand::kEndSegment, 0.0, 0.0)) << "nothing to end";
+  EXPECT_TRUE(mapper.command(TeachCommand::kStartSegment, 10.0, 0.2));
+  EXPECT_EQ(mapper.process(kps, desc, 10.5).status, TeachStatus::kOk);
+  EXPECT_EQ(mapper.process(kps, desc, 12.0).status, TeachStatus::kOk);
+  EXPECT_TRUE(mapper.command(TeachCommand::kEndSegment, 13.0, 0.25));
+  EXPECT_EQ(mapper.process(kps, desc, 13.5).status, TeachStatus::kNotLearning);
+  EXPECT_TRUE(mapper.command(TeachCommand::kStartSegment, 13.0, 4.0));  // heading wraps to 4 - 2 pi
+  EXPECT_TRUE(mapper.command(TeachCommand::kStartSegment, 14.0, 1.0));  // ends the second one too
+  EXPECT_TRUE(mapper.command(TeachCommand::kEndSegment, 14.5, 1.0));
+  const auto segments = landmark_segments(mapper.map());
+  ASSERT_EQ(segments.size(), 3U);
+  EXPECT_DOUBLE_EQ(segments[0].azimuth_rad, 0.2);
+  EXPECT_DOUBLE_EQ(segments[0].length_m, 3.0);
+  // Every sighting (2 features x 2 frames) belongs to exactly one landmark; the first track
+  // matches again (k = 2, f = 0.5, g = 2.0). The last one has no second candidate left in S
+  // for the ratio test, so it ends and its feature starts a new track.
+  unsigned sightings = 0;
+  for (const auto& l : segments[0].landmarks) sightings += l.count;
+  EXPECT_EQ(sightings, 4U);
+  const auto& first = segments[0].landmarks.back();  // tracks still open are stored last
+  EXPECT_EQ(first.count, 1U);
+  EXPECT_DOUBLE_EQ(first.first_distance_m, 2.0);
+  const auto tracked = std::find_if(segments[0].landmarks.begin(), segments[0].landmarks.end(),
+                                    [](const auto& l) { return l.count == 2; });
+  ASSERT_NE(tracked, segments[0].landmarks.end());
+  EXPECT_DOUBLE_EQ(tracked->first_distance_m, 0.5);
+  EXPECT_DOUBLE_EQ(tracked->last_distance_m, 2.0);
+  EXPECT_NEAR(segments[1].azimuth_rad, 4.0 - 2.0 * std::numbers::pi, 1e-12);
+  EXPECT_DOUBLE_EQ(segments[1].length_m, 1.0);
+  EXPECT_DOUBLE_EQ(segments[2].length_m, 0.5);
+}
+
+TEST(TurnMoveTeleop, GivenKeysThenTheyMapToInputsAndUnknownKeysToNothing) {
+  EXPECT_EQ(teleop_input_from_key('w'), TeleopInput::kForward);
+  EXPECT_EQ(teleop_input_from_key('a'), TeleopInput::kTurnLeft);
+  EXPECT_EQ(teleop_input_from_key('d'), TeleopInput::kTurnRight);
+  EXPECT_EQ(teleop_input_from_key(' '), TeleopInput::kStop);
+  EXPECT_EQ(teleop_input_from_key('+'), TeleopInput::kFaster);
+  EXPECT_EQ(teleop_input_from_key('x'), std::nullopt);
+  EXPECT_EQ(teleop_input_from_word("left"), TeleopInput::kTurnLeft);
+  EXPECT_EQ(teleop_input_from_word("jump"), std::nullopt);
+  EXPECT_EQ(teleop_input_from_word(nullptr), std::nullopt);
+}
+
+TEST(TurnMoveTeleop, GivenTurnMoveDrivingThenSegmentsStartOnForwardAndEndOnStopOrTurn) {
+  TeleopConfig c;
+  TurnMoveTeleop t(c);
+  TeleopOutput o = t.handle(TeleopInput::kForward, 0.0);
+  EXPECT_EQ(o.teach, TeachCommand::kStartSegment);
+  EXPECT_DOUBLE_EQ(o.linear_mps, c.forward_speed_mps);
+  EXPECT_DOUBLE_EQ(o.angular_radps, 0.0);
+  EXPECT_EQ(t.handle(TeleopInput::kForward, 0.1).teach, std::nullopt) << "key repeat does not restart";
+  o = t.handle(TeleopInput::kTurnLeft, 0.2);
+  EXPECT_EQ(o.teach, TeachCommand::kEndSegment);
+  EXPECT_DOUBLE_EQ(o.linear_mps, 0.0) << "turn-move: never turn while driving";
+  EXPECT_DOUBLE_EQ(o.angular_radps, c.turn_speed_radps);
+  o = t.handle(TeleopInput::kTurnRight, 0.3);
+  EXPECT_EQ(o.teach, std::nullopt);
+  EXPECT_DOUBLE_EQ(o.angular_radps, -c.turn_speed_radps);
+  EXPECT_EQ(t.handle(TeleopInput::kForward, 0.4).teach, TeachCommand::kStartSegment);
+  EXPECT_EQ(t.handle(TeleopInput::kStop, 0.5).teach, TeachCommand::kEndSegment);
+  EXPECT_EQ(t.handle(TeleopInput::kStop, 0.6).teach, std::nullopt);
+  EXPECT_EQ(t.motion(), TeleopMotion::kStopped);
+}
+
+TEST(TurnMoveTeleop, GivenSpeedStepsAndTimeoutThenSpeedStaysInRangeAndTurnsStop) {
+  TeleopConfig c;
+  c.forward_speed_mps = 0.2;
+  c.max_forward_speed_mps = 0.3;
+  c.speed_step_mps = 0.05;
+  c.input_timeout_s = 0.5;
+  TurnMoveTeleop t(c);
+  for (int i = 0; i < 10; ++i) t.handle(TeleopInput::kFaster, 0.0);
+  EXPECT_DOUBLE_EQ(t.forward_speed_mps(), 0.3);
+  for (int i = 0; i < 10; ++i) t.handle(TeleopInput::kSlower, 0.0);
+  EXPECT_DOUBLE_EQ(t.forward_speed_mps(), 0.05);
+  t.handle(TeleopInput::kTurnLeft, 1.0);
+  EXPECT_EQ(t.tick(1.4).motion, TeleopMotion::kTurningLeft);
+  EXPECT_EQ(t.tick(1.6).motion, TeleopMotion::kStopped);
+  t.handle(TeleopInput::kForward, 2.0);
+  EXPECT_EQ(t.tick(10.0).motion, TeleopMotion::kForward) << "forward is not dead-man controlled";
+  c.forward_speed_mps = 0.5;
+  EXPECT_THROW(TurnMoveTeleop{c}, ConfigError);
+}
+
+}  // namespace
+}  // namespace exabot::teach_replay

@@ -1,0 +1,248 @@
+// robot_io and sim_exabot as components over UDP loopback, with real Fast DDS participants:
+// closed loop across two processes (the params/exabot_udp.yaml composition), the cmd_vel
+// watchdog measured at the wire, telemetry loss and recovery when the simulator dies and comes
+// back, and configuration errors naming their key.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "component_test_support.hpp"
+
+using namespace exabot;
+using namespace exabot::robot_io;
+using namespace exabot::robot_io::testing;
+using namespace std::chrono_literals;
+using exabot::testing::Child;
+using exabot::testing::eventually;
+using Codes = exabot_msgs::msg::RobotEvent_Constants;
+
+namespace {
+
+const std::string kUdpComposition = std::string(EXABOT_SOURCE_DIR) + "/params/exabot_udp.yaml";
+
+double ms_between(SteadyClock::time_point a, SteadyClock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+}  // namespace
+
+// GIVEN robot_io in its own process (params/exabot_udp.yaml pointed at loopback) and the
+// simulated ExaBot (no odometry error) plus a probe in this process
+// WHEN the probe publishes /cmd_vel 0.2 m/s for 5 s
+// THEN the distance on /odom is within 2 % of the true distance on /sim/ground_truth, and every
+// sensor topic is published.
+TEST(RobotIoComponentUdp, GivenNoOdometryError_WhenDriving5sAt02_ThenOdomWithin2PercentOfTruth) {
+  setenv("ROS_DOMAIN_ID", "70", 1);
+  const int port = free_udp_port();
+  Executor ex(parse_composition(
+      composition(sim_entry("{bind_address: 127.0.0.1, port: " + std::to_string(port) + "}") + probe_entry()), "sim.yaml"));
+  ex.start();
+  Probe* probe = probe_of(ex);
+  ASSERT_NE(probe, nullptr);
+  Child robot_io = Child::spawn({EXABOT_EXECUTOR, kUdpComposition, "--set", "robot_io.robot_address=127.0.0.1", "--set",
+                                 "robot_io.robot_port=" + std::to_string(port)},
+                                {"ROS_DOMAIN_ID=70"});
+  ASSERT_TRUE(eventually([&] { return probe->odom_count() >= 5 && probe->last_truth().received.time_since_epoch().count() != 0; },
+                         15000ms))
+      << "no /odom from the robot_io process; its stderr:\n" << robot_io.err();
+  const PoseRecord odom0 = probe->last_odom();
+  const PoseRecord truth0 = probe->last_truth();
+
+  probe->linear_mps = 0.2;
+  probe->publishing = true;
+  std::this_thread::sleep_for(5s);
+  probe->linear_mps = 0.0;
+  std::this_thread::sleep_for(300ms);
+  probe->publishing = false;
+  std::this_thread::sleep_for(1200ms);  // PID brakes; last telemetry and truth arrive
+
+  const double odom_m = planar_distance(odom0, probe->last_odom());
+  const double true_m = planar_distance(truth0, probe->last_truth());
+  std::fprintf(stderr, "closed loop udp: true %.4f m, odom %.4f m, error %.3f %%\n", true_m, odom_m,
+               100.0 * std::abs(odom_m - true_m) / true_m);
+  // 0.2 m/s is lifted to the dead band's 6 pulses = 0.237 m/s: about 1.19 m minus the ramp.
+  EXPECT_GT(true_m, 0.9);
+  EXPECT_LT(true_m, 1.4);
+  EXPECT_NEAR(odom_m, true_m, 0.02 * true_m);
+  EXPECT_NEAR(probe->last_odom().yaw_rad, probe->last_truth().yaw_rad, 0.02);
+
+  {
+    std::lock_guard<std::mutex> lock(probe->mutex);
+    EXPECT_GT(probe->telemetry, 40) << "~10 Hz telemetry for > 6 s";
+    EXPECT_GT(probe->sonar, 40);
+    EXPECT_GT(probe->ir0, 40);
+    EXPECT_GT(probe->bumpers, 40);
+    EXPECT_GT(probe->line_sensors, 40);
+    EXPECT_FALSE(probe->any_bumper_pressed) << "open space";
+    EXPECT_TRUE(std::isinf(probe->last_sonar_m) && probe->last_sonar_m > 0) << "no echo in open space: +inf (REP 117)";
+    // Covariance grows with the distance travelled.
+    ASSERT_GE(probe->odom_cov_xx.size(), 2u);
+    EXPECT_GT(probe->odom_cov_xx.back(), probe->odom_cov_xx.front() + 1e-6);
+  }
+  EXPECT_EQ(probe->count_events(Codes::SENSORS_ON), 1);
+
+  robot_io.signal(SIGTERM);
+  EXPECT_EQ(robot_io.wait(10000ms), 0) << robot_io.err();
+  ex.shutdown();
+}
+
+// GIVEN robot_io in this process driving a recording robot on loopback
+// WHEN /cmd_vel stops
+// THEN a zero-speed packet reaches the robot within cmd_timeout_ms + one command period, no
+// non-zero packet follows, CMD_TIMEOUT is published once; on shutdown the robot is stopped
+// and every sensor group powered off (after having been powered on at start).
+TEST(RobotIoComponentUdp, GivenCmdVelStops_ThenZeroSpeedOnTheWireWithinTimeoutAndEventOnce) {
+  setenv("ROS_DOMAIN_ID", "71", 1);
+  WireRecorderRobot robot;
+  Executor ex(parse_composition(
+      composition(robot_io_entry("{robot_address: 127.0.0.1, robot_port: " + std::to_string(robot.port()) + "}") +
+                  probe_entry()),
+      "watchdog.yaml"));
+  ex.start();
+  Probe* probe = probe_of(ex);
+  ASSERT_TRUE(eventually([&] { return probe->odom_count() >= 3; }, 10000ms));
+
+  probe->linear_mps = 0.2;
+  probe->publishing = true;
+  ASSERT_TRUE(eventually([&] {
+    const auto p = robot.packets();
+    return !p.empty() && p.back().command.opcode == Opcode::both_motors && p.back().command.right_pulses == 6;
+  }, 3000ms)) << "0.2 m/s should arrive as 6 pulses (dead band) on the right motor";
+  std::this_thread::sleep_for(500ms);
+  probe->publishing = false;
+  std::this_thread::sleep_for(20ms);  // let a timer tick in flight finish
+  const SteadyClock::time_point last_cmd{SteadyClock::duration(probe->last_cmd_sent_ns.load())};
+  std::this_thread::sleep_for(1000ms);
+
+  const auto packets = robot.packets();
+  const WirePacket* first_zero = nullptr;
+  int nonzero_after = 0;
+  for (const auto& p : packets) {
+    if (p.received < last_cmd || p.command.opcode != Opcode::both_motors) continue;
+    const bool zero = p.command.right_pulses == 0 && p.command.left_pulses == 0;
+    if (zero && !first_zero) first_zero = &p;
+    if (!zero && first_zero) ++nonzero_after;
+  }
+  ASSERT_NE(first_zero, nullptr) << "no zero-speed packet after /cmd_vel stopped";
+  const double latency_ms = ms_between(last_cmd, first_zero->received);
+  std::fprintf(stderr, "watchdog: zero speed on the wire %.1f ms after the last /cmd_vel\n", latency_ms);
+  EXPECT_GE(latency_ms, 240.0) << "stopped before the 250 ms timeout";
+  EXPECT_LE(latency_ms, 250.0 + 50.0 + 60.0) << "timeout + one 20 Hz tick + scheduling slack";
+  EXPECT_EQ(nonzero_after, 0) << "commands are never queued or replayed";
+  EXPECT_TRUE(eventually([&] { return probe->count_events(Codes::CMD_TIMEOUT) >= 1; }, 1000ms));
+  EXPECT_EQ(probe->count_events(Codes::CMD_TIMEOUT), 1) << "once, not per tick";
+
+  probe->publishing = true;
+  EXPECT_TRUE(eventually([&] { return probe->count_events(Codes::CMD_RESUMED) == 1; }, 2000ms));
+  probe->publishing = false;
+  const std::size_t before_shutdown = robot.packets().size();
+  ex.shutdown();
+  std::this_thread::sleep_for(100ms);
+  robot.halt();
+
+  const auto all = robot.packets();
+  ASSERT_GE(all.size(), before_shutdown + 7);
+  // Start: six sensor-on packets, one per group, before any motion command.
+  for (int i = 0; i < kSensorGroupCount; ++i) {
+    EXPECT_EQ(all[static_cast<std::size_t>(i)].command.opcode, Opcode::sensor_power) << i;
+    EXPECT_TRUE(all[static_cast<std::size_t>(i)].command.power_on) << i;
+  }
+  // Shutdown: zero speed, then every group off.
+  const std::size_t n = all.size();
+  EXPECT_EQ(all[n - 7].command.opcode, Opcode::both_motors);
+  EXPECT_EQ(all[n - 7].command.right_pulses, 0);
+  EXPECT_EQ(all[n - 7].command.left_pulses, 0);
+  for (int g = 0; g < kSensorGroupCount; ++g) {
+    EXPECT_FALSE(robot.emulator().sensor_powered(static_cast<SensorGroup>(g))) << "group " << g;
+  }
+  EXPECT_EQ(robot.emulator().motor(0).target(), 0);
+  EXPECT_EQ(robot.emulator().motor(1).target(), 0);
+}
+
+// GIVEN robot_io driving the standalone simulator program
+// WHEN the simulator is killed, THEN TELEMETRY_LOST is published once and robot_io keeps
+// running; WHEN it is restarted, THEN TELEMETRY_RECOVERED is published once and /odom resumes.
+TEST(RobotIoComponentUdp, GivenSimulatorKilledAndRestarted_ThenTelemetryLostOnceThenRecovered) {
+  setenv("ROS_DOMAIN_ID", "72", 1);
+  const int port = free_udp_port();
+  const std::vector<std::string> sim_argv = {EXABOT_SIM_ROBOT, "--udp", std::to_string(port), "--bind", "127.0.0.1"};
+  auto sim = std::make_unique<Child>(Child::spawn(sim_argv));
+  Executor ex(parse_composition(
+      composition(robot_io_entry("{robot_address: 127.0.0.1, robot_port: " + std::to_string(port) + "}") + probe_entry()),
+      "loss.yaml"));
+  ex.start();
+  Probe* probe = probe_of(ex);
+  probe->publishing = true;  // zero twist, keeps the command watchdog quiet
+  ASSERT_TRUE(eventually([&] { return probe->odom_count() >= 5; }, 10000ms)) << sim->err();
+
+  const auto killed = SteadyClock::now();
+  sim->signal(SIGKILL);
+  sim->wait(5000ms);
+  ASSERT_TRUE(eventually([&] { return probe->count_events(Codes::TELEMETRY_LOST) >= 1; }, 3000ms));
+  double lost_ms = 0;
+  {
+    std::lock_guard<std::mutex> lock(probe->mutex);
+    for (const auto& e : probe->events) {
+      if (e.code == Codes::TELEMETRY_LOST) lost_ms = ms_between(killed, e.received);
+    }
+  }
+  std::fprintf(stderr, "telemetry loss reported %.0f ms after the kill\n", lost_ms);
+  EXPECT_LE(lost_ms, 500.0 + 100.0 + 50.0 + 100.0) << "telemetry_timeout + one telemetry period + one tick + slack";
+  const std::size_t odom_while_lost = probe->odom_count();
+  std::this_thread::sleep_for(800ms);
+  EXPECT_EQ(probe->count_events(Codes::TELEMETRY_LOST), 1) << "once, not per tick";
+  EXPECT_EQ(probe->odom_count(), odom_while_lost);
+  EXPECT_NE(ex.component("robot_io"), nullptr);
+
+  sim = std::make_unique<Child>(Child::spawn(sim_argv));
+  EXPECT_TRUE(eventually([&] { return probe->count_events(Codes::TELEMETRY_RECOVERED) == 1; }, 5000ms)) << sim->err();
+  EXPECT_TRUE(eventually([&] { return probe->odom_count() >= odom_while_lost + 5; }, 3000ms));
+  EXPECT_EQ(probe->count_events(Codes::TELEMETRY_LOST), 1);
+  probe->publishing = false;
+  ex.shutdown();
+}
+
+// GIVEN invalid robot_io / sim_exabot parameters
+// THEN load() (or start(), for devices and files) throws an error naming the key.
+TEST(RobotIoComponentUdp, GivenInvalidParameters_ThenTheErrorNamesTheKey) {
+  setenv("ROS_DOMAIN_ID", "73", 1);
+  struct Case {
+    std::string params, key;
+  };
+  const std::vector<Case> robot_cases = {
+      {"{track_width_m: 2.0}", "track_width_m"},            // declared range
+      {"{ir_min_valid_raw: 200}", "ir_min_valid_raw"},      // DriveConfig::validate (outside the table)
+      {"{right_wheel_sign: 0}", "right_wheel_sign"},        // validate: +1 or -1
+      {"{max_speed_m_s: 0.0}", "max_speed_m_s"},            // validate: (0, 1.4], named by our key
+      {"{robot_address: not.an.address}", "robot_address"}, // link configuration
+      {"{ir_table_raw: [10, 5], ir_table_distance_m: [0.3, 0.1]}", "ir_table_raw"},
+      {"{ir_table_raw: [10, 50], ir_table_distance_m: [0.3]}", "ir_table_distance_m"},
+      {"{link: can}", "link"},
+  };
+  for (const auto& c : robot_cases) {
+    Executor ex(parse_composition(composition(robot_io_entry(c.params)), "bad.yaml"));
+    try {
+      ex.load();
+      ADD_FAILURE() << c.params << " was accepted";
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.key(), c.key) << c.params << ": " << e.what();
+    }
+  }
+  {
+    Executor ex(parse_composition(composition(sim_entry("{right_wheel_scale: 1.7}")), "bad.yaml"));
+    EXPECT_THROW(ex.load(), ParameterError);
+  }
+  {  // a missing device is found when starting, not when configuring (exabot_executor --check)
+    Executor ex(parse_composition(composition(robot_io_entry("{link: serial, device: /nonexistent/ttyX}")), "bad.yaml"));
+    EXPECT_NO_THROW(ex.load());
+    EXPECT_THROW(ex.start(), ComponentError);
+    ex.shutdown();
+  }
+  {
+    Executor ex(parse_composition(composition(sim_entry("{world: /nonexistent/world.yaml, port: 0}")), "bad.yaml"));
+    EXPECT_NO_THROW(ex.load());
+    EXPECT_THROW(ex.start(), ComponentError);
+    ex.shutdown();
+  }
+}

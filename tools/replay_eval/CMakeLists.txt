@@ -1,0 +1,20 @@
+# exabot_replay_eval (teach/repeat evaluation on real images) and exabot_bench_replay.
+add_library(exabot_replay_eval_common STATIC replay_common.cpp)
+target_include_directories(exabot_replay_eval_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+exabot_target_defaults(exabot_replay_eval_common)
+if(TARGET exabot_features)
+  target_link_libraries(exabot_replay_eval_common PUBLIC exabot_features opencv_imgproc opencv_core)
+  target_compile_definitions(exabot_replay_eval_common PRIVATE EXABOT_HAVE_FEATURES=1)
+else()
+  message(WARNING "tools/replay_eval: exabot_features not built; falling back to OpenCV ORB "
+                  "(add components/features to EXABOT_ONLY for STAR+BRIEF)")
+  target_link_libraries(exabot_replay_eval_common PUBLIC opencv_features2d opencv_imgproc opencv_core)
+endif()
+
+exabot_add_executable(exabot_replay_eval
+  SOURCES replay_eval.cpp
+  LIBS exabot_replay_eval_common exabot_teach_replay exabot_teach_replay_debug exabot_maps opencv_imgcodecs)
+
+exabot_add_benchmark(exabot_bench_replay
+  SOURCES bench_replay.cpp
+  LIBS exabot_replay_eval_common exabot_teach_replay opencv_imgcodecs)

@@ -1,0 +1,212 @@
+// exabot_bench_replay: per-frame cost of the replay core (thesis Algorithm 5 + histogram
+// voting) on real 1024x384 frames with ~1000 STAR+BRIEF features, one thread.
+// Scenarios:
+//   realistic:   a segment taught from all teach frames at 0.2 m per frame, each repeat frame
+//                replayed at its distance (the active set is what the map says).
+//   all_active:  a segment of about --landmarks landmarks (the first teach frames) with every
+//                landmark made visible over the whole segment, so each frame matches all of
+//                them: the worst case for "a segment of a few thousand landmarks".
+// Prints one JSON object on stdout (and to --json FILE); timings exclude feature extraction,
+// which is reported separately.
+
+#include <time.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "exabot/teach_replay/replayer.hpp"
+#include "exabot/teach_replay/teacher.hpp"
+#include "replay_common.hpp"
+
+namespace fs = std::filesystem;
+using namespace exabot;
+
+namespace {
+
+constexpr const char* kHelp = R"(usage: exabot_bench_replay [options]
+
+Per-frame cost of SegmentReplayer::process() at 1024x384 with ~1000 STAR+BRIEF features, one
+thread, against (a) the full taught segment and (b) ~N landmarks all active.
+
+options:
+  --data DIR        season_pair folder (default: EXABOT_SHARED_DIR/data/season_pair)
+  --landmarks N     size of the all-active segment (default 3000)
+  --repeats R       passes over the repeat frames (default 3)
+  --frames F        frames used per run (default 101)
+  --json FILE       also write the JSON there (atomically)
+  --help            this text
+)";
+
+struct Stats {
+  double mean = 0, median = 0, p95 = 0, max = 0;
+};
+
+Stats stats(std::vector<double> v) {
+  Stats s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  for (double x : v) s.mean += x;
+  s.mean /= static_cast<double>(v.size());
+  s.median = v[v.size() / 2];
+  s.p95 = v[std::min(v.size() - 1, static_cast<std::size_t>(0.95 * static_cast<double>(v.size())))];
+  s.max = v.back();
+  return s;
+}
+
+std::string json_stats(const Stats& s) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "{\"mean_ms\": %.3f, \"median_ms\": %.3f, \"p95_ms\": %.3f, \"max_ms\": %.3f}", s.mean,
+                s.median, s.p95, s.max);
+  return buf;
+}
+
+// CPU time of this thread: on a loaded 2-core machine wall time includes waiting for the
+// core; CPU time is what the frame costs.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+long parse_count(const std::string& flag, const std::string& v) {
+  char* end = nullptr;
+  const long n = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || n <= 0) throw replay_eval::UsageError(flag + ": '" + v + "' is not a positive integer");
+  return n;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    fs::path data = fs::path(EXABOT_SHARED_DIR) / "data" / "season_pair";
+    fs::path json_file;
+    long landmarks_target = 3000, repeats = 3, max_frames = 101;
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--help" || a == "-h") {
+        std::cout << kHelp;
+        return 0;
+      }
+      if (i + 1 >= argc) throw replay_eval::UsageError(a + ": missing value (see --help)");
+      const std::string v = argv[++i];
+      if (a == "--data") data = v;
+      else if (a == "--json") json_file = v;
+      else if (a == "--landmarks") landmarks_target = parse_count(a, v);
+      else if (a == "--repeats") repeats = parse_count(a, v);
+      else if (a == "--frames") max_frames = parse_count(a, v);
+      else throw replay_eval::UsageError("unknown option '" + a + "' (see --help)");
+    }
+    cv::setNumThreads(1);
+    const auto teach_paths = replay_eval::list_frames(data / "season_00");
+    const auto repeat_paths = replay_eval::list_frames(data / "season_01");
+    const std::size_t n = std::min({teach_paths.size(), repeat_paths.size(), static_cast<std::size_t>(max_frames)});
+    replay_eval::FeatureExtractor extractor("star", "brief", 1000);
+    std::vector<replay_eval::Features> teach, repeat;
+    std::vector<double> extract_ms;
+    cv::Size size;
+    double feature_count = 0;
+    std::cerr << "extracting features of " << 2 * n << " frames\n";
+    for (std::size_t i = 0; i < n; ++i) {
+      const cv::Mat a = cv::imread(teach_paths[i].string());
+      const cv::Mat b = cv::imread(repeat_paths[i].string());
+      if (a.empty() || b.empty()) throw replay_eval::UsageError("cannot read frame " + std::to_string(i) + " under " + data.string());
+      size = b.size();
+      teach.push_back(extractor.extract(a));
+      const auto t0 = teach_replay::Clock::now();
+      repeat.push_back(extractor.extract(b));
+      extract_ms.push_back(std::chrono::duration<double, std::milli>(teach_replay::Clock::now() - t0).count());
+      feature_count += static_cast<double>(repeat.back().keypoints.size());
+    }
+    const double d_step = 0.2;
+    teach_replay::SegmentTeacher teacher;
+    teacher.start(0.0);
+    std::vector<double> teach_ms;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto t0 = teach_replay::Clock::now();
+      teacher.process(teach[i].keypoints, teach[i].descriptors, static_cast<double>(i) * d_step);
+      teach_ms.push_back(std::chrono::duration<double, std::milli>(teach_replay::Clock::now() - t0).count());
+    }
+    const maps::LandmarkSegment full = teacher.finish(static_cast<double>(n - 1) * d_step);
+
+    // All-active segment: landmarks of the first teach frames until the target size.
+    teach_replay::SegmentTeacher small_teacher;
+    small_teacher.start(0.0);
+    std::size_t used = 0;
+    maps::LandmarkSegment all_active;
+    for (; used < n; ++used) {
+      small_teacher.process(teach[used].keypoints, teach[used].descriptors, static_cast<double>(used) * d_step);
+      if (small_teacher.tracked() + small_teacher.finished_landmarks() >= static_cast<std::size_t>(landmarks_target)) break;
+    }
+    all_active = small_teacher.finish(static_cast<double>(used) * d_step);
+    if (all_active.landmarks.size() > static_cast<std::size_t>(landmarks_target)) {
+      all_active.landmarks.resize(static_cast<std::size_t>(landmarks_target));
+    }
+    for (auto& l : all_active.landmarks) {
+      l.first_distance_m = 0.0;
+      l.last_distance_m = all_active.length_m;
+    }
+
+    teach_replay::ReplayConfig thesis;
+    teach_replay::ReplayConfig extended;
+    extended.vertical_bin_width_px = 20.0F;
+    extended.peak_by_window = true;
+    struct Run {
+      const char* name;
+      const maps::LandmarkSegment* segment;
+      const teach_replay::ReplayConfig* config;
+      bool fixed_distance;
+    };
+    const Run runs[] = {{"realistic_thesis", &full, &thesis, false},
+                        {"realistic_extended", &full, &extended, false},
+                        {"all_active_thesis", &all_active, &thesis, true},
+                        {"all_active_extended", &all_active, &extended, true}};
+    std::ostringstream json;
+    json << "{\n  \"benchmark\": \"exabot_bench_replay\",\n  \"image\": \"" << size.width << "x" << size.height
+         << "\",\n  \"threads\": 1,\n  \"frames\": " << n << ",\n  \"repeats\": " << repeats
+         << ",\n  \"features_per_frame_mean\": " << feature_count / static_cast<double>(n)
+         << ",\n  \"full_segment_landmarks\": " << full.landmarks.size()
+         << ",\n  \"all_active_landmarks\": " << all_active.landmarks.size()
+         << ",\n  \"extract_star_brief\": " << json_stats(stats(extract_ms))
+         << ",\n  \"teach_per_frame\": " << json_stats(stats(teach_ms));
+    double load[3] = {0, 0, 0};
+    if (getloadavg(load, 3) > 0) json << ",\n  \"load_average_1min\": " << load[0];
+    for (const Run& run : runs) {
+      teach_replay::SegmentReplayer replayer(*run.config);
+      replayer.set_segment(*run.segment);
+      std::vector<double> ms, cpu;
+      double active = 0;
+      for (long r = 0; r < repeats; ++r) {
+        for (std::size_t i = 0; i < n; ++i) {
+          const double d = run.fixed_distance ? 0.5 * run.segment->length_m : static_cast<double>(i) * d_step;
+          const double c0 = thread_cpu_ms();
+          const auto result = replayer.process(repeat[i].keypoints, repeat[i].descriptors, d);
+          cpu.push_back(thread_cpu_ms() - c0);
+          ms.push_back(result.elapsed_ms);
+          active += result.active_landmarks;
+        }
+      }
+      json << ",\n  \"" << run.name << "\": {\"active_landmarks_mean\": "
+           << active / static_cast<double>(ms.size()) << ", \"replay_wall\": " << json_stats(stats(ms))
+           << ", \"replay_cpu\": " << json_stats(stats(cpu)) << "}";
+      std::cerr << run.name << " done\n";
+    }
+    json << "\n}\n";
+    std::cout << json.str();
+    if (!json_file.empty()) replay_eval::write_text_atomically(json_file, json.str());
+    return 0;
+  } catch (const replay_eval::UsageError& e) {
+    std::cerr << "exabot_bench_replay: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "exabot_bench_replay: " << e.what() << "\n";
+    return 1;
+  }
+}
