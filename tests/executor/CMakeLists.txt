@@ -11,7 +11,7 @@ set(_exec_test_defs
   EXABOT_TEST_LIB_DIR="${PROJECT_BINARY_DIR}/tests/lib"
   EXABOT_EXECUTOR="$<TARGET_FILE:exabot_executor>")
 
-foreach(t composition runtime executor_cli)
+foreach(t composition runtime executor_cli ros_graph)
   exabot_add_gtest(test_executor_${t} SOURCES test_${t}.cpp LIBS exabot_runtime exabot_test_components_component
                    TIMEOUT 120)
   target_compile_definitions(test_executor_${t} PRIVATE ${_exec_test_defs})

@@ -313,13 +313,13 @@ void Writer::close() {
   }
   // Footer; its CRC covers the summary section through the footer's summary_offset_start.
   const size_t summary_pos_in_out = static_cast<size_t>(summary_start - file_offset_);
-  const size_t at = begin_record(out_, Opcode::footer);
+  put_u8(out_, static_cast<uint8_t>(Opcode::footer));
+  put_u64(out_, 8 + 8 + 4);
   put_u64(out_, summary_start);
   put_u64(out_, summary_offset_start);
   const uint32_t summary_crc =
       crc32_update(0, out_.data() + summary_pos_in_out, out_.size() - summary_pos_in_out);
   put_u32(out_, summary_crc);
-  end_record(out_, at);
   put_bytes(out_, kMagic, sizeof(kMagic));
   write_raw(out_.data(), out_.size());
   ::fdatasync(fd_);
