@@ -15,3 +15,15 @@ exabot_add_gtest(test_bag_node_reader SOURCES test_node_reader.cpp
   LIBS exabot_bag_mcap exabot_bag_ros2 exabot_bag_testing yaml-cpp TIMEOUT 120)
 add_dependencies(test_bag_node_reader exabot_bag exabot_bag_test_pub)
 set_tests_properties(test_bag_node_reader PROPERTIES FIXTURES_REQUIRED bag_node)
+
+# A composition recorded and played into a second executor (needs the executor and its test
+# components).
+if(TARGET exabot_test_components_component)
+  exabot_add_gtest(test_bag_executor_roundtrip SOURCES test_executor_roundtrip.cpp
+    LIBS exabot_bag_mcap exabot_runtime exabot_test_components_component TIMEOUT 120)
+  target_compile_definitions(test_bag_executor_roundtrip PRIVATE
+    EXABOT_TEST_COMPONENTS_LIB="$<TARGET_FILE:exabot_test_components_component>"
+    EXABOT_EXECUTOR="$<TARGET_FILE:exabot_executor>"
+    EXABOT_BAG="$<TARGET_FILE:exabot_bag>")
+  add_dependencies(test_bag_executor_roundtrip exabot_executor exabot_bag)
+endif()
