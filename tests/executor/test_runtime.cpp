@@ -130,3 +130,27 @@ TEST(Runtime, GivenTwoExecutorProcesses_ThenImagesAndTwistsCrossOverDds) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Runtime, GivenDiscoveryServer_ThenTwoExecutorsFindEachOtherWithoutMulticast) {
+  setenv("ROS_DOMAIN_ID", "68", 1);
+  const char* server_bin = "/usr/bin/fast-discovery-server";
+  if (access(server_bin, X_OK) != 0) GTEST_SKIP() << "fast-discovery-server (fastdds-tools) is not installed";
+  exabot::testing::Child server = exabot::testing::Child::spawn({server_bin, "-i", "0", "-l", "127.0.0.1", "-p", "11931"});
+  std::this_thread::sleep_for(500ms);
+  std::string common = "transport: udp\ndiscovery_server: 127.0.0.1:11931\ncomponents:\n";
+  Executor a(parse_composition(common + component_yaml("talker", "Talker", "{rate_hz: 50}"), "a.yaml"));
+  Executor b(parse_composition(common + component_yaml("listener", "Listener"), "b.yaml"));
+  a.start();
+  b.start();
+  auto* listener = dynamic_cast<exabot::testing::Listener*>(b.component("listener"));
+  EXPECT_TRUE(eventually([&] {
+    std::lock_guard<std::mutex> lock(listener->mutex);
+    return listener->twists.size() >= 10 && listener->images.size() >= 10;
+  }, 15000ms)) << "server stderr: " << server.err();
+  b.shutdown();
+  a.shutdown();
+}
+
+}  // namespace
