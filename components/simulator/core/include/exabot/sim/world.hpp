@@ -130,6 +130,9 @@ World load_world(const std::filesystem::path& file);
 World parse_world(const std::string& yaml_text, const std::filesystem::path& base_dir,
                   const std::string& source_name);
 
+// True when world point (x, y) lies on region `r` (border noise included).
+bool region_contains(const GroundRegion& r, double x_m, double y_m);
+
 // Analytic ground query: index of the topmost region covering world point (x, y), or -1 for
 // the base ground. Uses the same border noise as the rasterised map.
 int region_at(const World& world, double x_m, double y_m);
