@@ -2,3 +2,7 @@
 # component shell (subscribe /camera/image_raw, publish /cmd_vel, detection, debug image)
 # is added next to it later.
 add_subdirectory(core)
+# The DDS shell: subscribes image_raw, publishes cmd_vel, ~/detection, ~/debug_image.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt)
+  add_subdirectory(component)
+endif()

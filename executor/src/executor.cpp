@@ -58,9 +58,12 @@ void Executor::load() {
   runtime_ = std::make_unique<detail::Runtime>(spec_.options);
   for (const auto& c : spec_.components) {
     std::string where = "component '" + c.name + "'";
-    std::string path = find_library(c, spec_.base_dir);
-    if (dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL) == nullptr) {
-      throw LoadError(where, std::string("cannot load library: ") + dlerror());
+    // "builtin": the class is linked into this program (tests, tools); nothing to load.
+    if (c.library != "builtin") {
+      std::string path = find_library(c, spec_.base_dir);
+      if (dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL) == nullptr) {
+        throw LoadError(where, std::string("cannot load library: ") + dlerror());
+      }
     }
     const detail::ComponentFactory* factory = detail::find_component(c.class_name);
     if (factory == nullptr) {

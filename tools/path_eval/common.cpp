@@ -65,6 +65,7 @@ const std::map<std::string, Setter>& setters() {
     num("horizon.search_fraction", [](PathFollowerConfig& c, double v) { c.horizon.search_fraction = v; });
     num("horizon.row_in_stripe", [](PathFollowerConfig& c, double v) { c.horizon.row_in_stripe = v; });
     num("blur.median_kernel_px", [](PathFollowerConfig& c, double v) { c.blur.median_kernel_px = int(v); });
+    num("blur.passes", [](PathFollowerConfig& c, double v) { c.blur.passes = int(v); });
     num("segmentation.graph_k", [](PathFollowerConfig& c, double v) { c.segmentation.graph_k = v; });
     num("segmentation.graph_min_size_px",
         [](PathFollowerConfig& c, double v) { c.segmentation.graph_min_size_px = int(v); });
@@ -93,6 +94,7 @@ const std::map<std::string, Setter>& setters() {
     num("contour.opening_diameter_fraction",
         [](PathFollowerConfig& c, double v) { c.contour.opening_diameter_fraction = v; });
     flag("contour.fill_holes", [](PathFollowerConfig& c) -> bool& { return c.contour.fill_holes; });
+    flag("contour.require_roi_contact", [](PathFollowerConfig& c) -> bool& { return c.contour.require_roi_contact; });
     num("contour.min_area_fraction", [](PathFollowerConfig& c, double v) { c.contour.min_area_fraction = v; });
     num("control.alpha", [](PathFollowerConfig& c, double v) { c.control.alpha = v; });
     num("control.beta", [](PathFollowerConfig& c, double v) { c.control.beta = v; });

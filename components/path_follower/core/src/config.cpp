@@ -31,6 +31,7 @@ void HorizonConfig::validate() const {
 void BlurConfig::validate() const {
   check_range("blur.median_kernel_px", median_kernel_px, 1, 15);
   if (median_kernel_px % 2 == 0) throw ConfigError("blur.median_kernel_px", "must be odd");
+  check_range("blur.passes", passes, 1, 4);
 }
 
 void SegmentationConfig::validate() const {

@@ -23,6 +23,31 @@ bool largest_perimeter_contour(const cv::Mat& mask, std::vector<cv::Point>& cont
   return true;
 }
 
+bool keep_regions_touching(cv::Mat& mask, const cv::Rect& roi_in, cv::Mat& components) {
+  CV_Assert(mask.type() == CV_8UC1);
+  const cv::Rect roi = roi_in & cv::Rect(0, 0, mask.cols, mask.rows);
+  if (roi.area() == 0) return false;
+  const int n = cv::connectedComponents(mask, components, 8, CV_32S);
+  std::vector<std::uint8_t> touches(static_cast<std::size_t>(n), 0);
+  bool any = false;
+  for (int y = roi.y; y < roi.y + roi.height; ++y) {
+    const std::int32_t* lab = components.ptr<std::int32_t>(y);
+    for (int x = roi.x; x < roi.x + roi.width; ++x) {
+      if (lab[x] > 0) {
+        touches[lab[x]] = 1;
+        any = true;
+      }
+    }
+  }
+  if (!any) return false;
+  for (int y = 0; y < mask.rows; ++y) {
+    const std::int32_t* lab = components.ptr<std::int32_t>(y);
+    std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    for (int x = 0; x < mask.cols; ++x) m[x] = touches[lab[x]] ? 255 : 0;
+  }
+  return true;
+}
+
 void open_mask(cv::Mat& mask, int diameter_px) {
   if (diameter_px < 2) return;
   const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(diameter_px, diameter_px));

@@ -27,7 +27,6 @@ cv::Mat draw_debug(const cv::Mat& bgr, const PathResult& result) {
     cv::addWeighted(out, 0.7, tint, 0.3, 0.0, blended);
     blended.copyTo(out, result.path_mask);
   }
-  cv::rectangle(out, result.roi, green, thick);
   cv::line(out, {0, result.horizon_row}, {out.cols - 1, result.horizon_row}, yellow, thick);
   if (!result.contour.empty()) {
     const std::vector<std::vector<cv::Point>> one{result.contour};
@@ -37,6 +36,7 @@ cv::Mat draw_debug(const cv::Mat& bgr, const PathResult& result) {
   for (std::size_t i = 0; i < result.middle_points.size(); i += step) {
     cv::circle(out, result.middle_points[i], thick + 1, yellow, cv::FILLED);
   }
+  cv::rectangle(out, result.roi, green, thick);
   // Speed bars: linear 0..1 (top), angular -1..1 around the centre of the lower bar.
   const int bar_w = static_cast<int>(100 * scale), bar_h = static_cast<int>(8 * scale);
   const int x0 = static_cast<int>(5 * scale), y0 = static_cast<int>(5 * scale);

@@ -16,11 +16,13 @@ HorizonResult detect_horizon(const cv::Mat& intensity, const HorizonConfig& conf
   cv::Sobel(intensity, scratch.sobel, CV_16S, 0, 1, 3);
   cv::convertScaleAbs(scratch.sobel, scratch.magnitude);
   cv::threshold(scratch.magnitude, scratch.binary, 0, 1, cv::THRESH_BINARY | cv::THRESH_OTSU);
-  // Erosion kernel scales with the width so that the step behaves alike at 320 and 640 px.
+  // Erosion with a horizontal line (ours; the thesis does not give the shape): it removes
+  // speckle and vertical thin lines but keeps a sharp horizontal edge, whose Sobel response is
+  // only two rows high and would vanish under a square kernel. The length scales with the
+  // width so that the step behaves alike at 320 and 640 px.
   const int side = std::max(1, static_cast<int>(config.erosion_size_px * intensity.cols / 320.0 + 0.5));
   if (side > 1) {
-    cv::erode(scratch.binary, scratch.eroded,
-              cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, side)));
+    cv::erode(scratch.binary, scratch.eroded, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(side, 1)));
   } else {
     scratch.binary.copyTo(scratch.eroded);
   }
@@ -45,6 +47,7 @@ HorizonResult detect_horizon(const cv::Mat& intensity, const HorizonConfig& conf
       }
     }
   }
+  if (best <= 0) return HorizonResult{};  // no edge at all: search the whole frame
   result.row = result.stripe_top + static_cast<int>(config.row_in_stripe * stripe_h);
   return result;
 }

@@ -90,7 +90,7 @@ void PathDetector::process(const cv::Mat& bgr, PathResult& r) {
   const cv::Mat crop = bgr.rowRange(r.horizon_row, frame.height);
 
   // 3. Median blur and HSV of the blurred crop (4.5).
-  median_blur(crop, config_.blur.median_kernel_px, blurred_);
+  median_blur(crop, config_.blur.median_kernel_px, config_.blur.passes, blurred_, blur_scratch_);
   timer.lap(kBlur);
   bgr_to_hsv(blurred_, hsv_crop_);
   timer.lap(kRgb2Hsv2);
@@ -130,12 +130,16 @@ void PathDetector::process(const cv::Mat& bgr, PathResult& r) {
   cv::Mat full_region = r.path_mask.rowRange(r.horizon_row, frame.height);
   std::vector<cv::Point>& contour = r.contour;
   const int opening_px = static_cast<int>(std::lround(config_.contour.opening_diameter_fraction * frame.width));
+  if (config_.contour.require_roi_contact) keep_regions_touching(raw_mask_, roi_crop, components_);
   bool have = largest_perimeter_contour(raw_mask_, contour);
   if (have) {
     fill_contour(contour, raw_mask_.size(), region_mask_);
     if (!config_.contour.fill_holes) cv::bitwise_and(region_mask_, raw_mask_, region_mask_);
     open_mask(region_mask_, opening_px);
-    have = largest_perimeter_contour(region_mask_, contour);
+    // A region that the opening cut off from the ROI is not the path in front of the robot.
+    const bool reaches_roi =
+        !config_.contour.require_roi_contact || keep_regions_touching(region_mask_, roi_crop, components_);
+    have = reaches_roi && largest_perimeter_contour(region_mask_, contour);
   }
   double area = 0.0;
   if (have) {

@@ -99,9 +99,12 @@ void build_path_mixture(const std::vector<HsvGaussian>& segments, const cv::Mat&
   // Pairwise merging (eq. 4.3 under the grouping minimums), globally nearest pair first.
   // Distances are cached and only the merged element's row is recomputed.
   const int m = static_cast<int>(mixture.size());
-  std::vector<double> dist(static_cast<std::size_t>(m) * m, std::numeric_limits<double>::max());
-  std::vector<std::uint8_t> alive(m, 1);
-  std::vector<int> merged_into(m);
+  std::vector<double>& dist = scratch.distance;
+  dist.assign(static_cast<std::size_t>(m) * m, std::numeric_limits<double>::max());
+  std::vector<std::uint8_t>& alive = scratch.alive;
+  alive.assign(m, 1);
+  std::vector<std::int32_t>& merged_into = scratch.merged_into;
+  merged_into.resize(m);
   for (int i = 0; i < m; ++i) merged_into[i] = i;
   auto distance = [&](int i, int j) {
     return gaussian_distance(mixture[i].model, mixture[j].model, config.group_min_variance,
@@ -139,7 +142,8 @@ void build_path_mixture(const std::vector<HsvGaussian>& segments, const cv::Mat&
   }
 
   // Compact the surviving elements and apply the coverage rule.
-  std::vector<int> new_index(m, -1);
+  std::vector<std::int32_t>& new_index = scratch.new_index;
+  new_index.assign(m, -1);
   int kept_any = 0, out = 0, best_cover = -1;
   for (int i = 0; i < m; ++i) {
     if (!alive[i]) continue;

@@ -7,12 +7,16 @@
 
 namespace exabot::path_follower {
 
-void median_blur(const cv::Mat& bgr, int kernel_px, cv::Mat& out) {
-  if (kernel_px <= 1) {
+void median_blur(const cv::Mat& bgr, int kernel_px, int passes, cv::Mat& out, cv::Mat& scratch) {
+  if (kernel_px <= 1 || passes < 1) {
     bgr.copyTo(out);
     return;
   }
   cv::medianBlur(bgr, out, kernel_px);
+  for (int i = 1; i < passes; ++i) {
+    cv::medianBlur(out, scratch, kernel_px);
+    cv::swap(out, scratch);
+  }
 }
 
 void bgr_to_hsv(const cv::Mat& bgr, cv::Mat& hsv) { cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV); }

@@ -38,7 +38,10 @@ int segment_quick_shift(const cv::Mat& bgr, const SegmentationConfig& config, cv
     return ratio2 * (d0 * d0 + d1 * d1 + d2 * d2);
   };
 
-  // Parzen density (Algorithm 3, COMPUTEDENSITY).
+  // Parzen density (Algorithm 3, COMPUTEDENSITY). The kernel is truncated at 3 sigma in the
+  // joint position+colour space (the spatial window already truncates position there), which
+  // skips the exp() for most neighbours in textured areas.
+  const float cutoff2 = 9.0f * sigma * sigma;
   std::vector<float> density(n, 0.0f);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
@@ -48,7 +51,7 @@ int segment_quick_shift(const cv::Mat& bgr, const SegmentationConfig& config, cv
       for (int v = y0; v <= y1; ++v) {
         for (int u = x0; u <= x1; ++u) {
           const float d2 = float((u - x) * (u - x) + (v - y) * (v - y)) + colour_d2(x, y, u, v);
-          e += std::exp(-d2 * inv_two_sigma2);
+          if (d2 < cutoff2) e += std::exp(-d2 * inv_two_sigma2);
         }
       }
       density[y * w + x] = e;

@@ -17,7 +17,9 @@ namespace exabot {
 struct ComponentSpec {
   std::string name;
   std::string ns = "/";
-  std::string library;     // "exabot_image_source" -> libexabot_image_source.so, or a path
+  // "exabot_image_source_component" -> libexabot_image_source_component.so, a path, or
+  // "builtin" for a class linked into the running program (tests, tools).
+  std::string library;
   std::string class_name;  // as registered, e.g. "exabot::image_source::ImageSource"
   YAML::Node parameters;   // map; values checked against the declarations at load
   std::map<std::string, std::string> remappings;

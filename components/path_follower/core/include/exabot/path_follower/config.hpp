@@ -24,7 +24,7 @@ class ConfigError : public std::invalid_argument {
 struct HorizonConfig {
   bool enabled = true;            // false: the whole frame is searched (horizon_row = 0)
   int stripe_count = 10;          // stripes per pass, [2, 100]; thesis: 10 (two passes, 2nd offset by half)
-  int erosion_size_px = 3;        // square erosion kernel side in px at 320 px width, [1, 15]
+  int erosion_size_px = 3;        // horizontal erosion line length in px at 320 px width, [1, 15]
   // Ours: the horizon is only searched in the upper part of the frame, [0.1, 1.0] of the
   // height; the ROI in front of the robot is never above it. 1.0 = thesis (whole frame).
   double search_fraction = 0.6;
@@ -36,7 +36,11 @@ struct HorizonConfig {
 
 // Median blur before segmentation (thesis 4.5).
 struct BlurConfig {
-  int median_kernel_px = 5;       // odd, [1, 15]; 1 = no blur. The lab detector used 7.
+  int median_kernel_px = 5;       // odd, [1, 15]; 1 = no blur. Lab detector: 7
+  // Ours: the median is applied this many times, [1, 4]. Two 5x5 passes smooth about like one
+  // 7x7 (IoU on camvid_val within 0.005) at a fraction of the cost: OpenCV's 8-bit median
+  // switches to a much slower algorithm above 5x5.
+  int passes = 2;
   void validate() const;
 };
 
@@ -63,13 +67,17 @@ struct PathModelConfig {
   double roi_width_fraction = 0.5;    // ROI width / image width, (0, 1]; lab detector: 0.5
   double roi_height_fraction = 0.2;   // ROI height / image height, (0, 1]; lab detector: 0.2
   double roi_bottom_margin_fraction = 0.0;  // gap between ROI and frame bottom / height, [0, 0.5)
-  double coverage_fraction = 0.3;     // thesis c: a mixture element must cover > c of the ROI, [0, 1)
+  // thesis c: a mixture element must cover > c of the ROI, [0, 1). Lab detector: 0.3 (kept:
+  // 0.15 gains only 0.003 IoU on camvid_val and lets grass into the model on the trails).
+  double coverage_fraction = 0.3;
   // Ours: when no element reaches the coverage rule, keep the element covering most of the
   // ROI instead of reporting no path (the lab detector lost 1 of 9 trail frames to this).
   bool keep_best_if_none_covers = true;
-  // Minimum eigenvalues T of eq. 4.4 (H deg^2, S^2, V^2), each [0, 1e5].
-  std::array<double, 3> group_min_variance = {100.0, 100.0, 100.0};
-  std::array<double, 3> classify_min_variance = {400.0, 400.0, 400.0};
+  // Minimum eigenvalues T of eq. 4.4 (H deg^2, S^2, V^2), each [0, 1e5]; the thesis gives no
+  // values, these are tuned on camvid_val (V is loosest: brightness changes towards the
+  // vanishing point and in shadows, thesis 4.6.2).
+  std::array<double, 3> group_min_variance = {200.0, 200.0, 200.0};
+  std::array<double, 3> classify_min_variance = {400.0, 400.0, 800.0};
   double group_threshold = 1.0;       // eq. 4.3 bound for grouping, (0, 100]; thesis: 1
   double classify_threshold = 1.0;    // eq. 4.3 bound for classification, (0, 100]; thesis: 1
   // Ours: hue deviations are scaled by saturation/255 when building covariances and
@@ -81,10 +89,12 @@ struct PathModelConfig {
 // Contour extraction (thesis 4.7).
 struct ContourConfig {
   // Opening disc diameter as a fraction of the image width, [0, 0.2]; the lab detector used
-  // a 10 px disc at 320 px (0.03125). 0 = no opening.
-  double opening_diameter_fraction = 0.03125;
+  // a 10 px disc at 320 px (0.03125); 0.015 (5 px at 320) is tuned on camvid_val. 0 = none.
+  double opening_diameter_fraction = 0.015;
   // Ours: fill holes of the chosen region (obstacle-free interior), true; false = thesis.
   bool fill_holes = true;
+  // Ours: only regions reaching the ROI compete for the largest perimeter; false = thesis.
+  bool require_roi_contact = true;
   double min_area_fraction = 0.005;   // smaller final regions mean "no path", [0, 1)
   void validate() const;
 };

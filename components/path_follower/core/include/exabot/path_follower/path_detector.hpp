@@ -57,7 +57,7 @@ class PathDetector {
 
  private:
   PathFollowerConfig config_;
-  cv::Mat hsv_full_, intensity_, blurred_, hsv_crop_, labels_, raw_mask_, region_mask_;
+  cv::Mat hsv_full_, intensity_, blurred_, hsv_crop_, labels_, raw_mask_, region_mask_, components_, blur_scratch_;
   HorizonScratch horizon_scratch_;
   GraphSegmentationScratch graph_scratch_;
   PathModelScratch model_scratch_;

@@ -36,8 +36,9 @@ HorizonResult detect_horizon(const cv::Mat& intensity, const HorizonConfig& conf
                              HorizonScratch& scratch);
 
 // ---- 4.5 pre-processing ---------------------------------------------------------------
-// Median blur with an odd kernel (1 copies). Input and output may not alias.
-void median_blur(const cv::Mat& bgr, int kernel_px, cv::Mat& out);
+// Median blur with an odd kernel (1 copies), `passes` times. Input and output may not alias;
+// `scratch` is a reused buffer for multiple passes.
+void median_blur(const cv::Mat& bgr, int kernel_px, int passes, cv::Mat& out, cv::Mat& scratch);
 // BGR -> HSV with OpenCV's 8-bit convention: H in [0, 180) (2 degrees per unit), S, V in [0, 255].
 void bgr_to_hsv(const cv::Mat& bgr, cv::Mat& hsv);
 // HSV of one BGR colour with components in [0, 255]: H in degrees [0, 360), S, V in [0, 255].
@@ -111,6 +112,9 @@ struct MixtureElement {
 struct PathModelScratch {
   std::vector<std::int32_t> roi_pixels;     // per segment: pixels inside the ROI
   std::vector<std::int32_t> element_of;     // per segment: mixture element or -1
+  std::vector<double> distance;             // element pair distances (internal)
+  std::vector<std::int32_t> merged_into, new_index;  // (internal)
+  std::vector<std::uint8_t> alive;          // (internal)
 };
 
 // Thesis 4.6.2: segments overlapping `roi` (in label-map coordinates) become mixture elements
@@ -135,6 +139,11 @@ void paint_mask(const cv::Mat& labels, const std::vector<std::uint8_t>& is_path,
 // Outer contour of largest perimeter among the connected regions of `mask`; false when the
 // mask is empty.
 bool largest_perimeter_contour(const cv::Mat& mask, std::vector<cv::Point>& contour);
+// Ours: keeps only the connected regions of `mask` (8-connectivity) that have a pixel inside
+// `roi`, in place, so that a large look-alike region away from the robot (thesis 4.7's
+// failure case) cannot win the largest-perimeter rule. Returns false (mask unchanged) when
+// no region reaches the ROI. `components` is a reused buffer.
+bool keep_regions_touching(cv::Mat& mask, const cv::Rect& roi, cv::Mat& components);
 // Morphological opening (erode then dilate) with a disc of `diameter_px` (< 2: no-op), in place.
 void open_mask(cv::Mat& mask, int diameter_px);
 // Paints `contour` filled (holes filled) into a zeroed mask of `size`.
