@@ -15,6 +15,11 @@ class StarDetector final : public Detector {
   explicit StarDetector(const DetectorConfig& config);
   void detect(const cv::Mat& gray, std::vector<cv::KeyPoint>& out, int max_features) override;
   std::string name() const override { return "star"; }
+  // Star sum (upright square + both half-diamonds, see star.cpp) of radius n at (cx, cy) from the
+  // integral images of the last detect() call; for tests. Requires n + 1 <= cy < rows - n - 1 and
+  // n <= cx < cols - n - 1.
+  int star_sum(int cx, int cy, int n) const;
+  int scale_count() const { return scale_count_; }
 
  private:
   struct Candidate {
@@ -30,9 +35,10 @@ class StarDetector final : public Detector {
   int border_ = 0;
   cv::Mat integral_;                 // CV_32S (rows+1) x (cols+1)
   std::vector<int> tilted_;          // 45-degree cone sums, rows x t_step_
+  std::vector<int> zero_row_;        // rows -1 and -2 of tilted_
   int t_step_ = 0, t_pad_ = 0;
   std::vector<int> sums_;            // star sums of one row, per radius
-  cv::Mat best_, best_abs_, best_k_; // per pixel: signed response, |response|, scale index
+  cv::Mat best_, best_abs_, best_k_, dilated_; // per pixel: signed response, |response|, scale index
   std::vector<Candidate> candidates_;
 };
 

@@ -98,10 +98,11 @@ void StarDetector::compute_integrals(const cv::Mat& gray) {
   t_pad_ = rows + 1;
   t_step_ = cols + 2 * t_pad_;
   tilted_.assign(static_cast<std::size_t>(rows) * t_step_, 0);
-  std::vector<int> zero(t_step_, 0);
+  zero_row_.assign(t_step_, 0);
+  const int* zero = zero_row_.data();
   for (int y = 0; y < rows; ++y) {
-    const int* prev = y >= 1 ? &tilted_[(y - 1) * t_step_] : zero.data();
-    const int* prev2 = y >= 2 ? &tilted_[(y - 2) * t_step_] : zero.data();
+    const int* prev = y >= 1 ? &tilted_[(y - 1) * t_step_] : zero;
+    const int* prev2 = y >= 2 ? &tilted_[(y - 2) * t_step_] : zero;
     int* cur = &tilted_[y * t_step_];
     tilted_row(prev, prev2, cur, t_step_);
     const std::uint8_t* img = gray.ptr<std::uint8_t>(y);
@@ -163,6 +164,15 @@ void StarDetector::compute_responses(const cv::Mat& gray) {
   }
 }
 
+int StarDetector::star_sum(int cx, int cy, int n) const {
+  int v = 0;
+  std::vector<int> row(static_cast<std::size_t>(integral_.cols), 0);
+  star_row(integral_.ptr<int>(0), static_cast<int>(integral_.step1()), tilted_.data(), t_step_, t_pad_, cy, n, cx,
+           cx + 1, row.data());
+  v = row[cx];
+  return v;
+}
+
 bool StarDetector::is_line(int x, int y, int k) const {
   // Window half-size grows with the filter (the original uses a window proportional to the
   // scale); at least 2 pixels so the gradients see the blob's flanks.
@@ -207,27 +217,28 @@ void StarDetector::detect(const cv::Mat& gray_in, std::vector<cv::KeyPoint>& out
   const int margin = border_ + std::max(half, line_r);
   const int rows = gray.rows, cols = gray.cols;
   const float thr = config_.star_response_threshold;
+  // Non-maximum suppression: a separable max filter (cv::dilate, SIMD) finds the window maxima;
+  // only pixels equal to it are examined further. Ties (plateaus): the first in raster order wins.
+  cv::dilate(best_abs_, dilated_, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * half + 1, 2 * half + 1)));
   candidates_.clear();
   for (int y = margin; y < rows - margin; ++y) {
     const float* a = best_abs_.ptr<float>(y);
+    const float* m = dilated_.ptr<float>(y);
     for (int x = margin; x < cols - margin; ++x) {
       const float v = a[x];
-      if (v < thr || v <= 0.0f) continue;
-      bool is_max = true;
-      for (int dy = -half; dy <= half && is_max; ++dy) {
+      if (v != m[x] || v < thr || v <= 0.0f) continue;
+      bool first = true;
+      for (int dy = -half; dy <= 0 && first; ++dy) {
         const float* row = best_abs_.ptr<float>(y + dy);
-        for (int dx = -half; dx <= half; ++dx) {
-          if (dx == 0 && dy == 0) continue;
-          const float w = row[x + dx];
-          // Ties: the first in raster order wins, so plateaus give one keypoint.
-          const bool earlier = dy < 0 || (dy == 0 && dx < 0);
-          if (w > v || (earlier && w == v)) {
-            is_max = false;
+        const int dx_end = dy < 0 ? half : -1;
+        for (int dx = -half; dx <= dx_end; ++dx) {
+          if (row[x + dx] == v) {
+            first = false;
             break;
           }
         }
       }
-      if (is_max) candidates_.push_back({v, y * cols + x});
+      if (first) candidates_.push_back({v, y * cols + x});
     }
   }
   std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& l, const Candidate& r) {

@@ -30,7 +30,7 @@ class PairSetError : public std::runtime_error {
 struct DetectorConfig {
   // STAR (CenSurE, Agrawal et al. 2008; OpenCV's StarDetector defaults, thesis 6.3).
   int star_max_size_px = 45;              // largest filter diameter; [5, 45] (7 scales at 45)
-  float star_response_threshold = 6.0f;   // |inner mean - ring mean| x 4, grey levels; [0, 255]
+  float star_response_threshold = 6.0f;   // |mean(inner) - mean(ring)|, grey levels; [0, 255]
   float star_line_threshold_projected = 10.0f;  // Harris trace^2/det on responses; > 0
   float star_line_threshold_binarized = 8.0f;   // same on the scale-index map; > 0
   int star_suppress_nonmax_size_px = 5;   // spatial non-max window (odd); [3, 15]

@@ -1,0 +1,407 @@
+// exabot_feature_eval: the feature evaluation of thesis Ch. 6 (Tables 6.1/6.2, Fig. 6.18).
+// Results (Markdown table) on stdout, progress on stderr, --json FILE written atomically.
+#include "dataset.hpp"
+#include "grief_training.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace exabot;
+using namespace exabot::feature_eval;
+
+const char* kUsage = R"(usage: exabot_feature_eval (--dataset DIR | --pairs-dataset DIR) [options]
+
+Scores heading estimation from matched features (thesis Ch. 6).
+  --dataset DIR          folder laid out like shared/data/stromovka (images/MMLL.png,
+                         ground_truth/location_L.txt): all ordered month pairs per location
+  --pairs-dataset DIR    folder laid out like shared/data/season_pair: frame i of season_00
+                         against frame i of season_01 (truth: season_01/displacements.txt)
+  --detector NAME        star (default), usurf, sift, orb, brisk, fast
+  --descriptor NAME      brief (default), brief16, brief64, grief, usurf, sift, orb, brisk
+  --method M             histogram (default, thesis 6.10.3) or epipolar (6.10.2)
+  --features N           strongest detections per image (default 1000)
+  --tolerance-px T       an estimate within T px of the truth is correct (default 35)
+  --ratio R              ratio test (default 0.8)
+  --e E                  histogram voting margin: failure when h_max <= h_sec + E (default 2)
+  --bin-width PX         histogram bin width (default 20)
+  --cross-check          keep only mutual nearest neighbours
+  --max-dy PX            vertical-difference limit for matches (default: none)
+  --grief-pairs FILE     pair set for --descriptor grief (default: the shipped set)
+  --cross-validate       with --descriptor grief: score each location with a pair set evolved
+                         without it (leave-one-location-out); --generations G (default 250)
+  --calibrate-e PCT      with --cross-validate: choose e per fold on the training locations
+                         so that at most PCT/2 % of their comparisons are incorrect
+  --all                  every detector/descriptor pair of the thesis' table
+  --no-sweep             skip by_features (success rate for 100..1600 features)
+  --threads N            worker threads for matching (default 2)
+  --json FILE            write the results as JSON (atomically)
+  --help                 this text
+)";
+
+struct Thesis {
+  double correct, incorrect, failure;
+};
+// Thesis Table 6.2 (histogram voting) and Table 6.1 (epipolar, BRIEF only), percent of 660.
+const std::map<std::string, Thesis> kThesisHistogram = {
+    {"star+brief", {68.7, 1.0, 30.1}}, {"sift+sift", {45.4, 0.1, 54.3}}, {"usurf+usurf", {35.1, 0.2, 64.4}},
+    {"star+star", {20.1, 0.5, 79.1}},  {"brisk+brisk", {31.6, 0.0, 68.2}}, {"orb+orb", {34.3, 0.4, 65.1}}};
+const std::map<std::string, Thesis> kThesisEpipolar = {{"star+brief", {43.7, 25.2, 30.8}}};
+
+struct Args {
+  std::string dataset, pairs_dataset, detector = "star", descriptor = "brief", method = "histogram", json, grief_pairs;
+  int features = 1000, threads = 2, generations = 250, e = 2, bin_width = 20;
+  float tolerance_px = 35.0f, ratio = 0.8f, max_dy = -1.0f, calibrate_pct = -1.0f;
+  bool cross_check = false, all = false, cross_validate = false, sweep = true;
+};
+
+[[noreturn]] void usage_error(const std::string& msg) {
+  std::cerr << "exabot_feature_eval: " << msg << "\n(see --help)\n";
+  std::exit(2);
+}
+
+Args parse(int argc, char** argv) {
+  Args a;
+  auto need = [&](int& i, const std::string& flag) -> std::string {
+    if (i + 1 >= argc) usage_error(flag + " needs a value");
+    return argv[++i];
+  };
+  auto to_int = [&](const std::string& flag, const std::string& v, int lo, int hi) {
+    char* end = nullptr;
+    const long x = std::strtol(v.c_str(), &end, 10);
+    if (!end || *end || x < lo || x > hi) {
+      usage_error(flag + " '" + v + "': expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    return static_cast<int>(x);
+  };
+  auto to_float = [&](const std::string& flag, const std::string& v, float lo, float hi) {
+    char* end = nullptr;
+    const float x = std::strtof(v.c_str(), &end);
+    if (!end || *end || !(x >= lo && x <= hi)) {
+      usage_error(flag + " '" + v + "': expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    return x;
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string f = argv[i];
+    if (f == "--help" || f == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else if (f == "--dataset") a.dataset = need(i, f);
+    else if (f == "--pairs-dataset") a.pairs_dataset = need(i, f);
+    else if (f == "--detector") a.detector = need(i, f);
+    else if (f == "--descriptor") a.descriptor = need(i, f);
+    else if (f == "--method") a.method = need(i, f);
+    else if (f == "--features") a.features = to_int(f, need(i, f), 1, 100000);
+    else if (f == "--tolerance-px") a.tolerance_px = to_float(f, need(i, f), 0.0f, 10000.0f);
+    else if (f == "--ratio") a.ratio = to_float(f, need(i, f), 0.0f, 1.0f);
+    else if (f == "--max-dy") a.max_dy = to_float(f, need(i, f), 0.0f, 10000.0f);
+    else if (f == "--cross-check") a.cross_check = true;
+    else if (f == "--e") a.e = to_int(f, need(i, f), 0, 1000);
+    else if (f == "--bin-width") a.bin_width = to_int(f, need(i, f), 1, 512);
+    else if (f == "--grief-pairs") a.grief_pairs = need(i, f);
+    else if (f == "--cross-validate") a.cross_validate = true;
+    else if (f == "--generations") a.generations = to_int(f, need(i, f), 1, 100000);
+    else if (f == "--all") a.all = true;
+    else if (f == "--calibrate-e") a.calibrate_pct = to_float(f, need(i, f), 0.0f, 100.0f);
+    else if (f == "--no-sweep") a.sweep = false;
+    else if (f == "--threads") a.threads = to_int(f, need(i, f), 1, 64);
+    else if (f == "--json") a.json = need(i, f);
+    else usage_error("unknown argument '" + f + "'");
+  }
+  if (a.dataset.empty() == a.pairs_dataset.empty()) usage_error("give exactly one of --dataset DIR or --pairs-dataset DIR");
+  if (a.method != "histogram" && a.method != "epipolar") usage_error("--method '" + a.method + "': use histogram or epipolar");
+  if (a.cross_validate && a.descriptor != "grief") usage_error("--cross-validate needs --descriptor grief");
+  if (a.cross_validate && !a.pairs_dataset.empty()) usage_error("--cross-validate needs a --dataset with several locations");
+  return a;
+}
+
+struct RunResult {
+  std::string detector, descriptor, method;
+  int features = 0;
+  Tally total;
+  std::vector<Tally> per_location;
+  double ms_per_image = 0;
+  std::vector<std::pair<int, double>> by_features;  // features -> percent correct
+  std::string note;
+};
+
+std::vector<FeatureSet> extract_all(const Dataset& ds, features::Detector& det, features::Extractor& ext, int n,
+                                    double* ms_per_image, const std::string& what) {
+  std::vector<FeatureSet> out(ds.images.size());
+  double total_ms = 0;
+  for (std::size_t i = 0; i < ds.images.size(); ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    det.detect(ds.images[i].gray, out[i].kps, n);
+    ext.compute(ds.images[i].gray, out[i].kps, out[i].descriptors);
+    total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if ((i + 1) % 20 == 0 || i + 1 == ds.images.size()) {
+      std::cerr << "  " << what << ": features of " << (i + 1) << "/" << ds.images.size() << " images\n";
+    }
+  }
+  if (ms_per_image) *ms_per_image = total_ms / std::max<std::size_t>(1, ds.images.size());
+  return out;
+}
+
+void score_into(const Dataset& ds, const std::vector<int>& cmps, const std::vector<FeatureSet>& fs, int norm, int n,
+                const ScoreOptions& so, int threads, Tally& total, std::vector<Tally>& per_location) {
+  std::vector<Outcome> outcomes(cmps.size());
+  parallel_for(static_cast<int>(cmps.size()), threads, [&](int k) {
+    const Comparison& c = ds.comparisons[cmps[k]];
+    outcomes[k] = score_comparison(fs[c.query], fs[c.train], norm, c.truth_dx_px, n, ds.images[c.query].gray.size(), so)
+                      .outcome;
+  });
+  for (std::size_t k = 0; k < cmps.size(); ++k) {
+    total.add(outcomes[k]);
+    per_location[ds.comparisons[cmps[k]].location].add(outcomes[k]);
+  }
+}
+
+std::vector<int> all_comparisons(const Dataset& ds) {
+  std::vector<int> v(ds.comparisons.size());
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<int>(i);
+  return v;
+}
+
+RunResult run_one(const Dataset& ds, const Args& a, const std::string& det_name, const std::string& desc_name,
+                  bool sweep) {
+  RunResult r;
+  r.detector = det_name;
+  r.descriptor = desc_name;
+  r.method = a.method;
+  r.features = a.features;
+  features::ExtractorConfig ec;
+  ec.grief_pairs_file = a.grief_pairs;
+  auto det = features::make_detector(det_name);
+  auto ext = features::make_extractor(desc_name, ec);
+  ScoreOptions so;
+  so.method = a.method;
+  so.tolerance_px = a.tolerance_px;
+  so.ratio = a.ratio;
+  so.match.cross_check = a.cross_check;
+  so.match.max_vertical_difference_px = a.max_dy;
+  so.e = a.e;
+  so.bin_width_px = a.bin_width;
+  std::cerr << "[" << det_name << "+" << desc_name << "] " << ds.images.size() << " images, "
+            << ds.comparisons.size() << " comparisons\n";
+  const auto fs = extract_all(ds, *det, *ext, a.features, &r.ms_per_image, det_name + "+" + desc_name);
+  r.per_location.assign(ds.locations.size(), Tally{});
+  score_into(ds, all_comparisons(ds), fs, ext->norm_type(), 0, so, a.threads, r.total, r.per_location);
+  if (sweep) {
+    const int max_n = 1600;
+    const auto fs_sweep = a.features == max_n ? fs : extract_all(ds, *det, *ext, max_n, nullptr, "sweep");
+    for (int n = 100; n <= max_n; n += 100) {
+      Tally t;
+      std::vector<Tally> pl(ds.locations.size());
+      score_into(ds, all_comparisons(ds), fs_sweep, ext->norm_type(), n, so, a.threads, t, pl);
+      r.by_features.emplace_back(n, t.pct(t.correct));
+      std::cerr << "  by_features " << n << ": " << t.pct(t.correct) << " % correct\n";
+    }
+  }
+  return r;
+}
+
+// Leave-one-location-out for GRIEF: location L is scored with a pair set evolved on the others.
+RunResult run_cross_validation(const Dataset& ds, const Args& a) {
+  RunResult r;
+  r.detector = a.detector;
+  r.descriptor = "grief (leave-one-location-out)";
+  r.method = a.method;
+  r.features = a.features;
+  auto det = features::make_detector(a.detector);
+  std::vector<std::vector<cv::KeyPoint>> kps(ds.images.size());
+  double det_ms = 0;
+  for (std::size_t i = 0; i < ds.images.size(); ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    det->detect(ds.images[i].gray, kps[i], a.features);
+    det_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+  ScoreOptions so;
+  so.method = a.method;
+  so.tolerance_px = a.tolerance_px;
+  so.ratio = a.ratio;
+  so.match.cross_check = a.cross_check;
+  so.match.max_vertical_difference_px = a.max_dy;
+  so.e = a.e;
+  so.bin_width_px = a.bin_width;
+  r.per_location.assign(ds.locations.size(), Tally{});
+  double ext_ms = 0;
+  for (int held = 0; held < static_cast<int>(ds.locations.size()); ++held) {
+    std::vector<int> train_locs;
+    for (int l = 0; l < static_cast<int>(ds.locations.size()); ++l) {
+      if (l != held) train_locs.push_back(l);
+    }
+    TrainOptions to;
+    to.generations = a.generations;
+    to.threads = a.threads;
+    to.seed = 1;
+    to.ratio = a.ratio;  // evolve for the matching that is scored
+    TrainReport rep;
+    std::cerr << "[cross-validate] evolving without " << ds.locations[held] << "\n";
+    const auto set = evolve_pairs(ds, training_comparisons(ds, train_locs), kps, features::brief_pairs(32), to, &rep,
+                                  [&](int g, double f) {
+                                    if (g % 25 == 0) std::cerr << "  generation " << g << " fitness " << f << "\n";
+                                  });
+    auto ext = features::make_pair_extractor(set, "grief");
+    ScoreOptions fold = so;
+    if (a.calibrate_pct >= 0.0f) {
+      // e from the training locations only (ordered comparisons, scored with e = 0).
+      std::vector<FeatureSet> train_fs(ds.images.size());
+      for (std::size_t i = 0; i < ds.images.size(); ++i) {
+        if (ds.images[i].location == held) continue;
+        train_fs[i].kps = kps[i];
+        ext->compute(ds.images[i].gray, train_fs[i].kps, train_fs[i].descriptors);
+      }
+      std::vector<int> train_cmps;
+      for (int c = 0; c < static_cast<int>(ds.comparisons.size()); ++c) {
+        if (ds.comparisons[c].location != held) train_cmps.push_back(c);
+      }
+      ScoreOptions e0 = so;
+      e0.e = 0;
+      std::vector<ComparisonResult> res(train_cmps.size());
+      parallel_for(static_cast<int>(train_cmps.size()), a.threads, [&](int k) {
+        const Comparison& c = ds.comparisons[train_cmps[k]];
+        res[k] = score_comparison(train_fs[c.query], train_fs[c.train], cv::NORM_HAMMING, c.truth_dx_px, 0,
+                                  ds.images[c.query].gray.size(), e0);
+      });
+      fold.e = calibrate_e(res, a.tolerance_px, a.calibrate_pct / 200.0);
+      std::cerr << "  calibrated e = " << fold.e << " on the training locations\n";
+      r.note += ds.locations[held] + ": e=" + std::to_string(fold.e) + "; ";
+    }
+    std::vector<FeatureSet> fs(ds.images.size());
+    std::vector<int> cmps;
+    for (int c = 0; c < static_cast<int>(ds.comparisons.size()); ++c) {
+      if (ds.comparisons[c].location == held) cmps.push_back(c);
+    }
+    for (std::size_t i = 0; i < ds.images.size(); ++i) {
+      if (ds.images[i].location != held) continue;
+      fs[i].kps = kps[i];
+      const auto t0 = std::chrono::steady_clock::now();
+      ext->compute(ds.images[i].gray, fs[i].kps, fs[i].descriptors);
+      ext_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    }
+    Tally t;
+    std::vector<Tally> pl(ds.locations.size());
+    score_into(ds, cmps, fs, cv::NORM_HAMMING, 0, fold, a.threads, t, pl);
+    r.total.correct += t.correct;
+    r.total.incorrect += t.incorrect;
+    r.total.failure += t.failure;
+    r.per_location[held] = pl[held];
+    std::cerr << "  " << ds.locations[held] << ": " << t.pct(t.correct) << " % correct, " << t.pct(t.incorrect)
+              << " % incorrect (fitness " << rep.start_fitness << " -> " << rep.final_fitness << ")\n";
+  }
+  r.ms_per_image = (det_ms + ext_ms) / std::max<std::size_t>(1, ds.images.size());
+  return r;
+}
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f", v);
+  return b;
+}
+
+std::string tally_json(const Tally& t) {
+  std::ostringstream o;
+  o << "{\"comparisons\": " << t.total() << ", \"correct\": " << fmt(t.pct(t.correct))
+    << ", \"incorrect\": " << fmt(t.pct(t.incorrect)) << ", \"failure\": " << fmt(t.pct(t.failure)) << "}";
+  return o.str();
+}
+
+std::string result_json(const Dataset& ds, const RunResult& r, const Args& a) {
+  std::ostringstream o;
+  o << "{\"dataset\": \"" << ds.name << "\", \"detector\": \"" << r.detector << "\", \"descriptor\": \"" << r.descriptor
+    << "\", \"method\": \"" << r.method << "\", \"features\": " << r.features << ", \"tolerance_px\": " << a.tolerance_px
+    << ", \"comparisons\": " << r.total.total() << ", \"total\": " << tally_json(r.total) << ", \"per_location\": [";
+  for (std::size_t l = 0; l < r.per_location.size(); ++l) {
+    const std::string t = tally_json(r.per_location[l]);
+    o << (l ? ", " : "") << "{\"location\": \"" << ds.locations[l] << "\", " << t.substr(1);
+  }
+  o << "], \"ms_per_image\": " << fmt(r.ms_per_image) << ", \"ratio\": " << a.ratio << ", \"e\": " << a.e;
+  if (!r.note.empty()) o << ", \"note\": \"" << r.note << "\"";
+  if (!r.by_features.empty()) {
+    o << ", \"by_features\": [";
+    for (std::size_t i = 0; i < r.by_features.size(); ++i) {
+      o << (i ? ", " : "") << "{\"features\": " << r.by_features[i].first << ", \"correct\": " << fmt(r.by_features[i].second)
+        << "}";
+    }
+    o << "]";
+  }
+  o << "}";
+  return o.str();
+}
+
+void print_table(const Dataset& ds, const std::vector<RunResult>& results, const Args& a) {
+  std::cout << "Dataset " << ds.name << ", " << results.front().total.total() << " comparisons, method " << a.method
+            << ", " << a.features << " features, tolerance " << a.tolerance_px << " px, ratio " << a.ratio
+            << ", e " << a.e << "\n";
+  if (!results.front().note.empty()) std::cout << "Calibrated per fold: " << results.front().note << "\n";
+  std::cout << "\n";
+  std::cout << "| Detector | Descriptor | Correct % | Incorrect % | Failure % | Thesis (C/I/F %) | ms/image |\n";
+  std::cout << "|---|---|---|---|---|---|---|\n";
+  const auto& thesis = a.method == "epipolar" ? kThesisEpipolar : kThesisHistogram;
+  for (const auto& r : results) {
+    const auto it = thesis.find(r.detector + "+" + r.descriptor);
+    const std::string th = ds.name == "stromovka" && it != thesis.end()
+                               ? fmt(it->second.correct) + " / " + fmt(it->second.incorrect) + " / " + fmt(it->second.failure)
+                               : "-";
+    std::cout << "| " << r.detector << " | " << r.descriptor << " | " << fmt(r.total.pct(r.total.correct)) << " | "
+              << fmt(r.total.pct(r.total.incorrect)) << " | " << fmt(r.total.pct(r.total.failure)) << " | " << th << " | "
+              << fmt(r.ms_per_image) << " |\n";
+  }
+  if (results.size() == 1 && ds.locations.size() > 1) {
+    std::cout << "\n| Location | Correct % | Incorrect % | Failure % |\n|---|---|---|---|\n";
+    for (std::size_t l = 0; l < ds.locations.size(); ++l) {
+      const Tally& t = results[0].per_location[l];
+      std::cout << "| " << ds.locations[l] << " | " << fmt(t.pct(t.correct)) << " | " << fmt(t.pct(t.incorrect)) << " | "
+                << fmt(t.pct(t.failure)) << " |\n";
+    }
+  }
+  if (results.size() == 1 && !results[0].by_features.empty()) {
+    std::cout << "\n| Features | Correct % |\n|---|---|\n";
+    for (const auto& [n, p] : results[0].by_features) std::cout << "| " << n << " | " << fmt(p) << " |\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args a = parse(argc, argv);
+  try {
+    const Dataset ds = a.dataset.empty() ? load_pairs_dataset(a.pairs_dataset) : load_grid_dataset(a.dataset);
+    std::vector<RunResult> results;
+    if (a.cross_validate) {
+      results.push_back(run_cross_validation(ds, a));
+    } else if (a.all) {
+      const std::vector<std::pair<std::string, std::string>> pairs = {
+          {"star", "brief"}, {"sift", "sift"}, {"usurf", "usurf"}, {"star", "usurf"}, {"brisk", "brisk"},
+          {"orb", "orb"},    {"fast", "brief"}, {"star", "brief64"}, {"star", "grief"}};
+      for (const auto& [d, e] : pairs) results.push_back(run_one(ds, a, d, e, false));
+    } else {
+      results.push_back(run_one(ds, a, a.detector, a.descriptor, a.sweep));
+    }
+    print_table(ds, results, a);
+    if (!a.json.empty()) {
+      std::string text;
+      if (results.size() == 1) {
+        text = result_json(ds, results[0], a) + "\n";
+      } else {
+        text = "{\"results\": [\n";
+        for (std::size_t i = 0; i < results.size(); ++i) text += (i ? ",\n" : "") + result_json(ds, results[i], a);
+        text += "\n]}\n";
+      }
+      write_file_atomically(a.json, text);
+      std::cerr << "wrote " << a.json << "\n";
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "exabot_feature_eval: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
