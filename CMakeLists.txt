@@ -35,6 +35,7 @@ enable_testing()
 set(EXABOT_FOLDERS
   idl
   executor
+  components/image_conversion
   components/features
   components/path_follower
   maps

@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "exabot/executor/component.hpp"
+#include "exabot/image_conversion/image_conversion.hpp"
 #include "exabot/image_source/frame_source.hpp"
 
 namespace exabot::image_source {
@@ -56,25 +57,7 @@ class ImageSource : public Component {
     auto msg = take_message();
     msg->header().stamp(ctx_.now().to_msg());
     msg->header().frame_id(frame_id_);
-    msg->height(static_cast<uint32_t>(frame_.rows));
-    msg->width(static_cast<uint32_t>(frame_.cols));
-    msg->encoding(encoding_);
-    msg->is_bigendian(0);
-    int channels = encoding_ == "mono8" ? 1 : 3;
-    msg->step(static_cast<uint32_t>(frame_.cols * channels));
-    auto& data = msg->data();
-    data.resize(static_cast<std::size_t>(frame_.rows) * frame_.cols * channels);
-    cv::Mat out(frame_.rows, frame_.cols, channels == 1 ? CV_8UC1 : CV_8UC3, data.data());
-    if (frame_.channels() == 1) {
-      if (channels == 1) frame_.copyTo(out);
-      else cv::cvtColor(frame_, out, cv::COLOR_GRAY2RGB);
-    } else if (encoding_ == "rgb8") {
-      cv::cvtColor(frame_, out, cv::COLOR_BGR2RGB);
-    } else if (encoding_ == "bgr8") {
-      frame_.copyTo(out);
-    } else {
-      cv::cvtColor(frame_, out, cv::COLOR_BGR2GRAY);
-    }
+    image_conversion::from_mat(frame_, encoding_, *msg);
     publisher_->publish(std::shared_ptr<const sensor_msgs::msg::Image>(msg));
   }
 

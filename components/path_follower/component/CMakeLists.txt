@@ -1,3 +1,3 @@
 exabot_add_component(exabot_path_follower_component
   SOURCES path_follower_component.cpp
-  LIBS exabot_path_follower_core)
+  LIBS exabot_path_follower_core exabot_image_conversion)

@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "exabot/executor/component.hpp"
+#include "exabot/image_conversion/image_conversion.hpp"
 #include "exabot/path_follower/path_detector.hpp"
 
 namespace exabot::path_follower {
@@ -61,24 +62,11 @@ class PathFollower : public Component {
  private:
   // Returns an empty string when the frame can be processed; `bgr_` then holds it.
   std::string to_bgr(const sensor_msgs::msg::Image& m) {
-    const std::string& enc = m.encoding();
-    int channels = enc == "rgb8" || enc == "bgr8" ? 3 : enc == "mono8" ? 1 : 0;
-    if (channels == 0) return "encoding '" + enc + "' is not rgb8, bgr8 or mono8";
     if (static_cast<int>(m.width()) < min_width_px_ || m.height() < 16) {
       return "frame " + std::to_string(m.width()) + "x" + std::to_string(m.height()) + " is smaller than " +
              std::to_string(min_width_px_) + "x16";
     }
-    std::size_t need = static_cast<std::size_t>(m.step()) * m.height();
-    if (m.step() < m.width() * static_cast<uint32_t>(channels) || m.data().size() < need) {
-      return "data size " + std::to_string(m.data().size()) + " does not match " + std::to_string(m.height()) +
-             " rows of step " + std::to_string(m.step());
-    }
-    cv::Mat view(static_cast<int>(m.height()), static_cast<int>(m.width()), channels == 3 ? CV_8UC3 : CV_8UC1,
-                 const_cast<uint8_t*>(m.data().data()), m.step());
-    if (enc == "rgb8") cv::cvtColor(view, bgr_, cv::COLOR_RGB2BGR);
-    else if (enc == "bgr8") view.copyTo(bgr_);
-    else cv::cvtColor(view, bgr_, cv::COLOR_GRAY2BGR);
-    return "";
+    return image_conversion::to_mat(m, image_conversion::Target::Bgr, bgr_);
   }
 
   void on_image(const sensor_msgs::msg::Image& m) {
@@ -133,11 +121,7 @@ class PathFollower : public Component {
     cv::Mat overlay = draw_debug(bgr_, result_);
     auto img = std::make_shared<sensor_msgs::msg::Image>();
     img->header(src.header());
-    img->width(static_cast<uint32_t>(overlay.cols));
-    img->height(static_cast<uint32_t>(overlay.rows));
-    img->encoding("bgr8");
-    img->step(static_cast<uint32_t>(overlay.cols * 3));
-    img->data().assign(overlay.data, overlay.data + overlay.total() * 3);
+    image_conversion::from_mat(overlay, "bgr8", *img);
     debug_pub_->publish(std::shared_ptr<const sensor_msgs::msg::Image>(img));
   }
 

@@ -1,0 +1,1 @@
+exabot_add_gtest(test_image_conversion SOURCES test_image_conversion.cpp LIBS exabot_image_conversion TIMEOUT 30)
