@@ -297,7 +297,9 @@ void PublisherImpl::publish(std::shared_ptr<const void> msg) {
     std::lock_guard<std::mutex> lock(entry_->mutex);
     for (SubscriptionImpl* s : entry_->local_subscriptions) s->deliver(msg);
   }
-  if (writer_ != nullptr && matched_remote_.load() > 0) {
+  // Serialize only for readers in other processes; a TRANSIENT_LOCAL writer always keeps its
+  // history in DDS so that late joiners elsewhere get it.
+  if (writer_ != nullptr && (matched_remote_.load() > 0 || qos_.durability == QoS::Durability::TransientLocal)) {
     writer_->write(const_cast<void*>(msg.get()));
   }
 }

@@ -30,7 +30,7 @@ namespace exabot::robot_io {
 namespace {
 
 using EventMsg = exabot_msgs::msg::RobotEvent;
-using EventCodes = exabot_msgs::msg::RobotEvent_Constants;
+namespace EventCodes = exabot_msgs::msg::RobotEvent_Constants;
 
 // DriveConfig field (as ConfigError names it) -> our parameter key, where they differ.
 const std::map<std::string, std::string>& field_to_key() {

@@ -91,6 +91,20 @@ std::size_t Probe::odom_count() const {
   return odom.size();
 }
 
+FastClock::FastClock(Context& ctx) {
+  const double speed = ctx.declare<double>("speed", 2.0, {"", "simulated seconds per wall second", 0.1, 100});
+  constexpr int64_t kPeriodNs = 2'000'000;  // 2 ms wall per /clock sample
+  step_ns_ = static_cast<int64_t>(speed * kPeriodNs);
+  pub_ = ctx.create_publisher<rosgraph_msgs::msg::Clock>("/clock");
+  timer_ = ctx.create_wall_timer(std::chrono::nanoseconds(kPeriodNs), [this] {
+    rosgraph_msgs::msg::Clock c;
+    c.clock(Time{sim_ns_}.to_msg());
+    pub_->publish(c);
+    sim_ns_ += step_ns_;
+  });
+}
+
 }  // namespace exabot::robot_io::testing
 
 EXABOT_REGISTER_COMPONENT(exabot::robot_io::testing::Probe)
+EXABOT_REGISTER_COMPONENT(exabot::robot_io::testing::FastClock)

@@ -59,4 +59,16 @@ class Probe : public Component {
   Timer::SharedPtr timer_;
 };
 
+// FastClock: publishes /clock running `speed` simulated seconds per wall second (from 100 s).
+class FastClock : public Component {
+ public:
+  explicit FastClock(Context& ctx);
+
+ private:
+  Publisher<rosgraph_msgs::msg::Clock>::SharedPtr pub_;
+  Timer::SharedPtr timer_;
+  int64_t sim_ns_ = 100'000'000'000;
+  int64_t step_ns_ = 0;
+};
+
 }  // namespace exabot::robot_io::testing

@@ -16,7 +16,7 @@ using namespace exabot::robot_io::testing;
 using namespace std::chrono_literals;
 using exabot::testing::Child;
 using exabot::testing::eventually;
-using Codes = exabot_msgs::msg::RobotEvent_Constants;
+namespace Codes = exabot_msgs::msg::RobotEvent_Constants;
 
 namespace {
 

@@ -15,7 +15,7 @@ using namespace exabot::robot_io::testing;
 using namespace std::chrono_literals;
 using exabot::testing::Child;
 using exabot::testing::eventually;
-using Codes = exabot_msgs::msg::RobotEvent_Constants;
+namespace Codes = exabot_msgs::msg::RobotEvent_Constants;
 
 namespace {
 
@@ -80,7 +80,8 @@ TEST(RobotIoComponentUdp, GivenNoOdometryError_WhenDriving5sAt02_ThenOdomWithin2
     ASSERT_GE(probe->odom_cov_xx.size(), 2u);
     EXPECT_GT(probe->odom_cov_xx.back(), probe->odom_cov_xx.front() + 1e-6);
   }
-  EXPECT_EQ(probe->count_events(Codes::SENSORS_ON), 1);
+  // (SENSORS_ON is checked in-process below: the runtime writes to DDS only while a remote
+  // reader is matched, so the transient_local history does not reach a later process.)
 
   robot_io.signal(SIGTERM);
   EXPECT_EQ(robot_io.wait(10000ms), 0) << robot_io.err();
@@ -130,6 +131,7 @@ TEST(RobotIoComponentUdp, GivenCmdVelStops_ThenZeroSpeedOnTheWireWithinTimeoutAn
   EXPECT_GE(latency_ms, 240.0) << "stopped before the 250 ms timeout";
   EXPECT_LE(latency_ms, 250.0 + 50.0 + 60.0) << "timeout + one 20 Hz tick + scheduling slack";
   EXPECT_EQ(nonzero_after, 0) << "commands are never queued or replayed";
+  EXPECT_EQ(probe->count_events(Codes::SENSORS_ON), 1);
   EXPECT_TRUE(eventually([&] { return probe->count_events(Codes::CMD_TIMEOUT) >= 1; }, 1000ms));
   EXPECT_EQ(probe->count_events(Codes::CMD_TIMEOUT), 1) << "once, not per tick";
 
@@ -167,7 +169,7 @@ TEST(RobotIoComponentUdp, GivenSimulatorKilledAndRestarted_ThenTelemetryLostOnce
   setenv("ROS_DOMAIN_ID", "72", 1);
   const int port = free_udp_port();
   const std::vector<std::string> sim_argv = {EXABOT_SIM_ROBOT, "--udp", std::to_string(port), "--bind", "127.0.0.1"};
-  auto sim = std::make_unique<Child>(Child::spawn(sim_argv));
+  auto sim = spawn_owned(sim_argv);
   Executor ex(parse_composition(
       composition(robot_io_entry("{robot_address: 127.0.0.1, robot_port: " + std::to_string(port) + "}") + probe_entry()),
       "loss.yaml"));
@@ -195,7 +197,7 @@ TEST(RobotIoComponentUdp, GivenSimulatorKilledAndRestarted_ThenTelemetryLostOnce
   EXPECT_EQ(probe->odom_count(), odom_while_lost);
   EXPECT_NE(ex.component("robot_io"), nullptr);
 
-  sim = std::make_unique<Child>(Child::spawn(sim_argv));
+  sim = spawn_owned(sim_argv);
   EXPECT_TRUE(eventually([&] { return probe->count_events(Codes::TELEMETRY_RECOVERED) == 1; }, 5000ms)) << sim->err();
   EXPECT_TRUE(eventually([&] { return probe->odom_count() >= odom_while_lost + 5; }, 3000ms));
   EXPECT_EQ(probe->count_events(Codes::TELEMETRY_LOST), 1);
@@ -212,13 +214,14 @@ TEST(RobotIoComponentUdp, GivenInvalidParameters_ThenTheErrorNamesTheKey) {
   };
   const std::vector<Case> robot_cases = {
       {"{track_width_m: 2.0}", "track_width_m"},            // declared range
-      {"{ir_min_valid_raw: 200}", "ir_min_valid_raw"},      // DriveConfig::validate (outside the table)
+      {"{ir_max_valid_raw: 170}", "ir_max_valid_raw"},      // DriveConfig::validate (beyond the table)
       {"{right_wheel_sign: 0}", "right_wheel_sign"},        // validate: +1 or -1
       {"{max_speed_m_s: 0.0}", "max_speed_m_s"},            // validate: (0, 1.4], named by our key
       {"{robot_address: not.an.address}", "robot_address"}, // link configuration
       {"{ir_table_raw: [10, 5], ir_table_distance_m: [0.3, 0.1]}", "ir_table_raw"},
       {"{ir_table_raw: [10, 50], ir_table_distance_m: [0.3]}", "ir_table_distance_m"},
       {"{link: can}", "link"},
+      {"{link: serial, baud: 1234}", "baud"},              // SerialConfig::validate: not a termios rate
   };
   for (const auto& c : robot_cases) {
     Executor ex(parse_composition(composition(robot_io_entry(c.params)), "bad.yaml"));
@@ -245,4 +248,68 @@ TEST(RobotIoComponentUdp, GivenInvalidParameters_ThenTheErrorNamesTheKey) {
     EXPECT_THROW(ex.start(), ComponentError);
     ex.shutdown();
   }
+}
+
+// GIVEN the simulated robot with a right wheel 3 % larger than nominal (a systematic odometry
+// error) driven by robot_io in one executor
+// WHEN driving 0.2 m/s for 3 s
+// THEN /odom's position error exceeds 2 % of the distance: the 2 % check above can fail.
+TEST(RobotIoComponentUdp, GivenRightWheel3PercentLarger_WhenDriving_ThenOdomErrorExceeds2Percent) {
+  setenv("ROS_DOMAIN_ID", "76", 1);
+  const int port = free_udp_port();
+  Executor ex(parse_composition(
+      composition(sim_entry("{bind_address: 127.0.0.1, right_wheel_scale: 1.03, port: " + std::to_string(port) + "}") +
+                  robot_io_entry("{robot_address: 127.0.0.1, robot_port: " + std::to_string(port) + "}") + probe_entry()),
+      "error.yaml"));
+  ex.start();
+  Probe* probe = probe_of(ex);
+  ASSERT_TRUE(eventually([&] { return probe->odom_count() >= 3; }, 10000ms));
+  probe->linear_mps = 0.2;
+  probe->publishing = true;
+  std::this_thread::sleep_for(3s);
+  probe->publishing = false;
+  std::this_thread::sleep_for(1000ms);
+  const PoseRecord odom = probe->last_odom(), truth = probe->last_truth();
+  const double true_m = std::hypot(truth.x_m, truth.y_m);
+  const double position_error_m = std::hypot(odom.x_m - truth.x_m, odom.y_m - truth.y_m);
+  std::fprintf(stderr, "right wheel +3 %%: true %.3f m, odom-truth %.4f m (%.2f %%)\n", true_m, position_error_m,
+               100 * position_error_m / true_m);
+  EXPECT_GT(true_m, 0.5);
+  EXPECT_GT(position_error_m, 0.02 * true_m);
+  ex.shutdown();
+}
+
+// GIVEN sim_exabot in an executor with use_sim_time and /clock running at 2x the wall clock
+// THEN the emulator follows /clock: twice the telemetry packets per wall second (~20 instead
+// of ~10).
+TEST(RobotIoComponentUdp, GivenUseSimTimeAt2x_ThenTheEmulatorFollowsClock) {
+  setenv("ROS_DOMAIN_ID", "77", 1);
+  const int port = free_udp_port();
+  Executor sim(parse_composition("use_sim_time: true\n" +
+                                     composition(sim_entry("{bind_address: 127.0.0.1, port: " + std::to_string(port) + "}")),
+                                 "sim.yaml"));
+  Executor host(parse_composition(
+      composition(robot_io_entry("{robot_address: 127.0.0.1, robot_port: " + std::to_string(port) + "}") + probe_entry() +
+                  component_entry("clock", EXABOT_PROBE_LIB, "exabot::robot_io::testing::FastClock", "{speed: 2.0}")),
+      "host.yaml"));
+  sim.start();
+  host.start();
+  Probe* probe = probe_of(host);
+  ASSERT_TRUE(eventually([&] { return probe->odom_count() >= 5; }, 10000ms));
+  int before = 0;
+  {
+    std::lock_guard<std::mutex> lock(probe->mutex);
+    before = probe->telemetry;
+  }
+  std::this_thread::sleep_for(2s);
+  int packets = 0;
+  {
+    std::lock_guard<std::mutex> lock(probe->mutex);
+    packets = probe->telemetry - before;
+  }
+  std::fprintf(stderr, "use_sim_time at 2x: %d telemetry packets in 2 s wall\n", packets);
+  EXPECT_GE(packets, 32);
+  EXPECT_LE(packets, 48);
+  host.shutdown();
+  sim.shutdown();
 }
