@@ -30,9 +30,10 @@ foreach(pkg IN LISTS packages)
     # scratch folder, since it also writes code for every included IDL: keep only this file's.
     add_custom_command(
       OUTPUT ${file_outputs}
-      COMMAND ${CMAKE_COMMAND} -E rm -rf ${tmp_dir}
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${tmp_dir} ${gen_dir}/${pkg}/msg
-      COMMAND ${FASTDDSGEN} -typeros2 -cs -replace -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${tmp_dir} ${idl} > ${tmp_dir}.log
+      COMMAND ${CMAKE_COMMAND} -E rm -rf ${tmp_dir} ${tmp_dir}_pp
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${tmp_dir} ${tmp_dir}_pp ${gen_dir}/${pkg}/msg
+      # A private temporary folder per run: parallel fastddsgen runs otherwise share one.
+      COMMAND ${FASTDDSGEN} -typeros2 -cs -replace -t ${tmp_dir}_pp -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${tmp_dir} ${idl} > ${tmp_dir}.log
       COMMAND ${CMAKE_COMMAND} -E copy ${copies} ${gen_dir}/${pkg}/msg/
       DEPENDS ${all_idl}
       COMMENT "fastddsgen: ${pkg}/msg/${name}.idl"

@@ -112,6 +112,10 @@ Runtime::Runtime(const RuntimeOptions& options)
       auto udp = std::make_shared<UDPv4TransportDescriptor>();
       udp->sendBufferSize = 4 * 1024 * 1024;
       udp->receiveBufferSize = 4 * 1024 * 1024;
+      // ROS_LOCALHOST_ONLY=1, as in ROS 2: traffic stays on the loopback interface.
+      if (const char* lo = std::getenv("ROS_LOCALHOST_ONLY"); lo != nullptr && std::string(lo) == "1") {
+        udp->interfaceWhiteList.emplace_back("127.0.0.1");
+      }
       pqos.transport().user_transports.push_back(udp);
     }
     pqos.transport().send_socket_buffer_size = 4 * 1024 * 1024;

@@ -25,3 +25,8 @@ foreach(f IN LISTS _compositions)
   add_test(NAME params_check_${n} COMMAND exabot_executor ${f} --check WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(params_check_${n} PROPERTIES ENVIRONMENT "ROS_DOMAIN_ID=99" TIMEOUT 60)
 endforeach()
+
+# A second DDS vendor (Cyclone DDS) as stand-in for ROS 2 tools, and two hosts in network
+# namespaces (netns uses the probe component of interop).
+add_subdirectory(interop)
+add_subdirectory(netns)

@@ -16,5 +16,7 @@ exabot_add_library(exabot_path_follower_core
   PUBLIC_LIBS ${OpenCV_LIBS}
   PRIVATE_LIBS Eigen3::Eigen)
 
-# Optional CUDA Quick shift: only when EXABOT_WITH_CUDA is set and a CUDA compiler exists.
-# Not written yet (no CUDA on the development machine); the CPU version is the reference.
+# ---- Optional CUDA Quick shift (cuda/): target exabot_path_follower_cuda only when
+# EXABOT_WITH_CUDA is ON and a working CUDA compiler is found; otherwise one STATUS line says why.
+add_subdirectory(cuda)
+# ---- end of the optional CUDA block

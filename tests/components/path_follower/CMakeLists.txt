@@ -11,3 +11,12 @@ if(TARGET exabot_path_follower_component)
     EXABOT_PATH_FOLLOWER_LIB="$<TARGET_FILE:exabot_path_follower_component>")
   add_dependencies(test_path_follower_component exabot_path_follower_component)
 endif()
+
+# ---- Optional CUDA Quick shift: only when components/path_follower/core/cuda built its library.
+# The GPU cases skip (GTEST_SKIP with the runtime's reason) where no device is present; the
+# device code is also checked on the host against the CPU oracle, which needs no GPU.
+if(TARGET exabot_path_follower_cuda)
+  exabot_add_gtest(test_quick_shift_cuda SOURCES test_quick_shift_cuda.cpp
+    LIBS exabot_path_follower_cuda exabot_path_follower_core ${OpenCV_LIBS} TIMEOUT 120)
+endif()
+# ---- end of the optional CUDA block

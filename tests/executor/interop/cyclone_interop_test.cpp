@@ -23,20 +23,21 @@ namespace fs = std::filesystem;
 using exabot::test::ChildProcess;
 using exabot::test::TempDir;
 
-// Cyclone restricted to the loopback interface, without multicast (lo has none here), finding
-// the executor by unicast SPDP to 127.0.0.1 (ports of participant indices 0..9). Fast DDS
-// answers to the unicast locators Cyclone announces. Traffic never leaves the host.
-const char* kCycloneLoopbackConfig =
-    "<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>"
-    "<AllowMulticast>false</AllowMulticast></General>"
-    "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
-    "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>";
+// What works here (Cyclone 0.10.2 <-> Fast DDS 2.9.1 on one host): Cyclone on its default
+// interface (the first non-loopback one) with multicast for SPDP discovery only, so that user
+// data (1.2 MB frames) goes unicast and stays inside the host. Restricting Cyclone to `lo` with a
+// unicast peer 127.0.0.1 does not work: Cyclone receives the executor's SPDP but drops the
+// participant ("no unicast address"), because Fast DDS announces only non-loopback locators when
+// another interface is up.
+const char* kCycloneConfig = "<General><AllowMulticast>spdp</AllowMulticast></General>";
 
 // A Cyclone DDS participant on `domain`; deletes everything it made at scope exit.
 class CycloneParticipant {
  public:
   explicit CycloneParticipant(dds_domainid_t domain) {
-    domain_ = dds_create_domain(domain, kCycloneLoopbackConfig);
+    // EXABOT_INTEROP_CYCLONE_CONFIG replaces the configuration (to experiment with other set-ups).
+    const char* env = std::getenv("EXABOT_INTEROP_CYCLONE_CONFIG");
+    domain_ = dds_create_domain(domain, env != nullptr ? env : kCycloneConfig);
     participant_ = dds_create_participant(domain, nullptr, nullptr);
   }
   ~CycloneParticipant() {

@@ -34,6 +34,20 @@ fs::path find_ip() {
   return {};
 }
 
+// Removes exabot_a_<pid> / exabot_b_<pid> namespaces left by a run of this test that was
+// killed (SIGKILL skips the destructors); a namespace of a live process is left alone.
+void remove_stale_namespaces(const fs::path& ip, const fs::path& log) {
+  std::error_code ec;
+  for (auto& e : fs::directory_iterator("/var/run/netns", ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("exabot_a_", 0) != 0 && n.rfind("exabot_b_", 0) != 0) continue;
+    const std::string pid = n.substr(9);
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (fs::exists("/proc/" + pid)) continue;
+    sh(ip.string() + " netns del " + n, log);
+  }
+}
+
 // Two namespaces a and b, veth a<->b with 10.<subnet>.1 and .2; removed at scope exit (which
 // also destroys the veth pair).
 class NetnsPair {
@@ -82,12 +96,13 @@ class NetnsPair {
   }
   // Bytes received by b's veth end, read inside b (-1 if unreadable).
   long long rx_bytes_b() const {
-    fs::path out = log_.parent_path() / "rx_bytes";
-    sh(ip_.string() + " netns exec " + ns_b_ + " cat /sys/class/net/" + veth_b_ + "/statistics/rx_bytes > " + out.string(), log_);
-    std::ifstream in(out);
+    const std::string cmd = ip_.string() + " netns exec " + ns_b_ + " cat /sys/class/net/" + veth_b_ + "/statistics/rx_bytes";
+    FILE* p = ::popen(cmd.c_str(), "r");
+    if (p == nullptr) return -1;
     long long v = -1;
-    in >> v;
-    return in ? v : -1;
+    if (std::fscanf(p, "%lld", &v) != 1) v = -1;
+    ::pclose(p);
+    return v;
   }
   const std::string& ns_a() const { return ns_a_; }
   const std::string& ns_b() const { return ns_b_; }
@@ -122,6 +137,7 @@ TEST(TwoHosts, GivenExecutorsInTwoNetworkNamespaces_WhenCameraPublishes_ThenFram
   TempDir tmp("exabot_netns_");
   const fs::path setup_log = tmp.path() / "setup.log";
   // GIVEN two namespaces joined by a veth pair.
+  remove_stale_namespaces(ip, setup_log);
   NetnsPair net(ip, setup_log);
   const std::string failed = net.create();
   if (!failed.empty()) {

@@ -1,0 +1,407 @@
+// exabot_bench_transport: latency, loss and CPU of camera frames through the component runtime.
+//   (a) in_process:       FramePublisher and FrameReceiver in one exabot::Executor (this process)
+//   (b) inter_process:    FramePublisher in a child exabot_executor, receiver here, camera profile
+//   (c) fastdds_default:  as (b) with Fast DDS' built-in transports ("default" profile)
+// Results on stdout (a table) and in --json FILE; progress on stderr.
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "exabot/bench_transport/latency_stats.hpp"
+#include "exabot/executor/executor.hpp"
+
+namespace fs = std::filesystem;
+using exabot::bench_transport::LatencySummary;
+
+namespace {
+
+const char* kUsage = R"(usage: exabot_bench_transport [--json FILE] [--duration-s S] [--rate-hz HZ]
+                              [--width PX] [--height PX] [--modes LIST] [--domain ID]
+                              [--reader best_effort|reliable] [--warmup-frames N] [--keep DIR]
+
+Publishes numbered rgb8 frames (header.stamp = system time) and measures latency
+(receive time - stamp), loss and CPU time in three set-ups:
+  in_process       publisher and receiver in one executor in this process (zero-copy path)
+  inter_process    publisher in a child exabot_executor, camera transport (UDPv4 + 16 MiB SHM)
+  fastdds_default  publisher in a child exabot_executor, Fast DDS built-in transports
+Both sides use the camera QoS preset (RELIABLE writer, BEST_EFFORT reader, depth 2);
+--reader reliable makes the receiver RELIABLE (lost fragments are resent: less loss, more latency).
+
+options:
+  --json FILE     also write the results as JSON (atomically)
+  --duration-s S  seconds of frames per set-up (default 10)
+  --rate-hz HZ    frames per second (default 30)
+  --width PX      frame width (default 640)
+  --height PX     frame height (default 480)
+  --modes LIST    comma-separated subset of in_process,inter_process,fastdds_default (default: all)
+  --domain ID     DDS domain (default: $ROS_DOMAIN_ID, else 60 + pid % 40)
+  --reader KIND   best_effort (default, the camera preset) or reliable
+  --warmup-frames N  frames published before the measured ones and left out of the numbers
+                  (default 10: the first frames pay for segment set-up, first allocations and
+                  history growth; their worst latency is reported as warmup_max_ms)
+  --keep DIR      keep the per-frame records ("seq latency_ns same_pointer intact" lines) and
+                  the publisher logs in DIR (default: a temporary folder, removed)
+  --help          this text
+
+Results: p50_ms, p99_ms, max_ms (latency percentiles), lost (frames never received),
+copies_per_frame, cpu_s (user + system CPU of every process involved).)";
+
+struct Options {
+  std::string json;
+  double duration_s = 10.0;
+  double rate_hz = 30.0;
+  int width = 640, height = 480;
+  std::vector<std::string> modes{"in_process", "inter_process", "fastdds_default"};
+  int domain = -1;
+  bool reliable_reader = false;
+  std::string keep_dir;
+  int warmup_frames = 10;
+};
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+double parse_number(const std::string& flag, const std::string& v, double lo, double hi) {
+  char* end = nullptr;
+  double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(d))
+    throw UsageError(flag + ": expected a number, got '" + v + "'");
+  if (d < lo || d > hi) {
+    std::ostringstream os;
+    os << flag << ": " << v << " is out of range [" << lo << ", " << hi << "]";
+    throw UsageError(os.str());
+  }
+  return d;
+}
+
+Options parse_args(int argc, char** argv, bool& help) {
+  Options o;
+  std::vector<std::string> a(argv + 1, argv + argc);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    auto value = [&]() -> std::string {
+      if (i + 1 >= a.size()) throw UsageError(a[i] + " needs a value");
+      return a[++i];
+    };
+    if (a[i] == "--help" || a[i] == "-h") {
+      help = true;
+    } else if (a[i] == "--json") {
+      o.json = value();
+    } else if (a[i] == "--duration-s") {
+      o.duration_s = parse_number("--duration-s", value(), 0.1, 3600);
+    } else if (a[i] == "--rate-hz") {
+      o.rate_hz = parse_number("--rate-hz", value(), 0.1, 1000);
+    } else if (a[i] == "--width") {
+      o.width = static_cast<int>(parse_number("--width", value(), 1, 8192));
+    } else if (a[i] == "--height") {
+      o.height = static_cast<int>(parse_number("--height", value(), 1, 8192));
+    } else if (a[i] == "--domain") {
+      o.domain = static_cast<int>(parse_number("--domain", value(), 0, 232));
+    } else if (a[i] == "--warmup-frames") {
+      o.warmup_frames = static_cast<int>(parse_number("--warmup-frames", value(), 0, 100000));
+    } else if (a[i] == "--keep") {
+      o.keep_dir = value();
+    } else if (a[i] == "--reader") {
+      std::string k = value();
+      if (k != "best_effort" && k != "reliable") throw UsageError("--reader: expected best_effort or reliable, got '" + k + "'");
+      o.reliable_reader = k == "reliable";
+    } else if (a[i] == "--modes") {
+      o.modes.clear();
+      std::stringstream ss(value());
+      std::string m;
+      while (std::getline(ss, m, ',')) {
+        if (m != "in_process" && m != "inter_process" && m != "fastdds_default")
+          throw UsageError("--modes: unknown mode '" + m + "' (in_process, inter_process, fastdds_default)");
+        o.modes.push_back(m);
+      }
+      if (o.modes.empty()) throw UsageError("--modes: empty list");
+    } else {
+      throw UsageError("unknown argument '" + a[i] + "' (see --help)");
+    }
+  }
+  return o;
+}
+
+double cpu_seconds(const rusage& r) {
+  return static_cast<double>(r.ru_utime.tv_sec + r.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(r.ru_utime.tv_usec + r.ru_stime.tv_usec);
+}
+double self_cpu() {
+  rusage r{};
+  getrusage(RUSAGE_SELF, &r);
+  return cpu_seconds(r);
+}
+double children_cpu() {
+  rusage r{};
+  getrusage(RUSAGE_CHILDREN, &r);
+  return cpu_seconds(r);
+}
+
+struct ModeResult {
+  std::string name;
+  LatencySummary s;
+  double warmup_max_ms = 0;  // worst latency of the warm-up frames (left out of s)
+  double copies_per_frame = 0;
+  std::string copies_note;
+  double cpu_s = 0;
+  double wall_s = 0;
+};
+
+std::string component_yaml(const std::string& name, const std::string& cls, const std::string& params) {
+  return "  - name: " + name + "\n    plugin: {library: exabot_bench_transport_component, class: exabot::bench_transport::" +
+         cls + "}\n    parameters: {" + params + "}\n    remappings: {image: /bench/image}\n";
+}
+
+std::string publisher_params(const Options& o, uint64_t frames) {
+  std::ostringstream os;
+  os << "width: " << o.width << ", height: " << o.height << ", rate_hz: " << o.rate_hz
+     << ", frames: " << frames + static_cast<uint64_t>(o.warmup_frames)
+     << ", wait_for_subscribers: 1, settle_s: 1.0, linger_s: 0.5";
+  return os.str();
+}
+
+std::string receiver_params(const Options& o, const fs::path& records, uint64_t frames) {
+  return "result_file: \"" + records.string() + "\", expected_frames: " + std::to_string(frames + static_cast<uint64_t>(o.warmup_frames)) +
+         ", reliable: " + (o.reliable_reader ? "true" : "false");
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw std::runtime_error("the receiver wrote no results to " + p.string());
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Summary of the measured frames (seq >= warm-up, renumbered from 0); the warm-up frames'
+// worst latency goes to r.warmup_max_ms.
+void summarize_measured(ModeResult& r, const Options& o, const fs::path& records, uint64_t frames) {
+  const uint64_t warm = static_cast<uint64_t>(o.warmup_frames);
+  std::vector<exabot::bench_transport::FrameRecord> measured;
+  for (auto rec : exabot::bench_transport::parse_records(read_file(records))) {
+    if (rec.seq < warm) {
+      r.warmup_max_ms = std::max(r.warmup_max_ms, static_cast<double>(rec.latency_ns) * 1e-6);
+      continue;
+    }
+    rec.seq -= warm;
+    measured.push_back(rec);
+  }
+  r.s = exabot::bench_transport::summarize(measured, frames);
+}
+
+fs::path executor_program() {
+  std::error_code ec;
+  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  fs::path p = exe.parent_path() / "exabot_executor";
+  if (ec || !fs::exists(p)) throw std::runtime_error("exabot_executor not found beside this program (" + p.string() + ")");
+  return p;
+}
+
+ModeResult run_in_process(const Options& o, uint64_t frames, const fs::path& dir) {
+  const fs::path records = dir / "in_process.records";
+  std::string yaml = "name: bench_in_process\nthreads: 2\ntransport: camera\nannounce_ros_graph: false\ncomponents:\n" +
+                     component_yaml("publisher", "FramePublisher", publisher_params(o, frames)) +
+                     component_yaml("receiver", "FrameReceiver",
+                                    receiver_params(o, records, frames));
+  const double cpu0 = self_cpu();
+  const auto t0 = std::chrono::steady_clock::now();
+  {
+    exabot::Executor ex(exabot::parse_composition(yaml, "in_process"));
+    ex.load();
+    ex.start();
+    int code = ex.spin();  // the publisher asks for the shutdown after its last frame
+    ex.shutdown();
+    if (code != 0) throw std::runtime_error("in_process: the publisher ended with code " + std::to_string(code));
+  }
+  ModeResult r;
+  r.name = "in_process";
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.cpu_s = self_cpu() - cpu0;
+  summarize_measured(r, o, records, frames);
+  if (r.s.pointer_known != r.s.received + r.s.duplicates)
+    throw std::runtime_error("in_process: the receiver could not check " +
+                             std::to_string(r.s.received + r.s.duplicates - r.s.pointer_known) + " frames' pointers");
+  // A frame that reached the receiver as another object was copied at least once.
+  r.copies_per_frame = r.s.pointer_known == 0 ? 0 : static_cast<double>(r.s.copied) / static_cast<double>(r.s.pointer_known);
+  r.copies_note = "frames whose pointer differs from the published one / frames received";
+  return r;
+}
+
+ModeResult run_inter_process(const Options& o, uint64_t frames, const fs::path& dir, const std::string& name,
+                             const std::string& transport) {
+  const fs::path records = dir / (name + ".records");
+  const fs::path child_yaml = dir / (name + "_publisher.yaml");
+  const fs::path child_log = dir / (name + "_publisher.log");
+  {
+    std::ofstream y(child_yaml);
+    y << "name: bench_publisher\nthreads: 2\ntransport: " << transport << "\nannounce_ros_graph: false\ncomponents:\n"
+      << component_yaml("publisher", "FramePublisher", publisher_params(o, frames));
+    if (!y) throw std::runtime_error("cannot write " + child_yaml.string());
+  }
+  std::string yaml = "name: bench_receiver\nthreads: 2\ntransport: " + transport +
+                     "\nannounce_ros_graph: false\ncomponents:\n" +
+                     component_yaml("receiver", "FrameReceiver",
+                                    receiver_params(o, records, frames));
+  const std::string program = executor_program().string();
+  const double cpu0 = self_cpu();
+  const double child_cpu0 = children_cpu();
+  const auto t0 = std::chrono::steady_clock::now();
+  int child_code = -1;
+  {
+    exabot::Executor ex(exabot::parse_composition(yaml, name));
+    ex.load();
+    ex.start();
+    pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error("fork failed: " + std::string(std::strerror(errno)));
+    if (pid == 0) {
+      FILE* f = std::freopen(child_log.c_str(), "w", stdout);
+      if (f != nullptr) dup2(fileno(stdout), 2);
+      execl(program.c_str(), program.c_str(), child_yaml.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    // The child ends itself after its last frame; give it the run time plus discovery slack.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.duration_s + 30.0);
+    int status = 0;
+    while (true) {
+      pid_t w = waitpid(pid, &status, WNOHANG);
+      if (w == pid) break;
+      if (std::chrono::steady_clock::now() > deadline) {
+        std::cerr << name << ": the publisher did not finish in time; killing it\n";
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    child_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // frames still in flight
+    ex.shutdown();
+  }
+  if (child_code != 0) {
+    throw std::runtime_error(name + ": the publisher process ended with code " + std::to_string(child_code) +
+                             " (log: " + child_log.string() + ")");
+  }
+  ModeResult r;
+  r.name = name;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.cpu_s = (self_cpu() - cpu0) + (children_cpu() - child_cpu0);
+  summarize_measured(r, o, records, frames);
+  // What this path does to each frame's bytes: the runtime serializes the message once into the
+  // DataWriter's CDR payload and the reader deserializes it once into a new message. Copies
+  // inside Fast DDS' transports (into the shared-memory segment; UDP sockets and fragment
+  // reassembly) are not counted.
+  r.copies_per_frame = 2;
+  r.copies_note = "1 serialization (publish -> DataWriter::write) + 1 deserialization (take_next_sample); transport-internal copies not counted";
+  return r;
+}
+
+std::string json_number(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+std::string to_json(const Options& o, const std::vector<ModeResult>& results) {
+  std::ostringstream os;
+  os << "{\n  \"frames_per_run\": " << static_cast<uint64_t>(std::llround(o.duration_s * o.rate_hz))
+     << ",\n  \"width\": " << o.width << ",\n  \"height\": " << o.height << ",\n  \"rate_hz\": " << json_number(o.rate_hz)
+     << ",\n  \"reader\": \"" << (o.reliable_reader ? "reliable" : "best_effort") << "\""
+     << ",\n  \"warmup_frames\": " << o.warmup_frames;
+  for (const auto& r : results) {
+    os << ",\n  \"" << r.name << "\": {\"p50_ms\": " << json_number(r.s.p50_ms) << ", \"p99_ms\": " << json_number(r.s.p99_ms)
+       << ", \"max_ms\": " << json_number(r.s.max_ms) << ", \"mean_ms\": " << json_number(r.s.mean_ms)
+       << ", \"lost\": " << r.s.lost << ", \"received\": " << r.s.received << ", \"duplicates\": " << r.s.duplicates
+       << ", \"corrupt\": " << r.s.corrupt << ", \"copies_per_frame\": " << json_number(r.copies_per_frame)
+       << ", \"copies_counted\": \"" << r.copies_note << "\", \"cpu_s\": " << json_number(r.cpu_s)
+       << ", \"warmup_max_ms\": " << json_number(r.warmup_max_ms) << ", \"wall_s\": " << json_number(r.wall_s) << "}";
+  }
+  os << "\n}\n";
+  return os.str();
+}
+
+void write_json_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  FILE* f = std::fopen(tmp.c_str(), "w");
+  if (f == nullptr) throw std::runtime_error("--json: cannot write '" + tmp + "': " + std::strerror(errno));
+  bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  ok = std::fflush(f) == 0 && ok;
+  ok = fsync(fileno(f)) == 0 && ok;
+  ok = std::fclose(f) == 0 && ok;
+  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error("--json: cannot write '" + path + "': " + std::strerror(errno));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  try {
+    bool help = false;
+    o = parse_args(argc, argv, help);
+    if (help) {
+      std::cout << kUsage << "\n";
+      return 0;
+    }
+  } catch (const UsageError& e) {
+    std::cerr << "exabot_bench_transport: " << e.what() << "\n";
+    return 2;
+  }
+  if (o.domain < 0) {
+    const char* env = std::getenv("ROS_DOMAIN_ID");
+    o.domain = env != nullptr && *env != '\0' ? std::atoi(env) : 60 + static_cast<int>(getpid() % 40);
+  }
+  // Both this process and the child executor read it (it overrides the compositions' domain).
+  setenv("ROS_DOMAIN_ID", std::to_string(o.domain).c_str(), 1);
+  if (!std::getenv("EXABOT_LOG_LEVEL")) exabot::Logger::set_level(exabot::LogLevel::Warn);
+  const uint64_t frames = static_cast<uint64_t>(std::llround(o.duration_s * o.rate_hz));
+  std::error_code ec;
+  fs::path dir = o.keep_dir.empty() ? fs::temp_directory_path() / ("exabot_bench_transport_" + std::to_string(getpid()))
+                                    : fs::path(o.keep_dir);
+  fs::create_directories(dir, ec);
+  if (ec) {
+    std::cerr << "exabot_bench_transport: cannot create folder '" << dir.string() << "': " << ec.message() << "\n";
+    return 2;
+  }
+  std::vector<ModeResult> results;
+  int rc = 0;
+  try {
+    for (const auto& m : o.modes) {
+      std::cerr << "exabot_bench_transport: " << m << ": " << frames << " frames " << o.width << "x" << o.height
+                << " rgb8 at " << o.rate_hz << " Hz, domain " << o.domain << " ...\n";
+      if (m == "in_process") results.push_back(run_in_process(o, frames, dir));
+      else if (m == "inter_process") results.push_back(run_inter_process(o, frames, dir, m, "camera"));
+      else results.push_back(run_inter_process(o, frames, dir, m, "default"));
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "exabot_bench_transport: " << e.what() << "\n";
+    rc = 1;
+  }
+  std::printf("%-16s %9s %9s %9s %9s %6s %7s %7s\n", "mode", "p50_ms", "p99_ms", "max_ms", "mean_ms", "lost", "copies", "cpu_s");
+  for (const auto& r : results) {
+    std::printf("%-16s %9.3f %9.3f %9.3f %9.3f %6llu %7.2f %7.2f\n", r.name.c_str(), r.s.p50_ms, r.s.p99_ms, r.s.max_ms,
+                r.s.mean_ms, static_cast<unsigned long long>(r.s.lost), r.copies_per_frame, r.cpu_s);
+  }
+  if (!o.json.empty()) {
+    try {
+      write_json_atomically(o.json, to_json(o, results));
+    } catch (const std::exception& e) {
+      std::cerr << "exabot_bench_transport: " << e.what() << "\n";
+      rc = 1;
+    }
+  }
+  if (rc == 0 && o.keep_dir.empty()) fs::remove_all(dir, ec);
+  return rc;
+}
