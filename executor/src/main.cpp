@@ -26,6 +26,7 @@ environment:
   ROS_DOMAIN_ID          DDS domain (overrides the file's 'domain'), as in ROS 2
   EXABOT_COMPONENT_PATH  ':'-separated folders searched first for component libraries
   EXABOT_LOG_LEVEL       debug | info | warn | error
+  ROS_LOCALHOST_ONLY     1: keep DDS traffic on the loopback interface, as in ROS 2
 
 exit status: 0 on a clean shutdown, 1 on a composition, parameter or load error, 2 on bad usage.)";
 
