@@ -1,0 +1,69 @@
+#pragma once
+// Velocity command arbitration (DESIGN.md, like ROS's twist_mux): teleoperation always wins
+// while its commands are fresh; otherwise the command of the primitive the mission made
+// active (/mission/active_primitive), while fresh; otherwise zero. Middleware-free: times are
+// seconds on any monotonic clock, commands plain structs.
+
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace exabot::cmd_mux {
+
+class ConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+struct VelocityCommand {
+  double linear_mps = 0.0;     // forward, base_link
+  double angular_radps = 0.0;  // counter-clockwise
+};
+
+struct MuxConfig {
+  double teleop_timeout_s = 0.5;     // teleop wins for this long after its last command; (0, 60]
+  double primitive_timeout_s = 0.5;  // a primitive's command older than this is stale; (0, 60]
+  std::vector<std::string> primitives{"path_follower", "landmark_navigator"};  // names, unique,
+                                     // non-empty, not "teleop"
+  void validate() const;  // throws ConfigError naming the field
+};
+
+enum class Source { kNone, kTeleop, kPrimitive };
+
+struct Selection {
+  Source source = Source::kNone;
+  std::string name;         // "teleop", the primitive's name, or "" (nothing fresh: zero)
+  VelocityCommand command;  // zero when source == kNone
+};
+
+class CmdMux {
+ public:
+  explicit CmdMux(MuxConfig config = {});  // throws ConfigError
+
+  void teleop(const VelocityCommand& command, double now_s);
+  // Returns false for a name not in config.primitives (the command is ignored).
+  bool primitive(const std::string& name, const VelocityCommand& command, double now_s);
+  // "" (or "none") selects no primitive; an unknown name selects none and returns false.
+  bool set_active(const std::string& name);
+  const std::string& active() const { return active_; }
+
+  Selection select(double now_s) const;
+  const MuxConfig& config() const { return config_; }
+
+ private:
+  struct Input {
+    VelocityCommand command;
+    std::optional<double> stamp_s;
+  };
+  MuxConfig config_;
+  Input teleop_;
+  std::vector<Input> primitives_;  // parallel to config_.primitives
+  std::string active_;
+  int active_index_ = -1;
+};
+
+const char* to_string(Source source);
+
+}  // namespace exabot::cmd_mux

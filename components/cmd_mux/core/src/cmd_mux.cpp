@@ -1,0 +1,84 @@
+#include "exabot/cmd_mux/cmd_mux.hpp"
+
+#include <algorithm>
+
+namespace exabot::cmd_mux {
+
+void MuxConfig::validate() const {
+  if (!(teleop_timeout_s > 0.0 && teleop_timeout_s <= 60.0)) {
+    throw ConfigError("teleop_timeout_s: must be in (0, 60] s, got " + std::to_string(teleop_timeout_s));
+  }
+  if (!(primitive_timeout_s > 0.0 && primitive_timeout_s <= 60.0)) {
+    throw ConfigError("primitive_timeout_s: must be in (0, 60] s, got " + std::to_string(primitive_timeout_s));
+  }
+  for (std::size_t i = 0; i < primitives.size(); ++i) {
+    const std::string& p = primitives[i];
+    if (p.empty() || p == "teleop" || p == "none") {
+      throw ConfigError("primitives: '" + p + "' is not a valid primitive name");
+    }
+    if (std::find(primitives.begin(), primitives.begin() + static_cast<std::ptrdiff_t>(i), p) !=
+        primitives.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw ConfigError("primitives: '" + p + "' is listed twice");
+    }
+  }
+}
+
+CmdMux::CmdMux(MuxConfig config) : config_(std::move(config)) {
+  config_.validate();
+  primitives_.resize(config_.primitives.size());
+}
+
+void CmdMux::teleop(const VelocityCommand& command, double now_s) { teleop_ = Input{command, now_s}; }
+
+bool CmdMux::primitive(const std::string& name, const VelocityCommand& command, double now_s) {
+  const auto it = std::find(config_.primitives.begin(), config_.primitives.end(), name);
+  if (it == config_.primitives.end()) return false;
+  primitives_[static_cast<std::size_t>(it - config_.primitives.begin())] = Input{command, now_s};
+  return true;
+}
+
+bool CmdMux::set_active(const std::string& name) {
+  if (name.empty() || name == "none") {
+    active_.clear();
+    active_index_ = -1;
+    return true;
+  }
+  const auto it = std::find(config_.primitives.begin(), config_.primitives.end(), name);
+  if (it == config_.primitives.end()) {
+    active_.clear();
+    active_index_ = -1;
+    return false;
+  }
+  active_ = name;
+  active_index_ = static_cast<int>(it - config_.primitives.begin());
+  return true;
+}
+
+Selection CmdMux::select(double now_s) const {
+  // A stamp in the future (clock jump) counts as fresh; age is measured forward only.
+  auto fresh = [now_s](const Input& in, double timeout_s) {
+    return in.stamp_s.has_value() && now_s - *in.stamp_s <= timeout_s;
+  };
+  Selection s;
+  if (fresh(teleop_, config_.teleop_timeout_s)) {
+    s.source = Source::kTeleop;
+    s.name = "teleop";
+    s.command = teleop_.command;
+  } else if (active_index_ >= 0 && fresh(primitives_[static_cast<std::size_t>(active_index_)], config_.primitive_timeout_s)) {
+    s.source = Source::kPrimitive;
+    s.name = active_;
+    s.command = primitives_[static_cast<std::size_t>(active_index_)].command;
+  }
+  return s;
+}
+
+const char* to_string(Source source) {
+  switch (source) {
+    case Source::kNone: return "none";
+    case Source::kTeleop: return "teleop";
+    case Source::kPrimitive: return "primitive";
+  }
+  return "none";
+}
+
+}  // namespace exabot::cmd_mux

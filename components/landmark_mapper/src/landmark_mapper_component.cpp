@@ -1,0 +1,269 @@
+// landmark_mapper: teaches a landmark map (thesis 5.3.3, Algorithm 4) from camera frames,
+// odometry and teach commands, and writes it with maps::save_map.
+//
+// Subscribes `image_raw` (sensor_msgs/Image, camera QoS), `odom` (nav_msgs/Odometry),
+// `/teach/command` (exabot_msgs/TeachCommand: START_SEGMENT, END_SEGMENT, SAVE_MAP, STOP).
+// Publishes `~/status` (std_msgs/String, one "key=value ..." line per processed frame and per
+// command: tracked-landmark counts of the current segment).
+//
+// Each frame gets the odometer and heading interpolated at its own stamp; a frame newer than
+// the latest odometry waits (up to odom_wait_ms) for the pose that covers it. Only the newest
+// waiting frame is processed; replaced ones are counted as skipped. Feature extraction and
+// Algorithm 4 run on the executor strand, never on a DDS thread.
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "exabot/executor/component.hpp"
+#include "exabot/features/features.hpp"
+#include "exabot/maps/map_storage.hpp"
+#include "exabot/teach_replay/odometry_history.hpp"
+#include "exabot/teach_replay/teacher.hpp"
+
+namespace exabot::landmark_mapper {
+
+namespace {
+namespace TC = exabot_msgs::msg::TeachCommand_Constants;
+
+// Wraps (does not copy) an rgb8/bgr8/mono8 message as a grey image in `gray`; false otherwise.
+bool image_to_gray(const sensor_msgs::msg::Image& msg, cv::Mat& gray) {
+  const int rows = static_cast<int>(msg.height());
+  const int cols = static_cast<int>(msg.width());
+  const std::string& enc = msg.encoding();
+  const int channels = enc == "mono8" ? 1 : (enc == "rgb8" || enc == "bgr8") ? 3 : 0;
+  if (channels == 0 || rows <= 0 || cols <= 0 || msg.step() < static_cast<uint32_t>(cols * channels) ||
+      msg.data().size() < static_cast<std::size_t>(msg.step()) * rows) {
+    return false;
+  }
+  cv::Mat view(rows, cols, channels == 1 ? CV_8UC1 : CV_8UC3, const_cast<uint8_t*>(msg.data().data()), msg.step());
+  if (channels == 1) {
+    gray = view;
+  } else {
+    cv::cvtColor(view, gray, enc == "rgb8" ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
+  }
+  return true;
+}
+
+double yaw_of(const geometry_msgs::msg::Quaternion& q) {
+  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+}
+}  // namespace
+
+class LandmarkMapper : public Component {
+ public:
+  explicit LandmarkMapper(Context& ctx) : ctx_(ctx) {
+    map_path_ = ctx.declare<std::string>("map_path", "",
+        {"", "map directory written on SAVE_MAP without argument and at shutdown (empty: only SAVE_MAP with argument)"});
+    save_on_stop_ = ctx.declare<bool>("save_on_stop", true, {"", "write the map to map_path at shutdown if it changed"});
+    const std::string detector = ctx.declare<std::string>("detector", "star",
+        ParamInfo("", "keypoint detector (thesis: STAR)").one_of(features::detector_names()));
+    const std::string extractor = ctx.declare<std::string>("extractor", "brief",
+        ParamInfo("", "32-byte binary descriptor (thesis: BRIEF)").one_of({"brief", "grief", "orb"}));
+    max_features_ = static_cast<int>(ctx.declare<int64_t>("max_features", 1000,
+        {"", "strongest keypoints kept per frame", 1, 100000}));
+    teach_replay::TeachConfig teach;
+    teach.ratio = static_cast<float>(ctx.declare<double>("ratio", 0.8, {"", "ratio test: best < ratio x second (thesis 5.3.3)", 0.01, 1.0}));
+    teach.min_count_to_keep = static_cast<unsigned>(ctx.declare<int64_t>("min_count_to_keep", 1,
+        {"frames", "landmarks seen in fewer frames are not stored", 1, 1000}));
+    odom_wait_ms_ = ctx.declare<double>("odom_wait_ms", 100.0,
+        {"ms", "how long a frame newer than the latest odometry waits for it", 0.0, 2000.0});
+    try {
+      detector_ = features::make_detector(detector);
+      extractor_ = features::make_extractor(extractor);
+      mapper_ = std::make_unique<teach_replay::Mapper>(teach, detector + "_" + extractor + "32");
+    } catch (const std::exception& e) {
+      throw ComponentError("component '" + ctx.name() + "'", e.what());
+    }
+    if (extractor_->descriptor_bytes() != 32 || extractor_->norm_type() != cv::NORM_HAMMING) {
+      throw ParameterError(ctx.name(), "extractor", "'" + extractor + "' is not a 32-byte binary descriptor");
+    }
+    status_pub_ = ctx.create_publisher<std_msgs::msg::String>("~/status");
+    image_sub_ = ctx.create_subscription<sensor_msgs::msg::Image>(
+        "image_raw", QoS::camera(), [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { on_image(std::move(m)); });
+    odom_sub_ = ctx.create_subscription<nav_msgs::msg::Odometry>(
+        "odom", QoS::default_profile(), [this](std::shared_ptr<const nav_msgs::msg::Odometry> m) { on_odom(*m); });
+    command_sub_ = ctx.create_subscription<exabot_msgs::msg::TeachCommand>(
+        "/teach/command", QoS::default_profile(),
+        [this](std::shared_ptr<const exabot_msgs::msg::TeachCommand> m) { on_command(*m); });
+    wait_timer_ = ctx.create_wall_timer(std::chrono::milliseconds(20), [this] { schedule_if_ready(); });
+  }
+
+  void start() override {
+    EXABOT_INFO(ctx_.logger(), "teaching from " << image_sub_->topic() << " and " << odom_sub_->topic()
+                                                << "; map_path '" << map_path_ << "'");
+  }
+
+  void stop() override {
+    if (mapper_->learning()) end_segment();
+    if (save_on_stop_ && dirty_ && !map_path_.empty()) save(map_path_);
+  }
+
+ private:
+  void on_odom(const nav_msgs::msg::Odometry& m) {
+    const auto& p = m.pose().pose();
+    odometry_.add(Time::from_msg(m.header().stamp()).ns, p.position().x(), p.position().y(), yaw_of(p.orientation()));
+    schedule_if_ready();
+  }
+
+  void on_image(std::shared_ptr<const sensor_msgs::msg::Image> m) {
+    if (pending_) ++skipped_;
+    pending_ = std::move(m);
+    pending_since_ = std::chrono::steady_clock::now();
+    schedule_if_ready();
+  }
+
+  // Posts the processing of the newest frame once odometry covers its stamp (or the wait is
+  // over). Posting (instead of processing here) lets every sample already taken from DDS
+  // replace the pending one first, so only the newest is processed.
+  void schedule_if_ready() {
+    if (!pending_ || process_posted_) return;
+    const bool covered = !odometry_.empty() &&
+                         odometry_.latest().stamp_ns >= Time::from_msg(pending_->header().stamp()).ns;
+    const bool waited = std::chrono::steady_clock::now() - pending_since_ >=
+                        std::chrono::duration<double, std::milli>(odom_wait_ms_);
+    if (!covered && !waited) return;
+    process_posted_ = true;
+    ctx_.post([this] {
+      process_posted_ = false;
+      process_pending();
+    });
+  }
+
+  void process_pending() {
+    std::shared_ptr<const sensor_msgs::msg::Image> msg = std::move(pending_);
+    pending_.reset();
+    if (!msg) return;
+    if (odometry_.empty()) {
+      if (!warned_no_odom_) ctx_.logger().warn("frames arrive but no odometry on " + odom_sub_->topic() + " yet: skipped");
+      warned_no_odom_ = true;
+      ++skipped_;
+      return;
+    }
+    if (!image_to_gray(*msg, gray_)) {
+      if (!warned_encoding_) ctx_.logger().warn("unsupported image (encoding '" + msg->encoding() + "'): skipped");
+      warned_encoding_ = true;
+      ++skipped_;
+      return;
+    }
+    const teach_replay::OdometrySample pose = odometry_.at(Time::from_msg(msg->header().stamp()).ns);
+    if (!mapper_->learning()) {
+      ++frames_;
+      publish_status("idle");  // nothing to learn: extraction skipped
+      return;
+    }
+    if (pose.odometer_m < segment_start_m_) {
+      // Stamped before the segment started (it waited for odometry while START arrived):
+      // it would get a negative distance f, which no landmark may have.
+      ++skipped_;
+      publish_status("before_segment");
+      return;
+    }
+    detector_->detect(gray_, keypoints_, max_features_);
+    extractor_->compute(gray_, keypoints_, descriptors_);
+    last_ = mapper_->process(keypoints_, descriptors_, pose.odometer_m);
+    last_distance_m_ = pose.odometer_m - segment_start_m_;
+    ++frames_;
+    publish_status("frame");
+  }
+
+  void on_command(const exabot_msgs::msg::TeachCommand& c) {
+    const teach_replay::OdometrySample pose = odometry_.empty() ? teach_replay::OdometrySample{} : odometry_.latest();
+    switch (c.command()) {
+      case TC::START_SEGMENT:
+        if (mapper_->learning()) end_segment();
+        mapper_->command(teach_replay::TeachCommand::kStartSegment, pose.odometer_m, pose.heading_rad);
+        segment_start_m_ = pose.odometer_m;
+        last_ = {};
+        EXABOT_INFO(ctx_.logger(), "segment " << mapper_->map().edges().size() << " started, azimuth "
+                                              << pose.heading_rad << " rad");
+        publish_status("started");
+        break;
+      case TC::END_SEGMENT:
+      case TC::STOP:
+        if (mapper_->learning()) end_segment();
+        break;
+      case TC::SAVE_MAP:
+        if (mapper_->learning()) end_segment();
+        if (!c.argument().empty()) {
+          save(c.argument());
+        } else if (!map_path_.empty()) {
+          save(map_path_);
+        } else {
+          ctx_.logger().error("SAVE_MAP without argument and parameter map_path is empty: map not saved");
+        }
+        break;
+      default:
+        break;  // path-edge and replay commands belong to other components
+    }
+  }
+
+  void end_segment() {
+    const teach_replay::OdometrySample pose = odometry_.empty() ? teach_replay::OdometrySample{} : odometry_.latest();
+    mapper_->command(teach_replay::TeachCommand::kEndSegment, pose.odometer_m, pose.heading_rad);
+    dirty_ = true;
+    last_distance_m_ = pose.odometer_m - segment_start_m_;
+    EXABOT_INFO(ctx_.logger(), "segment ended after " << last_distance_m_ << " m");
+    publish_status("ended");
+  }
+
+  void save(const std::string& dir) {
+    if (mapper_->map().edges().empty()) {
+      ctx_.logger().warn("no segment taught yet: map '" + dir + "' not written");
+      return;
+    }
+    try {
+      maps::save_map(mapper_->map(), dir);
+      dirty_ = false;
+      saved_path_ = dir;
+      EXABOT_INFO(ctx_.logger(), "map with " << mapper_->map().edges().size() << " segments written to " << dir);
+      publish_status("saved");
+    } catch (const std::exception& e) {
+      ctx_.logger().error(std::string("cannot save the map: ") + e.what());
+      publish_status("save_failed");
+    }
+  }
+
+  // One line of "key=value" pairs (no message type for teach progress exists yet).
+  void publish_status(const char* event) {
+    std::ostringstream s;
+    s << "event=" << event << " learning=" << (mapper_->learning() ? 1 : 0)
+      << " segments=" << mapper_->map().edges().size() << " distance_m=" << last_distance_m_
+      << " tracked=" << last_.tracked << " continued=" << last_.continued << " started=" << last_.started
+      << " finished=" << last_.finished << " map_landmarks=" << last_.map_landmarks << " frames=" << frames_
+      << " skipped=" << skipped_ << " saved=" << (saved_path_.empty() ? "-" : saved_path_);
+    std_msgs::msg::String out;
+    out.data(s.str());
+    status_pub_->publish(std::move(out));
+  }
+
+  Context& ctx_;
+  std::string map_path_;
+  bool save_on_stop_ = true;
+  int max_features_ = 1000;
+  double odom_wait_ms_ = 100.0;
+  std::unique_ptr<features::Detector> detector_;
+  std::unique_ptr<features::Extractor> extractor_;
+  std::unique_ptr<teach_replay::Mapper> mapper_;
+  teach_replay::OdometryHistory odometry_;
+  Publisher<std_msgs::msg::String>::SharedPtr status_pub_;
+  Subscription<sensor_msgs::msg::Image>::SharedPtr image_sub_;
+  Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
+  Subscription<exabot_msgs::msg::TeachCommand>::SharedPtr command_sub_;
+  Timer::SharedPtr wait_timer_;
+  std::shared_ptr<const sensor_msgs::msg::Image> pending_;
+  std::chrono::steady_clock::time_point pending_since_;
+  bool process_posted_ = false;
+  cv::Mat gray_, descriptors_;
+  std::vector<cv::KeyPoint> keypoints_;
+  teach_replay::TeachFrameResult last_;
+  double segment_start_m_ = 0.0, last_distance_m_ = 0.0;
+  std::uint64_t frames_ = 0, skipped_ = 0;
+  bool dirty_ = false, warned_no_odom_ = false, warned_encoding_ = false;
+  std::string saved_path_;
+};
+
+}  // namespace exabot::landmark_mapper
+
+EXABOT_REGISTER_COMPONENT(exabot::landmark_mapper::LandmarkMapper)

@@ -1,0 +1,335 @@
+// landmark_navigator: replays a taught landmark map (thesis 5.3.4, Algorithm 5).
+//
+// Subscribes `image_raw` (sensor_msgs/Image, camera QoS), `odom` (nav_msgs/Odometry),
+// `/teach/command` (exabot_msgs/TeachCommand: START_REPLAY [argument = map directory], STOP).
+// Publishes `cmd_vel` (geometry_msgs/Twist; remapped to /cmd_vel or /landmark_navigator/cmd_vel),
+// `~/status` (exabot_msgs/LandmarkNavStatus, per processed frame and per phase change) and
+// `~/debug_image` (bgr8, thesis Fig. 5.2; drawn only while someone subscribes).
+//
+// Per segment: turn in place to the azimuth by odometry (on every /odom), then follow it with
+// omega = c * mode until the odometer says s. Each frame gets the odometer interpolated at
+// its stamp; only the newest frame is processed (replaced ones are counted as skipped);
+// extraction and matching run on the executor strand and are bounded by frame_deadline_ms
+// (landmarks by decreasing k, so a cut-short frame still has a mode, thesis 5.3.5).
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+
+#include "exabot/executor/component.hpp"
+#include "exabot/features/features.hpp"
+#include "exabot/maps/map_storage.hpp"
+#include "exabot/teach_replay/debug_view.hpp"
+#include "exabot/teach_replay/navigator.hpp"
+#include "exabot/teach_replay/odometry_history.hpp"
+
+namespace exabot::landmark_navigator {
+
+namespace {
+namespace TC = exabot_msgs::msg::TeachCommand_Constants;
+using teach_replay::NavigationPhase;
+
+bool image_to_gray(const sensor_msgs::msg::Image& msg, cv::Mat& view, cv::Mat& gray) {
+  const int rows = static_cast<int>(msg.height());
+  const int cols = static_cast<int>(msg.width());
+  const std::string& enc = msg.encoding();
+  const int channels = enc == "mono8" ? 1 : (enc == "rgb8" || enc == "bgr8") ? 3 : 0;
+  if (channels == 0 || rows <= 0 || cols <= 0 || msg.step() < static_cast<uint32_t>(cols * channels) ||
+      msg.data().size() < static_cast<std::size_t>(msg.step()) * rows) {
+    return false;
+  }
+  view = cv::Mat(rows, cols, channels == 1 ? CV_8UC1 : CV_8UC3, const_cast<uint8_t*>(msg.data().data()), msg.step());
+  if (channels == 1) {
+    gray = view;
+  } else {
+    cv::cvtColor(view, gray, enc == "rgb8" ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
+  }
+  return true;
+}
+
+double yaw_of(const geometry_msgs::msg::Quaternion& q) {
+  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+}
+
+const char* state_name(NavigationPhase p) {
+  switch (p) {
+    case NavigationPhase::kIdle: return "idle";
+    case NavigationPhase::kTurning: return "turning";
+    case NavigationPhase::kFollowing: return "following";
+    case NavigationPhase::kFinished: return "done";
+  }
+  return "idle";
+}
+}  // namespace
+
+class LandmarkNavigator : public Component {
+ public:
+  explicit LandmarkNavigator(Context& ctx) : ctx_(ctx) {
+    map_path_ = ctx.declare<std::string>("map_path", "", {"", "map directory loaded at start (autostart) or on START_REPLAY without argument"});
+    autostart_ = ctx.declare<bool>("autostart", true, {"", "load map_path and start replaying at start()"});
+    const std::string detector = ctx.declare<std::string>("detector", "star",
+        ParamInfo("", "keypoint detector; must match the map's").one_of(features::detector_names()));
+    const std::string extractor = ctx.declare<std::string>("extractor", "brief",
+        ParamInfo("", "32-byte binary descriptor; must match the map's").one_of({"brief", "grief", "orb"}));
+    max_features_ = static_cast<int>(ctx.declare<int64_t>("max_features", 1000, {"", "strongest keypoints kept per frame", 1, 100000}));
+    frame_deadline_ms_ = ctx.declare<double>("frame_deadline_ms", 0.0,
+        {"ms", "per-frame budget from the start of processing (extraction + matching); 0 = unlimited", 0.0, 10000.0});
+    odom_wait_ms_ = ctx.declare<double>("odom_wait_ms", 100.0, {"ms", "how long a frame newer than the latest odometry waits for it", 0.0, 2000.0});
+    debug_height_px_ = static_cast<int>(ctx.declare<int64_t>("debug_histogram_height_px", 120, {"px", "height of the histogram strip of the debug image", 20, 1000}));
+
+    teach_replay::NavigatorConfig nc;
+    auto& r = nc.replay;
+    r.ratio = static_cast<float>(ctx.declare<double>("ratio", 0.8, {"", "ratio test: best < ratio x second (thesis 5.3.4)", 0.01, 1.0}));
+    r.histogram_bins = static_cast<int>(ctx.declare<int64_t>("histogram_bins", 31, {"", "bins of the difference histogram (odd; thesis 5.3.5)", 3, 1001}));
+    r.bin_width_px = static_cast<float>(ctx.declare<double>("bin_width_px", 20.0, {"px", "histogram bin width (thesis 5.3.5)", 0.1, 1000.0}));
+    r.mode_window_px = static_cast<float>(ctx.declare<double>("mode_window_px", 30.0, {"px", "mode = mean of differences within this of the highest bin (thesis 5.3.5)", 0.1, 1000.0}));
+    r.min_votes = static_cast<int>(ctx.declare<int64_t>("min_votes", 1, {"", "fewer votes in the window: no mode (drive straight)", 1, 100000}));
+    r.min_landmark_count = static_cast<unsigned>(ctx.declare<int64_t>("min_landmark_count", 1, {"frames", "landmarks seen in fewer teach frames are ignored", 1, 1000}));
+    r.vertical_bin_width_px = static_cast<float>(ctx.declare<double>("vertical_bin_width_px", 0.0, {"px", "2-D voting cell height (extension; 0 = thesis 1-D)", 0.0, 1000.0}));
+    r.peak_by_window = ctx.declare<bool>("peak_by_window", false, {"", "peak by votes within mode_window_px (extension; false = thesis)"});
+    r.mutual_check = ctx.declare<bool>("mutual_check", false, {"", "cross-check matches (extension; false = thesis)"});
+    nc.forward_speed_mps = ctx.declare<double>("forward_speed_mps", 0.2, {"m/s", "speed while following a segment", 0.01, 1.3});
+    nc.steering_gain_radps_per_px = ctx.declare<double>("steering_gain_radps_per_px", 0.002, {"rad/s/px", "c of omega = c * mode", 0.0, 1.0});
+    nc.max_angular_speed_radps = ctx.declare<double>("max_angular_speed_radps", 0.6, {"rad/s", "|omega| limit while following", 0.01, 5.0});
+    nc.turn_gain_per_s = ctx.declare<double>("turn_gain_per_s", 1.5, {"1/s", "turn in place: omega = gain * heading error", 0.01, 20.0});
+    nc.max_turn_speed_radps = ctx.declare<double>("max_turn_speed_radps", 0.6, {"rad/s", "|omega| limit while turning", 0.01, 5.0});
+    nc.turn_tolerance_rad = ctx.declare<double>("turn_tolerance_rad", 0.03, {"rad", "the turn is done below this heading error", 0.001, 0.5});
+    try {
+      navigator_ = std::make_unique<teach_replay::Navigator>(nc);
+      detector_ = features::make_detector(detector);
+      extractor_ = features::make_extractor(extractor);
+    } catch (const std::exception& e) {
+      throw ComponentError("component '" + ctx.name() + "'", e.what());
+    }
+    if (extractor_->descriptor_bytes() != 32 || extractor_->norm_type() != cv::NORM_HAMMING) {
+      throw ParameterError(ctx.name(), "extractor", "'" + extractor + "' is not a 32-byte binary descriptor");
+    }
+    cmd_pub_ = ctx.create_publisher<geometry_msgs::msg::Twist>("cmd_vel");
+    status_pub_ = ctx.create_publisher<exabot_msgs::msg::LandmarkNavStatus>("~/status");
+    debug_pub_ = ctx.create_publisher<sensor_msgs::msg::Image>("~/debug_image", QoS::camera());
+    image_sub_ = ctx.create_subscription<sensor_msgs::msg::Image>(
+        "image_raw", QoS::camera(), [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { on_image(std::move(m)); });
+    odom_sub_ = ctx.create_subscription<nav_msgs::msg::Odometry>(
+        "odom", QoS::default_profile(), [this](std::shared_ptr<const nav_msgs::msg::Odometry> m) { on_odom(*m); });
+    command_sub_ = ctx.create_subscription<exabot_msgs::msg::TeachCommand>(
+        "/teach/command", QoS::default_profile(),
+        [this](std::shared_ptr<const exabot_msgs::msg::TeachCommand> m) { on_command(*m); });
+    wait_timer_ = ctx.create_wall_timer(std::chrono::milliseconds(20), [this] { schedule_if_ready(); });
+  }
+
+  void start() override {
+    if (autostart_) {
+      if (map_path_.empty()) throw ParameterError(ctx_.name(), "map_path", "empty, but autostart is true");
+      std::string reason;
+      if (!load_and_start(map_path_, reason)) throw ComponentError("component '" + ctx_.name() + "': parameter 'map_path'", reason);
+    }
+  }
+
+  void stop() override {
+    navigator_->stop();
+    publish_twist(0.0, 0.0);
+  }
+
+ private:
+  bool load_and_start(const std::string& dir, std::string& reason) {
+    try {
+      auto segments = teach_replay::landmark_segments(maps::load_map(dir));
+      if (segments.empty()) {
+        reason = "map '" + dir + "' has no landmark segment";
+        return false;
+      }
+      segment_count_ = static_cast<uint32_t>(segments.size());
+      navigator_->start(std::move(segments));
+    } catch (const std::exception& e) {
+      reason = e.what();
+      return false;
+    }
+    last_phase_ = NavigationPhase::kIdle;
+    EXABOT_INFO(ctx_.logger(), "replaying " << dir << ": " << segment_count_ << " segments");
+    return true;
+  }
+
+  void on_command(const exabot_msgs::msg::TeachCommand& c) {
+    if (c.command() == TC::START_REPLAY) {
+      const std::string dir = c.argument().empty() ? map_path_ : c.argument();
+      std::string reason;
+      if (dir.empty()) {
+        ctx_.logger().error("START_REPLAY without argument and parameter map_path is empty");
+      } else if (!load_and_start(dir, reason)) {
+        ctx_.logger().error("cannot replay: " + reason);
+        publish_idle_status("failed");
+      }
+    } else if (c.command() == TC::STOP && navigator_->phase() != NavigationPhase::kIdle) {
+      navigator_->stop();
+      publish_twist(0.0, 0.0);
+      publish_idle_status("idle");
+    }
+  }
+
+  void on_odom(const nav_msgs::msg::Odometry& m) {
+    const auto& p = m.pose().pose();
+    odometry_.add(Time::from_msg(m.header().stamp()).ns, p.position().x(), p.position().y(), yaw_of(p.orientation()));
+    const NavigationPhase phase = navigator_->phase();
+    if (phase == NavigationPhase::kTurning || phase == NavigationPhase::kFollowing) {
+      const auto& s = odometry_.latest();
+      apply(navigator_->update(s.odometer_m, s.heading_rad), nullptr, 0.0);
+    }
+    schedule_if_ready();
+  }
+
+  void on_image(std::shared_ptr<const sensor_msgs::msg::Image> m) {
+    if (pending_) ++skipped_;
+    pending_ = std::move(m);
+    pending_since_ = std::chrono::steady_clock::now();
+    schedule_if_ready();
+  }
+
+  void schedule_if_ready() {
+    if (!pending_ || process_posted_) return;
+    const bool covered = !odometry_.empty() &&
+                         odometry_.latest().stamp_ns >= Time::from_msg(pending_->header().stamp()).ns;
+    const bool waited = std::chrono::steady_clock::now() - pending_since_ >=
+                        std::chrono::duration<double, std::milli>(odom_wait_ms_);
+    if (!covered && !waited) return;
+    process_posted_ = true;
+    ctx_.post([this] {
+      process_posted_ = false;
+      process_pending();
+    });
+  }
+
+  void process_pending() {
+    std::shared_ptr<const sensor_msgs::msg::Image> msg = std::move(pending_);
+    pending_.reset();
+    if (!msg) return;
+    const NavigationPhase phase = navigator_->phase();
+    if (phase == NavigationPhase::kIdle || phase == NavigationPhase::kFinished || odometry_.empty()) return;
+    const auto t0 = teach_replay::Clock::now();
+    if (!image_to_gray(*msg, view_, gray_)) {
+      if (!warned_encoding_) ctx_.logger().warn("unsupported image (encoding '" + msg->encoding() + "'): skipped");
+      warned_encoding_ = true;
+      return;
+    }
+    const teach_replay::OdometrySample pose = odometry_.at(Time::from_msg(msg->header().stamp()).ns);
+    teach_replay::NavigationOutput out;
+    if (phase == NavigationPhase::kFollowing) {
+      std::optional<teach_replay::Clock::time_point> deadline;
+      if (frame_deadline_ms_ > 0.0) {
+        deadline = t0 + std::chrono::duration_cast<teach_replay::Clock::duration>(
+                            std::chrono::duration<double, std::milli>(frame_deadline_ms_));
+      }
+      detector_->detect(gray_, keypoints_, max_features_);
+      extractor_->compute(gray_, keypoints_, descriptors_);
+      out = navigator_->update(keypoints_, descriptors_, pose.odometer_m, pose.heading_rad, deadline);
+    } else {
+      keypoints_.clear();
+      out = navigator_->update(pose.odometer_m, pose.heading_rad);
+    }
+    const double elapsed_ms = std::chrono::duration<double, std::milli>(teach_replay::Clock::now() - t0).count();
+    // The status has no field for skipped frames: say it in the log, at most every 5 s.
+    if (skipped_ != skipped_logged_ && t0 - last_skip_log_ > std::chrono::seconds(5)) {
+      EXABOT_INFO(ctx_.logger(), skipped_ << " frames skipped so far (newer ones arrived before processing)");
+      skipped_logged_ = skipped_;
+      last_skip_log_ = t0;
+    }
+    apply(out, msg.get(), elapsed_ms);
+  }
+
+  // Publishes the command, and the status when a frame was processed or the phase changed.
+  void apply(const teach_replay::NavigationOutput& out, const sensor_msgs::msg::Image* frame, double elapsed_ms) {
+    publish_twist(out.linear_mps, out.angular_radps);
+    const bool phase_changed = out.phase != last_phase_;
+    if (phase_changed) {
+      EXABOT_INFO(ctx_.logger(), "segment " << out.segment << ": " << state_name(out.phase));
+      last_phase_ = out.phase;
+    }
+    if (frame == nullptr && !phase_changed) return;
+    auto status = std::make_shared<exabot_msgs::msg::LandmarkNavStatus>();
+    status->header().stamp(frame != nullptr ? frame->header().stamp() : ctx_.now().to_msg());
+    status->header().frame_id(frame != nullptr ? frame->header().frame_id() : std::string());
+    status->state(state_name(out.phase));
+    status->segment_index(out.segment < 0 ? 0U : static_cast<uint32_t>(out.segment));
+    status->segment_count(segment_count_);
+    status->distance_m(static_cast<float>(out.distance_m));
+    status->segment_length_m(static_cast<float>(navigator_->replayer().has_segment() ? navigator_->replayer().length_m() : 0.0));
+    status->angular_cmd(static_cast<float>(out.angular_radps));
+    status->processing_ms(static_cast<float>(elapsed_ms));
+    if (out.replay) {
+      const auto& rr = *out.replay;
+      status->landmarks_expected(static_cast<uint32_t>(rr.active_landmarks));
+      status->landmarks_processed(static_cast<uint32_t>(rr.processed_landmarks));
+      status->matches(static_cast<uint32_t>(rr.matched_landmarks));
+      const auto& bins = navigator_->replayer().histogram().bins();
+      status->histogram().assign(bins.begin(), bins.end());
+      status->mode_px(rr.mode.valid ? rr.mode.mode_px : 0.0F);
+      status->confidence(rr.mode.valid ? rr.mode.confidence : 0.0F);
+      if (frame != nullptr && debug_pub_->subscription_count() > 0) publish_debug(*frame, rr);
+    }
+    status_pub_->publish(std::shared_ptr<const exabot_msgs::msg::LandmarkNavStatus>(std::move(status)));
+  }
+
+  void publish_debug(const sensor_msgs::msg::Image& frame, const teach_replay::ReplayResult& rr) {
+    cv::Mat bgr;
+    if (frame.encoding() == "rgb8") {
+      cv::cvtColor(view_, bgr, cv::COLOR_RGB2BGR);
+    } else {
+      bgr = view_;
+    }
+    const cv::Mat overlay = teach_replay::draw_debug(bgr, keypoints_, navigator_->replayer(), rr, debug_height_px_);
+    auto img = std::make_shared<sensor_msgs::msg::Image>();
+    img->header(frame.header());
+    img->height(static_cast<uint32_t>(overlay.rows));
+    img->width(static_cast<uint32_t>(overlay.cols));
+    img->encoding("bgr8");
+    img->is_bigendian(0);
+    img->step(static_cast<uint32_t>(overlay.cols * 3));
+    img->data().assign(overlay.data, overlay.data + overlay.total() * overlay.elemSize());
+    debug_pub_->publish(std::shared_ptr<const sensor_msgs::msg::Image>(std::move(img)));
+  }
+
+  void publish_idle_status(const char* state) {
+    exabot_msgs::msg::LandmarkNavStatus s;
+    s.header().stamp(ctx_.now().to_msg());
+    s.state(state);
+    s.segment_count(segment_count_);
+    status_pub_->publish(std::move(s));
+  }
+
+  void publish_twist(double linear_mps, double angular_radps) {
+    geometry_msgs::msg::Twist t;
+    t.linear().x(linear_mps);
+    t.angular().z(angular_radps);
+    cmd_pub_->publish(std::move(t));
+  }
+
+  Context& ctx_;
+  std::string map_path_;
+  bool autostart_ = true;
+  int max_features_ = 1000;
+  double frame_deadline_ms_ = 0.0, odom_wait_ms_ = 100.0;
+  int debug_height_px_ = 120;
+  std::unique_ptr<teach_replay::Navigator> navigator_;
+  std::unique_ptr<features::Detector> detector_;
+  std::unique_ptr<features::Extractor> extractor_;
+  teach_replay::OdometryHistory odometry_;
+  Publisher<geometry_msgs::msg::Twist>::SharedPtr cmd_pub_;
+  Publisher<exabot_msgs::msg::LandmarkNavStatus>::SharedPtr status_pub_;
+  Publisher<sensor_msgs::msg::Image>::SharedPtr debug_pub_;
+  Subscription<sensor_msgs::msg::Image>::SharedPtr image_sub_;
+  Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
+  Subscription<exabot_msgs::msg::TeachCommand>::SharedPtr command_sub_;
+  Timer::SharedPtr wait_timer_;
+  std::shared_ptr<const sensor_msgs::msg::Image> pending_;
+  std::chrono::steady_clock::time_point pending_since_;
+  bool process_posted_ = false, warned_encoding_ = false;
+  cv::Mat view_, gray_, descriptors_;
+  std::vector<cv::KeyPoint> keypoints_;
+  NavigationPhase last_phase_ = NavigationPhase::kIdle;
+  uint32_t segment_count_ = 0;
+  std::uint64_t skipped_ = 0, skipped_logged_ = 0;
+  teach_replay::Clock::time_point last_skip_log_{};
+};
+
+}  // namespace exabot::landmark_navigator
+
+EXABOT_REGISTER_COMPONENT(exabot::landmark_navigator::LandmarkNavigator)

@@ -1,0 +1,8 @@
+# Component tests over real Fast DDS (ROS_DOMAIN_ID 80). The probe lives in dds_probe.hpp.
+exabot_add_gtest(test_landmark_mapper_component SOURCES test_landmark_mapper_component.cpp
+  LIBS exabot_runtime exabot_teach_replay exabot_maps exabot_features opencv_imgcodecs opencv_imgproc
+  TIMEOUT 90)
+target_compile_definitions(test_landmark_mapper_component PRIVATE
+  EXABOT_MAPPER_LIB="$<TARGET_FILE:exabot_landmark_mapper_component>")
+add_dependencies(test_landmark_mapper_component exabot_landmark_mapper_component)
+exabot_add_gtest(test_odometry_history SOURCES test_odometry_history.cpp LIBS exabot_teach_replay TIMEOUT 30)

@@ -1,0 +1,8 @@
+# Component tests over real Fast DDS (ROS_DOMAIN_ID 81, 85).
+exabot_add_gtest(test_landmark_navigator_component SOURCES test_landmark_navigator_component.cpp
+  LIBS exabot_runtime exabot_teach_replay exabot_maps exabot_features opencv_imgcodecs opencv_imgproc
+  TIMEOUT 90)
+target_include_directories(test_landmark_navigator_component PRIVATE ${PROJECT_SOURCE_DIR}/tests/components/landmark_mapper)
+target_compile_definitions(test_landmark_navigator_component PRIVATE
+  EXABOT_NAVIGATOR_LIB="$<TARGET_FILE:exabot_landmark_navigator_component>")
+add_dependencies(test_landmark_navigator_component exabot_landmark_navigator_component)

@@ -1,0 +1,322 @@
+// landmark_navigator over DDS: a map taught (by the core) on season_00, replayed with
+// season_01 frames at the same odometric distances: the turn to the azimuth by odometry, then
+// per frame a status with the histogram and mode equal to the core's, cmd_vel = c * mode, the
+// Fig. 5.2 debug image, the frame deadline, and start-up errors.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+#include "dds_probe.hpp"
+#include "exabot/features/features.hpp"
+#include "exabot/maps/map_storage.hpp"
+#include "exabot/teach_replay/navigator.hpp"
+#include "exabot/teach_replay/odometry_history.hpp"
+#include "exabot/teach_replay/teacher.hpp"
+#include "test_frames.hpp"
+#include "../../executor/test_support.hpp"
+
+using namespace exabot;
+using namespace std::chrono_literals;
+using exabot::testing::eventually;
+
+namespace {
+
+const std::string kLib = EXABOT_NAVIGATOR_LIB;
+constexpr double kScale = 1.0;  // full 1024 x 384 frames
+constexpr int kMaxFeatures = 1000;
+constexpr double kStepM = 0.2;
+constexpr int kFrames = 16;
+constexpr double kAzimuth = 0.5;  // rad: the taught segment's heading
+constexpr double kGain = 0.002;   // c, rad/s per px (default)
+
+struct Extractor {
+  std::unique_ptr<features::Detector> detector = features::make_detector("star");
+  std::unique_ptr<features::Extractor> extractor = features::make_extractor("brief");
+  void operator()(const cv::Mat& bgr, std::vector<cv::KeyPoint>& kps, cv::Mat& desc) {
+    cv::Mat gray;
+    cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+    detector->detect(gray, kps, kMaxFeatures);
+    extractor->compute(gray, kps, desc);
+  }
+};
+
+// The map of season_00 frames 0..kFrames-1 at kStepM per frame, heading kAzimuth; built once.
+const std::string& taught_map() {
+  static const std::string dir = [] {
+    const std::string d = exabot::testing::temp_dir() + "/navigator_map";
+    Extractor extract;
+    teach_replay::Mapper mapper;
+    mapper.command(teach_replay::TeachCommand::kStartSegment, 0.0, kAzimuth);
+    std::vector<cv::KeyPoint> kps;
+    cv::Mat desc;
+    for (int i = 0; i < kFrames; ++i) {
+      extract(exabot::testing::season_frame("season_00", i, kScale), kps, desc);
+      mapper.process(kps, desc, kStepM * i);
+    }
+    mapper.command(teach_replay::TeachCommand::kEndSegment, kStepM * (kFrames - 1), kAzimuth);
+    maps::save_map(mapper.map(), d);
+    return d;
+  }();
+  return dir;
+}
+
+std::vector<double> season_01_dx() {
+  std::ifstream in(std::string(EXABOT_SHARED_DIR) + "/data/season_pair/season_01/displacements.txt");
+  std::vector<double> dx;
+  double x = 0, y = 0;
+  while (in >> x >> y) dx.push_back(x);
+  return dx;
+}
+
+struct Rig {
+  std::unique_ptr<Executor> nav, probe_ex;
+  exabot::testing::DdsProbe* probe = nullptr;
+  exabot::testing::Recorded<exabot_msgs::msg::LandmarkNavStatus>* status = nullptr;
+  exabot::testing::Recorded<geometry_msgs::msg::Twist>* cmd = nullptr;
+
+  explicit Rig(const std::string& params) {
+    nav = std::make_unique<Executor>(exabot::testing::one_component(
+        "landmark_navigator", kLib, "exabot::landmark_navigator::LandmarkNavigator", params,
+        "{image_raw: /camera/image_raw, odom: /odom, cmd_vel: /landmark_navigator/cmd_vel}"));
+    probe_ex = std::make_unique<Executor>(exabot::testing::one_component(
+        "probe", kLib, "exabot::testing::DdsProbe",
+        "{image_pub: [/camera/image_raw], odom_pub: [/odom], twist_sub: [/landmark_navigator/cmd_vel], "
+        "nav_status_sub: [/landmark_navigator/status], image_sub: [/landmark_navigator/debug_image]}"));
+    nav->start();
+    probe_ex->start();
+    probe = dynamic_cast<exabot::testing::DdsProbe*>(probe_ex->component("probe"));
+    status = &probe->nav_status["/landmark_navigator/status"];
+    cmd = &probe->twists["/landmark_navigator/cmd_vel"];
+  }
+  bool matched() {
+    return eventually([&] {
+      return probe->image_pub["/camera/image_raw"]->subscription_count() > 0 &&
+             probe->odom_pub["/odom"]->subscription_count() > 0 &&
+             probe->publishers_of["/landmark_navigator/status"]() > 0 &&
+             probe->publishers_of["/landmark_navigator/cmd_vel"]() > 0 &&
+             probe->publishers_of["/landmark_navigator/debug_image"]() > 0;
+    }, 10000ms) && settle();
+  }
+  // Reader-side matching is seen first; the component's writers learn of the probe's readers
+  // a little later (discovery is per direction), and volatile samples sent before are lost.
+  static bool settle() {
+    std::this_thread::sleep_for(300ms);
+    return true;
+  }
+  std::shared_ptr<const exabot_msgs::msg::LandmarkNavStatus> status_of(int64_t stamp_ns) {
+    std::shared_ptr<const exabot_msgs::msg::LandmarkNavStatus> found;
+    eventually([&] {
+      for (const auto& s : status->copy()) {
+        if (Time::from_msg(s->header().stamp()).ns == stamp_ns) found = s;
+      }
+      return found != nullptr;
+    }, 15000ms);
+    return found;
+  }
+  ~Rig() {
+    probe_ex->shutdown();
+    nav->shutdown();
+  }
+};
+
+int64_t stamp(int step) { return int64_t{1000000000} + int64_t{50000000} * step; }
+
+}  // namespace
+
+TEST(LandmarkNavigatorComponent, GivenATaughtMap_WhenReplayingSeason01_ThenItTurnsByOdometryAndSteersWithCTimesTheMode) {
+  setenv("ROS_DOMAIN_ID", "81", 1);
+  Rig rig("{map_path: " + taught_map() + ", max_features: " + std::to_string(kMaxFeatures) + ", odom_wait_ms: 2000}");
+  ASSERT_TRUE(rig.matched());
+  auto& probe = *rig.probe;
+  int step = 0;
+
+  // WHEN the robot stands at yaw 0 and turns towards the taught azimuth (0.5 rad)
+  // THEN each /odom gives omega = clamp(1.5 x error, 0.6) and no forward speed, until the
+  // heading is within the tolerance; then it drives forward without turning.
+  const std::vector<double> yaws{0.0, 0.1, 0.2, 0.3, 0.4, 0.46, 0.49};
+  for (double yaw : yaws) {
+    const std::size_t before = rig.cmd->size();
+    probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step++), 0.0, 0.0, yaw));
+    ASSERT_TRUE(eventually([&] { return rig.cmd->size() > before; }, 5000ms)) << "no cmd_vel for yaw " << yaw;
+    const auto t = rig.cmd->last();
+    const double error = kAzimuth - yaw;
+    if (error > 0.03) {
+      EXPECT_NEAR(t->angular().z(), std::min(1.5 * error, 0.6), 1e-6) << "yaw " << yaw;
+      EXPECT_EQ(t->linear().x(), 0.0) << "turning in place";
+    } else {
+      EXPECT_EQ(t->angular().z(), 0.0) << "turn done at yaw " << yaw;
+      EXPECT_NEAR(t->linear().x(), 0.2, 1e-9);
+    }
+  }
+  ASSERT_TRUE(eventually([&] {
+    for (const auto& s : rig.status->copy()) if (s->state() == "following") return true;
+    return false;
+  }, 5000ms));
+
+  // WHEN season_01 frames arrive at the taught distances along the azimuth
+  teach_replay::OdometryHistory odo;
+  odo.add(stamp(step - 1), 0.0, 0.0, 0.49);
+  teach_replay::NavigatorConfig core_config;
+  teach_replay::SegmentReplayer core(core_config.replay);
+  core.set_segment(teach_replay::landmark_segments(maps::load_map(taught_map())).front());
+  Extractor extract;
+  const std::vector<double> dx = season_01_dx();
+  int close_to_truth = 0, valid = 0;
+  uint32_t total_votes = 0;
+  std::vector<float> processing_ms;
+  for (int i = 0; i < kFrames - 1; ++i) {
+    const double d = kStepM * i;
+    const int64_t t = stamp(step++);
+    const cv::Mat frame = exabot::testing::season_frame("season_01", i, kScale);
+    ASSERT_FALSE(frame.empty());
+    probe.odom_pub["/odom"]->publish(
+        exabot::testing::odom_message(t, d * std::cos(kAzimuth), d * std::sin(kAzimuth), kAzimuth));
+    odo.add(t, d * std::cos(kAzimuth), d * std::sin(kAzimuth), kAzimuth);
+    probe.image_pub["/camera/image_raw"]->publish(exabot::testing::image_message(frame, t));
+    const auto s = rig.status_of(t);
+    ASSERT_NE(s, nullptr) << "no status for frame " << i;
+    // THEN the status is the core's result for this frame and distance
+    EXPECT_EQ(s->state(), "following");
+    EXPECT_EQ(s->segment_count(), 1u);
+    EXPECT_NEAR(s->distance_m(), d, 1e-5);
+    EXPECT_NEAR(s->segment_length_m(), kStepM * (kFrames - 1), 1e-5);
+    std::vector<cv::KeyPoint> kps;
+    cv::Mat desc;
+    extract(frame, kps, desc);
+    const teach_replay::ReplayResult r = core.process(kps, desc, odo.at(t).odometer_m);
+    ASSERT_EQ(s->histogram().size(), 31u);
+    const std::vector<uint32_t> bins(core.histogram().bins().begin(), core.histogram().bins().end());
+    EXPECT_EQ(s->histogram(), bins) << "frame " << i;
+    EXPECT_EQ(s->landmarks_expected(), static_cast<uint32_t>(r.active_landmarks));
+    EXPECT_EQ(s->landmarks_processed(), s->landmarks_expected()) << "no deadline: every active landmark";
+    EXPECT_EQ(s->matches(), static_cast<uint32_t>(r.matched_landmarks));
+    // Every vote is an accepted match (differences beyond +-310 px fall outside the bins).
+    const uint32_t votes = std::accumulate(s->histogram().begin(), s->histogram().end(), 0u);
+    EXPECT_LE(votes, s->matches()) << "frame " << i;
+    total_votes += votes;
+    processing_ms.push_back(s->processing_ms());
+    EXPECT_EQ(s->mode_px(), r.mode.valid ? r.mode.mode_px : 0.0F);
+    EXPECT_FLOAT_EQ(s->confidence(), r.mode.valid ? r.mode.confidence : 0.0F);
+    // ... omega = c * mode (clamped), published on cmd_vel with the forward speed
+    const double expected_omega = r.mode.valid ? std::clamp(kGain * r.mode.mode_px, -0.6, 0.6) : 0.0;
+    EXPECT_NEAR(s->angular_cmd(), expected_omega, 1e-6);
+    // (cmd_vel and the status are different topics: their arrival order is not guaranteed)
+    EXPECT_TRUE(eventually([&] { return std::abs(rig.cmd->last()->angular().z() - expected_omega) < 1e-6; }, 3000ms))
+        << "frame " << i << ": cmd_vel " << rig.cmd->last()->angular().z() << " vs c x mode " << expected_omega;
+    const auto c = rig.cmd->last();
+    EXPECT_NEAR(c->linear().x(), 0.2, 1e-9);
+    if (r.mode.valid) {
+      ++valid;
+      // season_01 frame i shows season_00's scene shifted by dx: the map's landmarks lie at
+      // -dx relative to the current ones (mode = p_x - u_x), and omega has the mode's sign.
+      const double truth = -dx[static_cast<std::size_t>(i)] * kScale;
+      if (std::abs(r.mode.mode_px - truth) < 35.0 * kScale) {
+        ++close_to_truth;
+        if (std::abs(truth) > 30.0) {
+          EXPECT_EQ(std::signbit(c->angular().z()), std::signbit(truth)) << "frame " << i;
+        }
+      }
+    }
+  }
+  EXPECT_GE(valid, kFrames / 2);
+  EXPECT_GT(total_votes, static_cast<uint32_t>(10 * kFrames));
+  std::sort(processing_ms.begin(), processing_ms.end());
+  std::fprintf(stderr,
+               "replay: %d of %d frames with a mode, %d within 35 px (full-size) of the true shift, %u votes, "
+               "processing (extraction + matching) median %.1f ms, max %.1f ms\n",
+               valid, kFrames - 1, close_to_truth, total_votes, processing_ms[processing_ms.size() / 2],
+               processing_ms.back());
+
+  // WHEN the odometer passes the segment length THEN the replay is done and the robot stops.
+  const double end_m = kStepM * kFrames;
+  probe.odom_pub["/odom"]->publish(
+      exabot::testing::odom_message(stamp(step++), end_m * std::cos(kAzimuth), end_m * std::sin(kAzimuth), kAzimuth));
+  EXPECT_TRUE(eventually([&] {
+    for (const auto& st : rig.status->copy()) if (st->state() == "done") return true;
+    return false;
+  }, 5000ms));
+  EXPECT_TRUE(eventually([&] { auto c = rig.cmd->last(); return c->linear().x() == 0.0 && c->angular().z() == 0.0; }));
+  EXPECT_GE(close_to_truth, valid / 4) << "the mode follows the true shift in a fair share of frames";
+
+  // AND a debug image (frame + histogram strip) was published while the probe subscribed
+  ASSERT_GT(probe.images["/landmark_navigator/debug_image"].size(), 0u);
+  const auto dbg = probe.images["/landmark_navigator/debug_image"].last();
+  EXPECT_EQ(dbg->encoding(), "bgr8");
+  EXPECT_EQ(dbg->width(), static_cast<uint32_t>(1024 * kScale));
+  EXPECT_EQ(dbg->height(), static_cast<uint32_t>(384 * kScale) + 120u);
+}
+
+TEST(LandmarkNavigatorComponent, GivenTheTaughtFramesShiftedSideways_ThenOmegaTurnsBackTowardsTheTaughtView) {
+  setenv("ROS_DOMAIN_ID", "89", 1);
+  Rig rig("{map_path: " + taught_map() + ", max_features: " + std::to_string(kMaxFeatures) + ", odom_wait_ms: 2000}");
+  ASSERT_TRUE(rig.matched());
+  auto& probe = *rig.probe;
+  int step = 0;
+  probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step++), 0.0, 0.0, kAzimuth));
+  // The scene moving right in the image (+shift) means the robot has turned left of the taught
+  // heading: mode = p_x - u_x = -shift and omega = c x mode < 0 (clockwise, back to the right).
+  int i = 2;
+  for (double shift_px : {60.0, -60.0, 100.0}) {
+    const double d = kStepM * i;
+    const int64_t t = stamp(step++);
+    cv::Mat frame = exabot::testing::season_frame("season_00", i, kScale);
+    const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, shift_px, 0, 1, 0);
+    cv::warpAffine(frame, frame, m, frame.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(t, d * std::cos(kAzimuth), d * std::sin(kAzimuth), kAzimuth));
+    probe.image_pub["/camera/image_raw"]->publish(exabot::testing::image_message(frame, t));
+    const auto s = rig.status_of(t);
+    ASSERT_NE(s, nullptr);
+    EXPECT_NEAR(s->mode_px(), -shift_px, 5.0) << "shift " << shift_px;
+    EXPECT_NEAR(s->angular_cmd(), kGain * s->mode_px(), 1e-6);
+    EXPECT_EQ(std::signbit(s->angular_cmd()), shift_px > 0) << "shift " << shift_px;
+    EXPECT_GT(s->confidence(), 0.3F) << "a clear peak for an exact shifted copy";
+    ++i;
+  }
+}
+
+TEST(LandmarkNavigatorComponent, GivenATinyFrameDeadline_ThenLandmarksAreCutShortButAModeIsStillGiven) {
+  setenv("ROS_DOMAIN_ID", "85", 1);
+  Rig rig("{map_path: " + taught_map() + ", max_features: " + std::to_string(kMaxFeatures) +
+          ", odom_wait_ms: 2000, frame_deadline_ms: 0.001}");
+  ASSERT_TRUE(rig.matched());
+  auto& probe = *rig.probe;
+  int step = 0;
+  probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step++), 0.0, 0.0, kAzimuth));
+  int cut = 0, with_mode = 0;
+  for (int i = 1; i <= 3; ++i) {
+    const double d = kStepM * i;
+    const int64_t t = stamp(step++);
+    probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(t, d * std::cos(kAzimuth), d * std::sin(kAzimuth), kAzimuth));
+    probe.image_pub["/camera/image_raw"]->publish(
+        exabot::testing::image_message(exabot::testing::season_frame("season_01", i, kScale), t));
+    const auto s = rig.status_of(t);
+    ASSERT_NE(s, nullptr);
+    ASSERT_EQ(s->state(), "following");
+    EXPECT_GE(s->landmarks_processed(), 1u) << "the first block always runs";
+    if (s->landmarks_processed() < s->landmarks_expected()) ++cut;
+    if (s->confidence() > 0.0F) ++with_mode;
+  }
+  EXPECT_EQ(cut, 3) << "extraction alone exceeds 1 us: every frame is cut short";
+  EXPECT_GE(with_mode, 1) << "the highest-k landmarks still vote";
+}
+
+TEST(LandmarkNavigatorComponent, GivenNoUsableMap_ThenStartFailsNamingTheReason) {
+  setenv("ROS_DOMAIN_ID", "86", 1);
+  {
+    Executor ex(exabot::testing::one_component("landmark_navigator", kLib, "exabot::landmark_navigator::LandmarkNavigator",
+                                               "{map_path: " + exabot::testing::temp_dir() + "/no_such_map}"));
+    EXPECT_THROW(ex.start(), ComponentError);
+  }
+  {
+    Executor ex(exabot::testing::one_component("landmark_navigator", kLib, "exabot::landmark_navigator::LandmarkNavigator", "{}"));
+    EXPECT_THROW(ex.start(), ParameterError) << "autostart without map_path";
+  }
+  {
+    Executor ex(exabot::testing::one_component("landmark_navigator", kLib, "exabot::landmark_navigator::LandmarkNavigator",
+                                               "{histogram_bins: 2}"));
+    EXPECT_THROW(ex.load(), ParameterError);
+  }
+}
