@@ -19,23 +19,16 @@ foreach(pkg IN LISTS packages)
   set(outputs "")
   foreach(idl IN LISTS pkg_idl)
     get_filename_component(name ${idl} NAME_WE)
-    set(tmp_dir ${CMAKE_CURRENT_BINARY_DIR}/tmp/${pkg}/${name})
+    set(scratch ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen_scratch/${pkg}_${name})
     set(file_outputs "")
-    set(copies "")
     foreach(suffix .h .cxx PubSubTypes.h PubSubTypes.cxx)
       list(APPEND file_outputs ${gen_dir}/${pkg}/msg/${name}${suffix})
-      list(APPEND copies ${tmp_dir}/${name}${suffix})
     endforeach()
-    # One fastddsgen run per file (it fails on several files that include each other), into a
-    # scratch folder, since it also writes code for every included IDL: keep only this file's.
     add_custom_command(
       OUTPUT ${file_outputs}
-      COMMAND ${CMAKE_COMMAND} -E rm -rf ${tmp_dir} ${tmp_dir}_pp
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${tmp_dir} ${tmp_dir}_pp ${gen_dir}/${pkg}/msg
-      # A private temporary folder per run: parallel fastddsgen runs otherwise share one.
-      COMMAND ${FASTDDSGEN} -typeros2 -cs -replace -t ${tmp_dir}_pp -I ${CMAKE_CURRENT_SOURCE_DIR} -d ${tmp_dir} ${idl} > ${tmp_dir}.log
-      COMMAND ${CMAKE_COMMAND} -E copy ${copies} ${gen_dir}/${pkg}/msg/
-      DEPENDS ${all_idl}
+      COMMAND ${CMAKE_COMMAND} -DFASTDDSGEN=${FASTDDSGEN} -DIDL=${idl} -DINCLUDE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+              -DSCRATCH=${scratch} -DDEST=${gen_dir}/${pkg}/msg -P ${PROJECT_SOURCE_DIR}/cmake/run_fastddsgen.cmake
+      DEPENDS ${all_idl} ${PROJECT_SOURCE_DIR}/cmake/run_fastddsgen.cmake
       COMMENT "fastddsgen: ${pkg}/msg/${name}.idl"
       VERBATIM)
     list(APPEND outputs ${file_outputs})
