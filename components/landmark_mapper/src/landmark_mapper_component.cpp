@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "exabot/executor/component.hpp"
+#include "exabot/image_conversion/image_conversion.hpp"
 #include "exabot/features/features.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/teach_replay/odometry_history.hpp"
@@ -26,25 +27,6 @@ namespace exabot::landmark_mapper {
 
 namespace {
 namespace TC = exabot_msgs::msg::TeachCommand_Constants;
-
-// Wraps (does not copy) an rgb8/bgr8/mono8 message as a grey image in `gray`; false otherwise.
-bool image_to_gray(const sensor_msgs::msg::Image& msg, cv::Mat& gray) {
-  const int rows = static_cast<int>(msg.height());
-  const int cols = static_cast<int>(msg.width());
-  const std::string& enc = msg.encoding();
-  const int channels = enc == "mono8" ? 1 : (enc == "rgb8" || enc == "bgr8") ? 3 : 0;
-  if (channels == 0 || rows <= 0 || cols <= 0 || msg.step() < static_cast<uint32_t>(cols * channels) ||
-      msg.data().size() < static_cast<std::size_t>(msg.step()) * rows) {
-    return false;
-  }
-  cv::Mat view(rows, cols, channels == 1 ? CV_8UC1 : CV_8UC3, const_cast<uint8_t*>(msg.data().data()), msg.step());
-  if (channels == 1) {
-    gray = view;
-  } else {
-    cv::cvtColor(view, gray, enc == "rgb8" ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
-  }
-  return true;
-}
 
 double yaw_of(const geometry_msgs::msg::Quaternion& q) {
   return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
@@ -141,8 +123,8 @@ class LandmarkMapper : public Component {
       ++skipped_;
       return;
     }
-    if (!image_to_gray(*msg, gray_)) {
-      if (!warned_encoding_) ctx_.logger().warn("unsupported image (encoding '" + msg->encoding() + "'): skipped");
+    if (const std::string why = image_conversion::to_mat(*msg, image_conversion::Target::Gray, gray_); !why.empty()) {
+      if (!warned_encoding_) ctx_.logger().warn("frame skipped: " + why);
       warned_encoding_ = true;
       ++skipped_;
       return;

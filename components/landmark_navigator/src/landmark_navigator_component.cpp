@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "exabot/executor/component.hpp"
+#include "exabot/image_conversion/image_conversion.hpp"
 #include "exabot/features/features.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/teach_replay/debug_view.hpp"
@@ -28,24 +29,6 @@ namespace exabot::landmark_navigator {
 namespace {
 namespace TC = exabot_msgs::msg::TeachCommand_Constants;
 using teach_replay::NavigationPhase;
-
-bool image_to_gray(const sensor_msgs::msg::Image& msg, cv::Mat& view, cv::Mat& gray) {
-  const int rows = static_cast<int>(msg.height());
-  const int cols = static_cast<int>(msg.width());
-  const std::string& enc = msg.encoding();
-  const int channels = enc == "mono8" ? 1 : (enc == "rgb8" || enc == "bgr8") ? 3 : 0;
-  if (channels == 0 || rows <= 0 || cols <= 0 || msg.step() < static_cast<uint32_t>(cols * channels) ||
-      msg.data().size() < static_cast<std::size_t>(msg.step()) * rows) {
-    return false;
-  }
-  view = cv::Mat(rows, cols, channels == 1 ? CV_8UC1 : CV_8UC3, const_cast<uint8_t*>(msg.data().data()), msg.step());
-  if (channels == 1) {
-    gray = view;
-  } else {
-    cv::cvtColor(view, gray, enc == "rgb8" ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY);
-  }
-  return true;
-}
 
 double yaw_of(const geometry_msgs::msg::Quaternion& q) {
   return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
@@ -205,8 +188,8 @@ class LandmarkNavigator : public Component {
     const NavigationPhase phase = navigator_->phase();
     if (phase == NavigationPhase::kIdle || phase == NavigationPhase::kFinished || odometry_.empty()) return;
     const auto t0 = teach_replay::Clock::now();
-    if (!image_to_gray(*msg, view_, gray_)) {
-      if (!warned_encoding_) ctx_.logger().warn("unsupported image (encoding '" + msg->encoding() + "'): skipped");
+    if (const std::string why = image_conversion::to_mat(*msg, image_conversion::Target::Gray, gray_); !why.empty()) {
+      if (!warned_encoding_) ctx_.logger().warn("frame skipped: " + why);
       warned_encoding_ = true;
       return;
     }
@@ -270,20 +253,11 @@ class LandmarkNavigator : public Component {
 
   void publish_debug(const sensor_msgs::msg::Image& frame, const teach_replay::ReplayResult& rr) {
     cv::Mat bgr;
-    if (frame.encoding() == "rgb8") {
-      cv::cvtColor(view_, bgr, cv::COLOR_RGB2BGR);
-    } else {
-      bgr = view_;
-    }
+    image_conversion::to_mat(frame, image_conversion::Target::Bgr, bgr);  // already validated
     const cv::Mat overlay = teach_replay::draw_debug(bgr, keypoints_, navigator_->replayer(), rr, debug_height_px_);
     auto img = std::make_shared<sensor_msgs::msg::Image>();
     img->header(frame.header());
-    img->height(static_cast<uint32_t>(overlay.rows));
-    img->width(static_cast<uint32_t>(overlay.cols));
-    img->encoding("bgr8");
-    img->is_bigendian(0);
-    img->step(static_cast<uint32_t>(overlay.cols * 3));
-    img->data().assign(overlay.data, overlay.data + overlay.total() * overlay.elemSize());
+    image_conversion::from_mat(overlay, "bgr8", *img);
     debug_pub_->publish(std::shared_ptr<const sensor_msgs::msg::Image>(std::move(img)));
   }
 
@@ -322,7 +296,7 @@ class LandmarkNavigator : public Component {
   std::shared_ptr<const sensor_msgs::msg::Image> pending_;
   std::chrono::steady_clock::time_point pending_since_;
   bool process_posted_ = false, warned_encoding_ = false;
-  cv::Mat view_, gray_, descriptors_;
+  cv::Mat gray_, descriptors_;
   std::vector<cv::KeyPoint> keypoints_;
   NavigationPhase last_phase_ = NavigationPhase::kIdle;
   uint32_t segment_count_ = 0;

@@ -1,0 +1,30 @@
+# exabot_experiment: its middleware-free core, and each scenario as a ctest of bounded size
+# (label `experiment`; ROS_DOMAIN_ID 95..97). The bounds test the thesis claims in a shorter
+# form and can fail: see tools/experiment/README.md for the full-size numbers.
+exabot_add_gtest(test_experiment_core SOURCES test_scenario_core.cpp LIBS exabot_experiment_core TIMEOUT 30)
+
+if(TARGET exabot_experiment)
+  set(_out ${CMAKE_CURRENT_BINARY_DIR})
+  # 5.5.3 with one loop: started 1 m to the right, the replay must have removed at least half of
+  # the offset at the first loop's end (no correction keeps ~1 m plus the odometry drift).
+  add_test(NAME experiment_square_convergence
+    COMMAND exabot_experiment --scenario square_convergence --loops 1 --max-error 0.5
+            --json ${_out}/square_convergence.json --out ${_out}/square_convergence)
+  # 4.9.2: 0.5 m off and 30 degrees away; the robot must come within 0.25 m of the centreline
+  # and then stay on the 1.6 m wide path (|lateral| < 0.8 m) for the rest of 20 s; heading
+  # away without recovery never gets within 0.25 m and fails.
+  add_test(NAME experiment_path_recovery
+    COMMAND exabot_experiment --scenario path_recovery --duration 20 --max-error 0.8
+            --json ${_out}/path_recovery.json --out ${_out}/path_recovery)
+  # 5.5.1 full size (32 m indoor route, teach + replays from the start and from 0.3 m right,
+  # ~35 s wall): worst end error below the issue's 1 % target (0.32 m; thesis 1.4 % / 2.9 %).
+  # (A scaled-down route would cut through the world's corridor walls.)
+  add_test(NAME experiment_long_route
+    COMMAND exabot_experiment --scenario long_route --max-error 0.32
+            --json ${_out}/long_route.json --out ${_out}/long_route)
+  set_tests_properties(experiment_square_convergence PROPERTIES ENVIRONMENT ROS_DOMAIN_ID=95 TIMEOUT 240 LABELS experiment)
+  set_tests_properties(experiment_path_recovery PROPERTIES ENVIRONMENT ROS_DOMAIN_ID=96 TIMEOUT 240 LABELS experiment)
+  set_tests_properties(experiment_long_route PROPERTIES ENVIRONMENT ROS_DOMAIN_ID=97 TIMEOUT 240 LABELS experiment)
+  # The experiments must not share UDP ports or DDS traffic when ctest runs them in parallel:
+  # each has its own domain, and ports derive from the process id.
+endif()
