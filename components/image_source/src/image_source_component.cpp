@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "exabot/executor/component.hpp"
+#include "exabot/executor/message_pool.hpp"
 #include "exabot/image_conversion/image_conversion.hpp"
 #include "exabot/image_source/frame_source.hpp"
 
@@ -33,17 +34,6 @@ class ImageSource : public Component {
   }
 
  private:
-  // A small pool of messages: one whose last subscriber has let go is filled again, so the
-  // steady state allocates nothing per frame.
-  std::shared_ptr<sensor_msgs::msg::Image> take_message() {
-    for (auto& m : pool_) {
-      if (m.use_count() == 1) return m;
-    }
-    auto m = std::make_shared<sensor_msgs::msg::Image>();
-    if (pool_.size() < 4) pool_.push_back(m);
-    return m;
-  }
-
   void tick() {
     if (!source_ || finished_) return;
     if (!source_->next(frame_)) {
@@ -54,7 +44,7 @@ class ImageSource : public Component {
     if (width_ > 0 && height_ > 0 && (frame_.cols != width_ || frame_.rows != height_)) {
       cv::resize(frame_, frame_, cv::Size(static_cast<int>(width_), static_cast<int>(height_)), 0, 0, cv::INTER_AREA);
     }
-    auto msg = take_message();
+    auto msg = pool_.take();
     msg->header().stamp(ctx_.now().to_msg());
     msg->header().frame_id(frame_id_);
     image_conversion::from_mat(frame_, encoding_, *msg);
@@ -69,7 +59,8 @@ class ImageSource : public Component {
   Publisher<sensor_msgs::msg::Image>::SharedPtr publisher_;
   Timer::SharedPtr timer_;
   std::unique_ptr<FrameSource> source_;
-  std::vector<std::shared_ptr<sensor_msgs::msg::Image>> pool_;
+  // A message whose subscribers have let go is filled again: no allocation per frame.
+  MessagePool<sensor_msgs::msg::Image> pool_;
   cv::Mat frame_;
   bool finished_ = false;
 };

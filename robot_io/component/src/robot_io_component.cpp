@@ -23,7 +23,7 @@
 #include "exabot/executor/component.hpp"
 #include "exabot/robot_io/host_link.hpp"
 #include "exabot/robot_io/robot_driver.hpp"
-#include "message_pool.hpp"
+#include "exabot/executor/message_pool.hpp"
 
 namespace exabot::robot_io {
 

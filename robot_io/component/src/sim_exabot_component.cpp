@@ -21,7 +21,7 @@
 
 #include "exabot/executor/component.hpp"
 #include "exabot/robot_io/firmware_ports.hpp"
-#include "message_pool.hpp"
+#include "exabot/executor/message_pool.hpp"
 
 namespace exabot::robot_io {
 

@@ -41,6 +41,7 @@
 #include <unistd.h>
 
 #include "exabot/executor/component.hpp"
+#include "exabot/executor/message_pool.hpp"
 #include "exabot/robot_io/firmware_ports.hpp"
 #include "exabot/sim/renderer.hpp"
 #include "step_schedule.hpp"
@@ -52,30 +53,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 // Most robot_io datagrams read while waiting for two consecutive ones to agree (lock-step).
 constexpr int kMaxConfirmDatagrams = 8;
-
-// A few preallocated messages: one whose subscribers have all let go is filled again, so the
-// steady state allocates nothing per frame; while all are held a fresh one is made.
-template <class Msg, std::size_t N = 4>
-class Pool {
- public:
-  Pool() {
-    for (auto& m : items_) m = std::make_shared<Msg>();
-  }
-  std::shared_ptr<Msg> take() {
-    for (std::size_t i = 0; i < N; ++i) {
-      auto& m = items_[(next_ + i) % N];
-      if (m.use_count() == 1) {
-        next_ = (next_ + i + 1) % N;
-        return m;
-      }
-    }
-    return std::make_shared<Msg>();
-  }
-
- private:
-  std::array<std::shared_ptr<Msg>, N> items_;
-  std::size_t next_ = 0;
-};
 
 builtin_interfaces::msg::Time stamp_of(std::int64_t ns) { return Time{ns}.to_msg(); }
 
@@ -444,9 +421,9 @@ class Simulator : public Component {
   Publisher<geometry_msgs::msg::PoseStamped>::SharedPtr truth_pub_;
   Subscription<geometry_msgs::msg::Twist>::SharedPtr cmd_sub_;
   Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
-  Pool<rosgraph_msgs::msg::Clock, 8> clock_pool_;
-  Pool<sensor_msgs::msg::Image> image_pool_, mask_pool_;
-  Pool<geometry_msgs::msg::PoseStamped> truth_pool_;
+  MessagePool<rosgraph_msgs::msg::Clock, 8> clock_pool_;
+  MessagePool<sensor_msgs::msg::Image> image_pool_, mask_pool_;
+  MessagePool<geometry_msgs::msg::PoseStamped> truth_pool_;
 };
 
 }  // namespace exabot::sim

@@ -1,4 +1,4 @@
-// A few preallocated messages per publisher: a message whose subscribers have all let go
+// A few preallocated messages per publisher (for any component): a message whose subscribers have all let go
 // (use_count() == 1) is filled again, so the steady state allocates nothing per packet.
 #pragma once
 
@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <memory>
 
-namespace exabot::robot_io {
+namespace exabot {
 
 template <class Msg, std::size_t N = 4>
 class MessagePool {
@@ -32,4 +32,4 @@ class MessagePool {
   std::size_t next_ = 0;
 };
 
-}  // namespace exabot::robot_io
+}  // namespace exabot
