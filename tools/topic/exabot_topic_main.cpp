@@ -40,7 +40,8 @@ const char* kUsage = R"(usage: exabot_topic list [--wait-s S]
        exabot_topic --help
 
 list  every topic with a writer or reader on the domain (any DDS vendor): ROS name, ROS type,
-      writer and reader counts. Waits S seconds (default 2) for discovery.
+      writer and reader counts. Waits S seconds (default 2) for discovery; echo and hz wait
+      up to S seconds (default 5) for a writer of TOPIC.
 echo  prints each message of TOPIC as YAML, decoded with the project's message definitions
       (arrays longer than 16 items are shortened unless --full). Stops after N messages.
 hz    message rate of TOPIC every second, and the latency from header.stamp to reception
@@ -138,7 +139,7 @@ class RawListener : public fdds::DataReaderListener {
 
 struct Args {
   std::string verb, topic, json;
-  double wait_s = 2.0, duration_s = 0.0;
+  double wait_s = -1.0, duration_s = 0.0;  // wait_s < 0: the verb's default
   long count = 0;
   bool full = false;
 };
@@ -189,6 +190,7 @@ int main(int argc, char** argv) {
     }
   }
   if (a.verb != "list" && a.verb != "echo" && a.verb != "hz") return usage_error("expected list, echo or hz");
+  if (a.wait_s < 0.0) a.wait_s = a.verb == "list" ? 2.0 : 5.0;
   if (a.verb != "list" && (a.topic.empty() || a.topic[0] != '/')) return usage_error(a.verb + " needs an absolute TOPIC such as /cmd_vel");
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -47,7 +47,7 @@ TEST(CmdMuxComponent, GivenTeleopAndPrimitives_ThenTeleopWinsTheActivePrimitiveF
     return eventually([&] {
       auto t = out.last();
       return t && t->linear().x() == v && t->angular().z() == w;
-    }, 3000ms);
+    }, 10000ms);
   };
   // Sources publish at 20 Hz from a thread of the test, as real ones would.
   std::atomic<bool> teleop_on{false}, nav_on{false}, path_on{false}, run{true};

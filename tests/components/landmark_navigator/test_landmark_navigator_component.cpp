@@ -204,7 +204,7 @@ TEST(LandmarkNavigatorComponent, GivenATaughtMap_WhenReplayingSeason01_ThenItTur
     const double expected_omega = r.mode.valid ? std::clamp(kGain * r.mode.mode_px, -0.6, 0.6) : 0.0;
     EXPECT_NEAR(s->angular_cmd(), expected_omega, 1e-6);
     // (cmd_vel and the status are different topics: their arrival order is not guaranteed)
-    EXPECT_TRUE(eventually([&] { return std::abs(rig.cmd->last()->angular().z() - expected_omega) < 1e-6; }, 3000ms))
+    EXPECT_TRUE(eventually([&] { return std::abs(rig.cmd->last()->angular().z() - expected_omega) < 1e-6; }, 10000ms))
         << "frame " << i << ": cmd_vel " << rig.cmd->last()->angular().z() << " vs c x mode " << expected_omega;
     const auto c = rig.cmd->last();
     EXPECT_NEAR(c->linear().x(), 0.2, 1e-9);

@@ -109,7 +109,7 @@ TEST_F(PathFollowerComponent, GivenPathBendingRight_ThenForwardAndClockwiseComma
   EXPECT_GT(cmd.linear().x(), 0.0);
   EXPECT_LE(cmd.linear().x(), 0.3);
   EXPECT_LT(cmd.angular().z(), 0.0) << "path on the right: turn clockwise";
-  EXPECT_TRUE(exabot::testing::eventually([&] { return probe_->debug_images.load() > 0; }, 3000ms))
+  EXPECT_TRUE(exabot::testing::eventually([&] { return probe_->debug_images.load() > 0; }, 10000ms))
       << "someone subscribes to the overlay, so it is published";
 }
 

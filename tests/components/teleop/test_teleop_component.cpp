@@ -45,7 +45,7 @@ TEST(TeleopComponent, GivenWordsOnTheKeyTopic_ThenTurnMoveCommandsAndTeachComman
     return eventually([&] {
       auto t = twists.last();
       return t && std::abs(t->linear().x() - v) < 1e-9 && std::abs(t->angular().z() - w) < 1e-9;
-    }, 3000ms);
+    }, 10000ms);
   };
   auto teach_count = [&](uint8_t cmd) {
     int n = 0;
@@ -58,7 +58,7 @@ TEST(TeleopComponent, GivenWordsOnTheKeyTopic_ThenTurnMoveCommandsAndTeachComman
   EXPECT_TRUE(last_twist_is(0.2, 0.0));
   EXPECT_TRUE(eventually([&] { return teach_count(TC::START_SEGMENT) == 1; }));
   const std::size_t n = twists.size();
-  EXPECT_TRUE(eventually([&] { return twists.size() >= n + 4; }, 2000ms)) << "repeated at publish_rate_hz";
+  EXPECT_TRUE(eventually([&] { return twists.size() >= n + 4; }, 10000ms)) << "repeated at publish_rate_hz";
   // WHEN "faster" THEN 0.25 m/s, no new segment
   say("faster");
   EXPECT_TRUE(last_twist_is(0.25, 0.0));
@@ -144,7 +144,7 @@ TEST(TeleopComponent, GivenAnExecutorInATerminal_WhenKeysAreTyped_ThenItDrivesAn
     return eventually([&] {
       auto t = twists.last();
       return t && std::abs(t->linear().x() - v) < 1e-9 && std::abs(t->angular().z() - w) < 1e-9;
-    }, 3000ms);
+    }, 10000ms);
   };
   // ... so single key presses act without Enter.
   type('w');

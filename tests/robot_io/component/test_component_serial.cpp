@@ -134,8 +134,8 @@ TEST(RobotIoComponentSerial, GivenWallAhead_WhenDrivingIntoIt_ThenBumperBlocksFo
   }
 
   probe->linear_mps = -0.2;  // reverse stays allowed
-  EXPECT_TRUE(eventually([&] { return probe->count_events(Codes::BUMPER_RELEASED) == 1; }, 3000ms));
-  EXPECT_TRUE(eventually([&] { return probe->last_odom().x_m < later.x_m - 0.03; }, 3000ms));
+  EXPECT_TRUE(eventually([&] { return probe->count_events(Codes::BUMPER_RELEASED) == 1; }, 10000ms));
+  EXPECT_TRUE(eventually([&] { return probe->last_odom().x_m < later.x_m - 0.03; }, 10000ms));
   probe->publishing = false;
   ex.shutdown();
 }

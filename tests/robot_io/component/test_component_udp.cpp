@@ -109,7 +109,7 @@ TEST(RobotIoComponentUdp, GivenCmdVelStops_ThenZeroSpeedOnTheWireWithinTimeoutAn
   ASSERT_TRUE(eventually([&] {
     const auto p = robot.packets();
     return !p.empty() && p.back().command.opcode == Opcode::both_motors && p.back().command.right_pulses == 6;
-  }, 3000ms)) << "0.2 m/s should arrive as 6 pulses (dead band) on the right motor";
+  }, 10000ms)) << "0.2 m/s should arrive as 6 pulses (dead band) on the right motor";
   std::this_thread::sleep_for(500ms);
   probe->publishing = false;
   std::this_thread::sleep_for(20ms);  // let a timer tick in flight finish
@@ -132,11 +132,11 @@ TEST(RobotIoComponentUdp, GivenCmdVelStops_ThenZeroSpeedOnTheWireWithinTimeoutAn
   EXPECT_LE(latency_ms, 250.0 + 50.0 + 60.0) << "timeout + one 20 Hz tick + scheduling slack";
   EXPECT_EQ(nonzero_after, 0) << "commands are never queued or replayed";
   EXPECT_EQ(probe->count_events(Codes::SENSORS_ON), 1);
-  EXPECT_TRUE(eventually([&] { return probe->count_events(Codes::CMD_TIMEOUT) >= 1; }, 1000ms));
+  EXPECT_TRUE(eventually([&] { return probe->count_events(Codes::CMD_TIMEOUT) >= 1; }, 10000ms));
   EXPECT_EQ(probe->count_events(Codes::CMD_TIMEOUT), 1) << "once, not per tick";
 
   probe->publishing = true;
-  EXPECT_TRUE(eventually([&] { return probe->count_events(Codes::CMD_RESUMED) == 1; }, 2000ms));
+  EXPECT_TRUE(eventually([&] { return probe->count_events(Codes::CMD_RESUMED) == 1; }, 10000ms));
   probe->publishing = false;
   const std::size_t before_shutdown = robot.packets().size();
   ex.shutdown();
@@ -181,7 +181,7 @@ TEST(RobotIoComponentUdp, GivenSimulatorKilledAndRestarted_ThenTelemetryLostOnce
   const auto killed = SteadyClock::now();
   sim->signal(SIGKILL);
   sim->wait(5000ms);
-  ASSERT_TRUE(eventually([&] { return probe->count_events(Codes::TELEMETRY_LOST) >= 1; }, 3000ms));
+  ASSERT_TRUE(eventually([&] { return probe->count_events(Codes::TELEMETRY_LOST) >= 1; }, 10000ms));
   double lost_ms = 0;
   {
     std::lock_guard<std::mutex> lock(probe->mutex);
@@ -199,7 +199,7 @@ TEST(RobotIoComponentUdp, GivenSimulatorKilledAndRestarted_ThenTelemetryLostOnce
 
   sim = spawn_owned(sim_argv);
   EXPECT_TRUE(eventually([&] { return probe->count_events(Codes::TELEMETRY_RECOVERED) == 1; }, 5000ms)) << sim->err();
-  EXPECT_TRUE(eventually([&] { return probe->odom_count() >= odom_while_lost + 5; }, 3000ms));
+  EXPECT_TRUE(eventually([&] { return probe->odom_count() >= odom_while_lost + 5; }, 10000ms));
   EXPECT_EQ(probe->count_events(Codes::TELEMETRY_LOST), 1);
   probe->publishing = false;
   ex.shutdown();

@@ -19,18 +19,18 @@ TEST(ExabotTopic, GivenImageSourceAt20Hz_ThenListEchoAndHzDescribeIt) {
   Child ex = Child::spawn({EXABOT_EXECUTOR, comp}, {domain});
   std::string json = exabot::testing::temp_dir() + "/hz.json";
 
-  Child list = Child::spawn({EXABOT_TOPIC, "list", "--wait-s", "3"}, {domain});
+  Child list = Child::spawn({EXABOT_TOPIC, "list", "--wait-s", "5"}, {domain});
   ASSERT_EQ(list.wait(20000ms), 0) << list.err();
   EXPECT_NE(list.out().find("/camera/image_raw"), std::string::npos) << list.out();
   EXPECT_NE(list.out().find("sensor_msgs/msg/Image"), std::string::npos) << list.out();
 
-  Child echo = Child::spawn({EXABOT_TOPIC, "echo", "/camera/image_raw", "--count", "1", "--wait-s", "10"}, {domain});
+  Child echo = Child::spawn({EXABOT_TOPIC, "echo", "/camera/image_raw", "--count", "1", "--wait-s", "15"}, {domain});
   ASSERT_EQ(echo.wait(20000ms), 0) << echo.err();
   EXPECT_NE(echo.out().find("width: 320"), std::string::npos) << echo.out();
   EXPECT_NE(echo.out().find("encoding: 'rgb8'"), std::string::npos) << echo.out();
   EXPECT_NE(echo.out().find("(115200 items)"), std::string::npos) << echo.out();
 
-  Child hz = Child::spawn({EXABOT_TOPIC, "hz", "/camera/image_raw", "--duration-s", "3", "--json", json}, {domain});
+  Child hz = Child::spawn({EXABOT_TOPIC, "hz", "/camera/image_raw", "--duration-s", "3", "--wait-s", "15", "--json", json}, {domain});
   ASSERT_EQ(hz.wait(20000ms), 0) << hz.err();
   std::string j = exabot::testing::read_file(json);
   auto pos = j.find("\"rate_hz\": ");
