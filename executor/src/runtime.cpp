@@ -392,12 +392,24 @@ void SubscriptionImpl::take_all() {
   if (closed_ || reader_ == nullptr) return;
   dds::SampleInfo info;
   while (true) {
-    std::shared_ptr<void> msg = ops_.make_message();
+    std::shared_ptr<void> msg = recycled_message();
     if (reader_->take_next_sample(msg.get(), &info) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) break;
     if (!info.valid_data) continue;
     if (rt_.is_local(info.publication_handle)) continue;  // already delivered intra-process
     callback_(std::static_pointer_cast<const void>(msg));
   }
+}
+
+std::shared_ptr<void> SubscriptionImpl::recycled_message() {
+  for (std::size_t i = 0; i < recycled_.size(); ++i) {
+    auto& m = recycled_[(next_recycled_ + i) % recycled_.size()];
+    if (!m) m = ops_.make_message();
+    if (m.use_count() == 1) {
+      next_recycled_ = (next_recycled_ + i + 1) % recycled_.size();
+      return m;
+    }
+  }
+  return ops_.make_message();  // every recycled one is still held by a slow callback
 }
 
 void SubscriptionImpl::on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) {

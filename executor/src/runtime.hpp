@@ -12,6 +12,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -118,6 +119,12 @@ class SubscriptionImpl : public dds::DataReaderListener {
  private:
   void drain();
   void take_all();
+  // A received message nobody holds any more (use_count() == 1), or a new one: taking into a
+  // recycled message reuses its buffers, so a camera frame costs no allocation, page faults or
+  // zero-filling of 900 KB per take. Used only on the component's strand.
+  std::shared_ptr<void> recycled_message();
+  std::array<std::shared_ptr<void>, 4> recycled_;
+  std::size_t next_recycled_ = 0;
   Runtime& rt_;
   ComponentNode& node_;
   std::function<void(const std::shared_ptr<const void>&)> callback_;
