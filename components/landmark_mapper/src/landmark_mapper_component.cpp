@@ -3,8 +3,8 @@
 //
 // Subscribes `image_raw` (sensor_msgs/Image, camera QoS), `odom` (nav_msgs/Odometry),
 // `/teach/command` (exabot_msgs/TeachCommand: START_SEGMENT, END_SEGMENT, SAVE_MAP, STOP).
-// Publishes `~/status` (std_msgs/String, one "key=value ..." line per processed frame and per
-// command: tracked-landmark counts of the current segment).
+// Publishes `~/status` (exabot_msgs/LandmarkTeachStatus per processed frame and per command:
+// tracked-landmark counts of the current segment, frames processed and skipped).
 //
 // Each frame gets the odometer and heading interpolated at its own stamp; a frame newer than
 // the latest odometry waits (up to odom_wait_ms) for the pose that covers it. Only the newest
@@ -61,7 +61,7 @@ class LandmarkMapper : public Component {
     if (extractor_->descriptor_bytes() != 32 || extractor_->norm_type() != cv::NORM_HAMMING) {
       throw ParameterError(ctx.name(), "extractor", "'" + extractor + "' is not a 32-byte binary descriptor");
     }
-    status_pub_ = ctx.create_publisher<std_msgs::msg::String>("~/status");
+    status_pub_ = ctx.create_publisher<exabot_msgs::msg::LandmarkTeachStatus>("~/status");
     image_sub_ = ctx.create_subscription<sensor_msgs::msg::Image>(
         "image_raw", QoS::camera(), [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { on_image(std::move(m)); });
     odom_sub_ = ctx.create_subscription<nav_msgs::msg::Odometry>(
@@ -132,14 +132,14 @@ class LandmarkMapper : public Component {
     const teach_replay::OdometrySample pose = odometry_.at(Time::from_msg(msg->header().stamp()).ns);
     if (!mapper_->learning()) {
       ++frames_;
-      publish_status("idle");  // nothing to learn: extraction skipped
+      publish_status("idle", &msg->header().stamp());  // nothing to learn: extraction skipped
       return;
     }
     if (pose.odometer_m < segment_start_m_) {
       // Stamped before the segment started (it waited for odometry while START arrived):
       // it would get a negative distance f, which no landmark may have.
       ++skipped_;
-      publish_status("before_segment");
+      publish_status("before_segment", &msg->header().stamp());
       return;
     }
     detector_->detect(gray_, keypoints_, max_features_);
@@ -147,7 +147,7 @@ class LandmarkMapper : public Component {
     last_ = mapper_->process(keypoints_, descriptors_, pose.odometer_m);
     last_distance_m_ = pose.odometer_m - segment_start_m_;
     ++frames_;
-    publish_status("frame");
+    publish_status("frame", &msg->header().stamp());
   }
 
   void on_command(const exabot_msgs::msg::TeachCommand& c) {
@@ -207,17 +207,23 @@ class LandmarkMapper : public Component {
     }
   }
 
-  // One line of "key=value" pairs (no message type for teach progress exists yet).
-  void publish_status(const char* event) {
-    std::ostringstream s;
-    s << "event=" << event << " learning=" << (mapper_->learning() ? 1 : 0)
-      << " segments=" << mapper_->map().edges().size() << " distance_m=" << last_distance_m_
-      << " tracked=" << last_.tracked << " continued=" << last_.continued << " started=" << last_.started
-      << " finished=" << last_.finished << " map_landmarks=" << last_.map_landmarks << " frames=" << frames_
-      << " skipped=" << skipped_ << " saved=" << (saved_path_.empty() ? "-" : saved_path_);
-    std_msgs::msg::String out;
-    out.data(s.str());
-    status_pub_->publish(std::move(out));
+  // stamp: the processed frame's, else now (commands, saving).
+  void publish_status(const char* event, const builtin_interfaces::msg::Time* stamp = nullptr) {
+    auto out = std::make_shared<exabot_msgs::msg::LandmarkTeachStatus>();
+    out->header().stamp(stamp != nullptr ? *stamp : ctx_.now().to_msg());
+    out->event(event);
+    out->learning(mapper_->learning());
+    out->segments(static_cast<uint32_t>(mapper_->map().edges().size()));
+    out->distance_m(static_cast<float>(last_distance_m_));
+    out->tracked(static_cast<uint32_t>(last_.tracked));
+    out->continued(static_cast<uint32_t>(last_.continued));
+    out->started(static_cast<uint32_t>(last_.started));
+    out->finished(static_cast<uint32_t>(last_.finished));
+    out->map_landmarks(static_cast<uint32_t>(last_.map_landmarks));
+    out->frames_processed(frames_);
+    out->frames_skipped(skipped_);
+    out->saved_path(saved_path_);
+    status_pub_->publish(std::shared_ptr<const exabot_msgs::msg::LandmarkTeachStatus>(std::move(out)));
   }
 
   Context& ctx_;
@@ -229,7 +235,7 @@ class LandmarkMapper : public Component {
   std::unique_ptr<features::Extractor> extractor_;
   std::unique_ptr<teach_replay::Mapper> mapper_;
   teach_replay::OdometryHistory odometry_;
-  Publisher<std_msgs::msg::String>::SharedPtr status_pub_;
+  Publisher<exabot_msgs::msg::LandmarkTeachStatus>::SharedPtr status_pub_;
   Subscription<sensor_msgs::msg::Image>::SharedPtr image_sub_;
   Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
   Subscription<exabot_msgs::msg::TeachCommand>::SharedPtr command_sub_;

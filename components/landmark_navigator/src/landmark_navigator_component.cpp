@@ -191,6 +191,7 @@ class LandmarkNavigator : public Component {
     if (const std::string why = image_conversion::to_mat(*msg, image_conversion::Target::Gray, gray_); !why.empty()) {
       if (!warned_encoding_) ctx_.logger().warn("frame skipped: " + why);
       warned_encoding_ = true;
+      ++skipped_;
       return;
     }
     const teach_replay::OdometrySample pose = odometry_.at(Time::from_msg(msg->header().stamp()).ns);
@@ -209,12 +210,6 @@ class LandmarkNavigator : public Component {
       out = navigator_->update(pose.odometer_m, pose.heading_rad);
     }
     const double elapsed_ms = std::chrono::duration<double, std::milli>(teach_replay::Clock::now() - t0).count();
-    // The status has no field for skipped frames: say it in the log, at most every 5 s.
-    if (skipped_ != skipped_logged_ && t0 - last_skip_log_ > std::chrono::seconds(5)) {
-      EXABOT_INFO(ctx_.logger(), skipped_ << " frames skipped so far (newer ones arrived before processing)");
-      skipped_logged_ = skipped_;
-      last_skip_log_ = t0;
-    }
     apply(out, msg.get(), elapsed_ms);
   }
 
@@ -237,6 +232,7 @@ class LandmarkNavigator : public Component {
     status->segment_length_m(static_cast<float>(navigator_->replayer().has_segment() ? navigator_->replayer().length_m() : 0.0));
     status->angular_cmd(static_cast<float>(out.angular_radps));
     status->processing_ms(static_cast<float>(elapsed_ms));
+    status->frames_skipped(skipped_);
     if (out.replay) {
       const auto& rr = *out.replay;
       status->landmarks_expected(static_cast<uint32_t>(rr.active_landmarks));
@@ -300,8 +296,7 @@ class LandmarkNavigator : public Component {
   std::vector<cv::KeyPoint> keypoints_;
   NavigationPhase last_phase_ = NavigationPhase::kIdle;
   uint32_t segment_count_ = 0;
-  std::uint64_t skipped_ = 0, skipped_logged_ = 0;
-  teach_replay::Clock::time_point last_skip_log_{};
+  std::uint64_t skipped_ = 0;
 };
 
 }  // namespace exabot::landmark_navigator

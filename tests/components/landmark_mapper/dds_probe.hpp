@@ -57,6 +57,11 @@ class DdsProbe : public Component {
       q.depth = 1000;
       subscribe(ctx, t, nav_status[t], q);
     }
+    for (const auto& t : ctx.declare<S>("teach_status_sub", {})) {
+      auto q = QoS::default_profile();
+      q.depth = 1000;
+      subscribe(ctx, t, teach_status[t], q);
+    }
     for (const auto& t : ctx.declare<S>("image_sub", {})) subscribe(ctx, t, images[t], QoS::camera());
   }
 
@@ -69,6 +74,7 @@ class DdsProbe : public Component {
   std::map<std::string, Recorded<std_msgs::msg::String>> strings;
   std::map<std::string, Recorded<exabot_msgs::msg::TeachCommand>> teach;
   std::map<std::string, Recorded<exabot_msgs::msg::LandmarkNavStatus>> nav_status;
+  std::map<std::string, Recorded<exabot_msgs::msg::LandmarkTeachStatus>> teach_status;
   std::map<std::string, Recorded<sensor_msgs::msg::Image>> images;
   // Matched writers of each subscribed topic (wait for > 0 before relying on volatile topics).
   std::map<std::string, std::function<std::size_t()>> publishers_of;

@@ -26,21 +26,25 @@ constexpr double kScale = 0.5;        // 512 x 192 frames: keeps the test short
 constexpr int kMaxFeatures = 500;
 constexpr double kStepM = 0.2;        // odometry advance per frame (issue)
 
-std::map<std::string, std::string> parse_status(const std::string& line) {
-  std::map<std::string, std::string> kv;
-  std::istringstream in(line);
-  std::string item;
-  while (in >> item) {
-    const auto eq = item.find('=');
-    if (eq != std::string::npos) kv[item.substr(0, eq)] = item.substr(eq + 1);
-  }
-  return kv;
+// The typed status as key -> text, so the checks below read like the status' fields.
+std::map<std::string, std::string> parse_status(const exabot_msgs::msg::LandmarkTeachStatus& m) {
+  std::ostringstream d;
+  d << m.distance_m();
+  return {{"event", m.event()},
+          {"learning", m.learning() ? "1" : "0"},
+          {"segments", std::to_string(m.segments())},
+          {"distance_m", d.str()},
+          {"tracked", std::to_string(m.tracked())},
+          {"map_landmarks", std::to_string(m.map_landmarks())},
+          {"frames", std::to_string(m.frames_processed())},
+          {"skipped", std::to_string(m.frames_skipped())},
+          {"saved", m.saved_path()}};
 }
 
 struct Rig {
   std::unique_ptr<Executor> mapper, probe_ex;
   exabot::testing::DdsProbe* probe = nullptr;
-  exabot::testing::Recorded<std_msgs::msg::String>* status = nullptr;
+  exabot::testing::Recorded<exabot_msgs::msg::LandmarkTeachStatus>* status = nullptr;
 
   Rig(const std::string& params) {
     mapper = std::make_unique<Executor>(exabot::testing::one_component(
@@ -49,11 +53,11 @@ struct Rig {
     probe_ex = std::make_unique<Executor>(exabot::testing::one_component(
         "probe", kLib, "exabot::testing::DdsProbe",
         "{image_pub: [/camera/image_raw], odom_pub: [/odom], teach_pub: [/teach/command], "
-        "string_sub: [/landmark_mapper/status]}"));
+        "teach_status_sub: [/landmark_mapper/status]}"));
     mapper->start();
     probe_ex->start();
     probe = dynamic_cast<exabot::testing::DdsProbe*>(probe_ex->component("probe"));
-    status = &probe->strings["/landmark_mapper/status"];
+    status = &probe->teach_status["/landmark_mapper/status"];
   }
   bool matched() {
     return eventually([&] {
@@ -77,7 +81,7 @@ struct Rig {
     eventually([&] {
       int seen = 0;
       for (const auto& m : status->copy()) {
-        auto kv = parse_status(m->data());
+        auto kv = parse_status(*m);
         if (kv[key] == value && ++seen == nth) {
           found = kv;
           return true;
@@ -208,7 +212,7 @@ TEST(LandmarkMapperComponent, GivenFramesOdometryAndCommands_WhenSaved_ThenTheMa
   probe.teach_pub["/teach/command"]->publish(exabot::testing::teach_message(TC::START_SEGMENT));
   ASSERT_FALSE(rig.wait_status("event", "started", 3).empty());
   const std::size_t before_index = rig.status->size() - 1;
-  const auto before = parse_status(rig.status->copy()[before_index]->data());
+  const auto before = parse_status(*rig.status->copy()[before_index]);
   constexpr double kBurstStepM = 0.15;
   const int first = step;
   constexpr int kBurst = 10;
@@ -224,7 +228,7 @@ TEST(LandmarkMapperComponent, GivenFramesOdometryAndCommands_WhenSaved_ThenTheMa
   ASSERT_TRUE(eventually([&] {
     const auto all = rig.status->copy();
     for (std::size_t j = before_index + 1; j < all.size(); ++j) {
-      auto kv = parse_status(all[j]->data());
+      auto kv = parse_status(*all[j]);
       if (kv["event"] == "frame" && std::abs(std::stod(kv["distance_m"]) - kBurstStepM * kBurst) < 1e-6) newest = kv;
     }
     return !newest.empty();
