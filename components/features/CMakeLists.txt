@@ -9,6 +9,7 @@ exabot_add_library(exabot_features STATIC
     src/matching.cpp
     src/heading.cpp
   PUBLIC_LIBS ${OpenCV_LIBS}
+  PRIVATE_LIBS exabot_atomic_file
 )
 # The pair sets are data files compiled in (src/pair_sets.cpp #includes them).
 target_include_directories(exabot_features PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/data ${CMAKE_CURRENT_SOURCE_DIR}/src)

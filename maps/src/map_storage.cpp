@@ -1,7 +1,5 @@
 #include "exabot/maps/map_storage.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -15,6 +13,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "exabot/maps/landmark_file.hpp"
+#include "exabot/executor/atomic_file.hpp"
 
 namespace exabot::maps {
 namespace fs = std::filesystem;
@@ -32,51 +31,14 @@ constexpr const char* kChecksumPrefix = "# crc32: ";
 constexpr const char* kKindSegment = "landmark_segment";
 constexpr const char* kKindPath = "path_following";
 
-std::string errno_text() { return std::strerror(errno); }
 
-class Fd {
- public:
-  explicit Fd(int fd) : fd_(fd) {}
-  ~Fd() {
-    if (fd_ >= 0) ::close(fd_);
+// The shared crash-safe writer (exabot/executor/atomic_file.hpp), its error as a MapIoError.
+void write_map_file(const fs::path& path, std::span<const std::uint8_t> bytes) {
+  try {
+    exabot::write_file_atomically(path, bytes);
+  } catch (const FileWriteError& e) {
+    throw MapIoError(e.path(), -1, e.reason());
   }
-  Fd(const Fd&) = delete;
-  Fd& operator=(const Fd&) = delete;
-  int get() const { return fd_; }
-  int release() { return std::exchange(fd_, -1); }
-
- private:
-  int fd_;
-};
-
-void fsync_directory(const fs::path& dir) {
-  Fd fd(::open(dir.c_str(), O_RDONLY | O_DIRECTORY));
-  if (fd.get() < 0) throw MapIoError(dir, -1, "cannot open directory for fsync: " + errno_text());
-  if (::fsync(fd.get()) != 0) throw MapIoError(dir, -1, "fsync of directory failed: " + errno_text());
-}
-
-// Write to <path>.tmp, fsync, rename over <path>, fsync the directory.
-void write_file_atomically(const fs::path& path, std::span<const std::uint8_t> bytes) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    Fd fd(::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
-    if (fd.get() < 0) throw MapIoError(tmp, -1, "cannot create: " + errno_text());
-    std::size_t written = 0;
-    while (written < bytes.size()) {
-      const ssize_t n = ::write(fd.get(), bytes.data() + written, bytes.size() - written);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        throw MapIoError(tmp, -1, "write failed: " + errno_text());
-      }
-      written += static_cast<std::size_t>(n);
-    }
-    if (::fsync(fd.get()) != 0) throw MapIoError(tmp, -1, "fsync failed: " + errno_text());
-    if (::close(fd.release()) != 0) throw MapIoError(tmp, -1, "close failed: " + errno_text());
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw MapIoError(path, -1, "rename from " + tmp.filename().string() + " failed: " + errno_text());
-  }
-  fsync_directory(path.parent_path().empty() ? fs::path(".") : path.parent_path());
 }
 
 std::vector<std::uint8_t> read_file(const fs::path& path) {
@@ -157,7 +119,7 @@ void save_map(const TopologicalMap& map, const fs::path& dir) {
     if (const auto* segment = std::get_if<LandmarkSegment>(&e.kind)) {
       const std::string name = "edge_" + std::to_string(e.id) + ".g" + std::to_string(generation) + ".lmk";
       const std::vector<std::uint8_t> bytes = encode_landmarks(segment->landmarks);
-      write_file_atomically(dir / name, bytes);
+      write_map_file(dir / name, bytes);
       written.insert(name);
       out << YAML::Key << "kind" << YAML::Value << kKindSegment;
       out << YAML::Key << "azimuth_rad" << YAML::Value << segment->azimuth_rad;
@@ -183,14 +145,14 @@ void save_map(const TopologicalMap& map, const fs::path& dir) {
   text += out.c_str();
   text += "\n";
   text += kChecksumPrefix + hex32(crc32(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()))) + "\n";
-  write_file_atomically(dir / kIndexFileName,
-                        std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+  write_map_file(dir / kIndexFileName,
+                 std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
 
   // The new index is durable: files of older generations are garbage now.
   for (const auto& entry : fs::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
     const bool old_landmarks = std::regex_match(name, landmark_file_pattern()) && written.count(name) == 0;
-    const bool stale_tmp = name.size() > 4 && name.ends_with(".tmp");
+    const bool stale_tmp = name.find(".tmp.") != std::string::npos || name.ends_with(".tmp");  // a crashed save's
     if (old_landmarks || stale_tmp) fs::remove(entry.path(), ec);
   }
 }

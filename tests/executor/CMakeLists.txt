@@ -18,6 +18,8 @@ foreach(t composition runtime executor_cli ros_graph)
   add_dependencies(test_executor_${t} exabot_executor)
 endforeach()
 
+exabot_add_gtest(test_atomic_file SOURCES test_atomic_file.cpp LIBS exabot_atomic_file TIMEOUT 30)
+
 # Every composition in params/ must validate (components are constructed, nothing is started).
 file(GLOB _compositions CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/params/*.yaml)
 foreach(f IN LISTS _compositions)

@@ -36,7 +36,7 @@ exabot_add_library(exabot_bag_ros2
 # DDS side: generic type, recorder, player.
 exabot_add_library(exabot_bag_dds
   SOURCES src/raw_type.cpp src/dds_support.cpp src/recorder.cpp src/player.cpp
-  PUBLIC_LIBS exabot_bag_mcap exabot_bag_ros2 fastrtps fastcdr Threads::Threads)
+  PUBLIC_LIBS exabot_bag_mcap exabot_bag_ros2 exabot_atomic_file fastrtps fastcdr Threads::Threads)
 
 # Deterministic test messages (real frames) for tests, the test publisher and the benchmark.
 exabot_add_library(exabot_bag_testing

@@ -1,5 +1,5 @@
 # exabot_sim_robot: the simulated ExaBot firmware as a standalone program (UDP or pty).
-exabot_add_executable(exabot_sim_robot SOURCES exabot_sim_robot.cpp LIBS exabot_robot_sim util)
+exabot_add_executable(exabot_sim_robot SOURCES exabot_sim_robot.cpp LIBS exabot_robot_sim exabot_atomic_file util)
 
 add_test(NAME exabot_sim_robot_help COMMAND exabot_sim_robot --help)
 add_test(NAME exabot_sim_robot_pid_report COMMAND exabot_sim_robot --pid-step-test)

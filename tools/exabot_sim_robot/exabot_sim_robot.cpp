@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "exabot/robot_io/firmware_ports.hpp"
+#include "exabot/executor/atomic_file.hpp"
 
 using namespace exabot::robot_io;
 
@@ -187,26 +188,6 @@ Options parse(int argc, char** argv) {
   return o;
 }
 
-// Writes `text` to `path` atomically: temporary file, fsync, rename.
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error("--json '" + path + "': " + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0) {
-      ::close(fd);
-      throw std::runtime_error("--json '" + path + "': " + std::strerror(errno));
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  ::fsync(fd);
-  ::close(fd);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error("--json '" + path + "': rename failed: " + std::strerror(errno));
-  }
-}
 
 std::string pid_report(const MotorConfig& motor, double period_s) {
   std::ostringstream s;
@@ -278,7 +259,7 @@ int main(int argc, char** argv) {
     }
     std::cerr << "exabot_sim_robot: stopped after " << ran_s << " s simulated\n";
     std::cout << summary_json(emu);
-    if (!o.json.empty()) write_atomically(o.json, summary_json(emu));
+    if (!o.json.empty()) exabot::write_file_atomically(o.json, summary_json(emu));
     return 0;
   } catch (const UsageError& e) {
     std::cerr << "exabot_sim_robot: " << e.what() << "\n";

@@ -1,3 +1,3 @@
-exabot_add_executable(exabot_feature_eval SOURCES feature_eval_main.cpp dataset.cpp grief_training.cpp LIBS exabot_features Threads::Threads)
+exabot_add_executable(exabot_feature_eval SOURCES feature_eval_main.cpp dataset.cpp grief_training.cpp LIBS exabot_features exabot_atomic_file Threads::Threads)
 exabot_add_executable(exabot_train_grief SOURCES train_grief_main.cpp dataset.cpp grief_training.cpp LIBS exabot_features Threads::Threads)
-exabot_add_benchmark(exabot_bench_features SOURCES bench_features_main.cpp LIBS exabot_features)
+exabot_add_benchmark(exabot_bench_features SOURCES bench_features_main.cpp LIBS exabot_features exabot_atomic_file)

@@ -13,6 +13,7 @@
 #include <string>
 #include <unistd.h>
 #include <vector>
+#include "exabot/executor/atomic_file.hpp"
 
 namespace {
 const char* kUsage = R"(usage: exabot_bench_features [--image FILE] [--repeats N] [--json FILE]
@@ -96,13 +97,10 @@ int main(int argc, char** argv) {
                 image.c_str(), gray.cols, gray.rows, ours_ms, desc.rows, orb_ms, odesc.rows, ours_ms / orb_ms);
   std::cout << buf;
   if (!json.empty()) {
-    const std::string tmp = json + ".tmp";
-    FILE* f = std::fopen(tmp.c_str(), "w");
-    bool ok = f && std::fputs(buf, f) >= 0 && std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-    if (f) std::fclose(f);
-    ok = ok && std::rename(tmp.c_str(), json.c_str()) == 0;
-    if (!ok) {
-      std::cerr << "exabot_bench_features: cannot write '" << json << "'\n";
+    try {
+      exabot::write_file_atomically(json, std::string_view(buf));
+    } catch (const exabot::FileWriteError& e) {
+      std::cerr << "exabot_bench_features: --json " << e.what() << "\n";
       return 1;
     }
   }

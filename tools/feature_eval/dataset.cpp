@@ -189,14 +189,5 @@ void parallel_for(int n, int threads, const std::function<void(int)>& fn) {
   for (auto& th : pool) th.join();
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw DatasetError("output '" + tmp + "': cannot open for writing");
-  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 &&
-                  ::fsync(fileno(f)) == 0;
-  std::fclose(f);
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) throw DatasetError("output '" + path + "': write failed");
-}
 
 }  // namespace exabot::feature_eval

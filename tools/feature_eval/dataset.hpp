@@ -95,6 +95,5 @@ struct Tally {
 void parallel_for(int n, int threads, const std::function<void(int)>& fn);
 
 // Writes text to path atomically (temporary file, fsync, rename); throws DatasetError.
-void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace exabot::feature_eval

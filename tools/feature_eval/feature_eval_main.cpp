@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "exabot/executor/atomic_file.hpp"
 
 namespace {
 
@@ -396,7 +397,7 @@ int main(int argc, char** argv) {
         for (std::size_t i = 0; i < results.size(); ++i) text += (i ? ",\n" : "") + result_json(ds, results[i], a);
         text += "\n]}\n";
       }
-      write_file_atomically(a.json, text);
+      exabot::write_file_atomically(a.json, text);
       std::cerr << "wrote " << a.json << "\n";
     }
   } catch (const std::exception& e) {

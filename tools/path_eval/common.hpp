@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "exabot/path_follower/config.hpp"
+#include "exabot/executor/atomic_file.hpp"
 
 namespace exabot::path_follower::tools {
 
@@ -27,6 +28,6 @@ std::string override_keys();
 std::vector<std::filesystem::path> list_images(const std::filesystem::path& dir);
 
 // Writes `text` to `path` through a temporary file, fsync and rename. Throws std::runtime_error.
-void write_file_atomically(const std::filesystem::path& path, const std::string& text);
+using exabot::write_file_atomically;  // exabot/executor/atomic_file.hpp
 
 }  // namespace exabot::path_follower::tools

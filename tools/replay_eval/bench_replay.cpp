@@ -200,7 +200,7 @@ int main(int argc, char** argv) {
     }
     json << "\n}\n";
     std::cout << json.str();
-    if (!json_file.empty()) replay_eval::write_text_atomically(json_file, json.str());
+    if (!json_file.empty()) replay_eval::write_file_atomically(json_file, json.str());
     return 0;
   } catch (const replay_eval::UsageError& e) {
     std::cerr << "exabot_bench_replay: " << e.what() << "\n";

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include "exabot/executor/atomic_file.hpp"
 
 namespace exabot::replay_eval {
 
@@ -45,6 +46,6 @@ class FeatureExtractor {
 
 // Writes text to path atomically (temp file, fsync, rename, fsync dir); throws
 // std::runtime_error naming the file.
-void write_text_atomically(const std::filesystem::path& path, const std::string& text);
+using exabot::write_file_atomically;  // exabot/executor/atomic_file.hpp
 
 }  // namespace exabot::replay_eval

@@ -324,7 +324,7 @@ int run(const Options& o) {
        << ",\n  \"replay_ms_median\": " << json_number(replay_ms[replay_ms.size() / 2])
        << ",\n  \"replay_ms_max\": " << json_number(replay_ms.back()) << ",\n  \"per_frame\": [" << per_frame.str()
        << "\n  ]\n}\n";
-  if (!o.json.empty()) replay_eval::write_text_atomically(o.json, json.str());
+  if (!o.json.empty()) replay_eval::write_file_atomically(o.json, json.str());
   std::printf("frames %zu  within_%.0fpx %.3f  median_abs_error_px %.1f  failures %d  landmarks %zu  (%s)\n", frames,
               o.tolerance_px, within_fraction, median, failures, segment.landmarks.size(), extractor.name().c_str());
   return 0;

@@ -6,7 +6,7 @@ exabot_add_executable(exabot_sim_render
 
 exabot_add_benchmark(exabot_bench_sim_render
   SOURCES bench_sim_render_main.cpp cli_util.cpp
-  LIBS exabot_sim_core ${OpenCV_LIBS})
+  LIBS exabot_sim_core exabot_atomic_file ${OpenCV_LIBS})
 target_compile_definitions(exabot_bench_sim_render PRIVATE
   EXABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

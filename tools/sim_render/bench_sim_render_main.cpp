@@ -11,6 +11,7 @@
 
 #include "cli_util.hpp"
 #include "exabot/sim/renderer.hpp"
+#include "exabot/executor/atomic_file.hpp"
 
 namespace {
 
@@ -157,9 +158,10 @@ int main(int argc, char** argv) {
   js << "  ]\n}\n";
   std::cout << js.str();
   if (!json_path.empty()) {
-    std::string error;
-    if (!tools::write_file_atomically(json_path, js.str(), error)) {
-      std::cerr << "exabot_bench_sim_render: --json: " << error << "\n";
+    try {
+      exabot::write_file_atomically(json_path, js.str());
+    } catch (const exabot::FileWriteError& e) {
+      std::cerr << "exabot_bench_sim_render: --json " << e.what() << "\n";
       return 1;
     }
   }

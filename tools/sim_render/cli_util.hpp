@@ -18,8 +18,4 @@ void parse_size(const std::string& arg, const std::string& value, int& width, in
 double parse_double(const std::string& arg, const std::string& value);
 long long parse_int(const std::string& arg, const std::string& value);
 
-// Writes `text` to `path` atomically: temporary file in the same folder, fsync, rename.
-// Returns false (and sets `error`) on failure.
-bool write_file_atomically(const std::string& path, const std::string& text, std::string& error);
-
 }  // namespace exabot::sim::tools

@@ -28,6 +28,7 @@
 #include "exabot/bag/msg_definitions.hpp"
 #include "exabot/bag/raw_type.hpp"
 #include "exabot/bag/ros2_profile.hpp"
+#include "exabot/executor/atomic_file.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
 using namespace std::chrono;
@@ -149,17 +150,6 @@ int usage_error(const std::string& msg) {
   return 2;
 }
 
-void write_atomic(const std::string& path, const std::string& text) {
-  std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write '" + tmp + "'");
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("write failed: '" + tmp + "'");
-  }
-  std::filesystem::rename(tmp, path);
-}
 
 }  // namespace
 
@@ -317,7 +307,7 @@ int main(int argc, char** argv) {
       std::printf("summary: %ld messages in %.2f s (%.2f Hz)\n", received, total_s, received / total_s);
       if (!a.json.empty()) {
         try {
-          write_atomic(a.json, js.str());
+          exabot::write_file_atomically(a.json, js.str());
         } catch (const std::exception& e) {
           std::cerr << "exabot_topic: " << e.what() << "\n";
           rc = 1;

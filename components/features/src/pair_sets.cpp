@@ -8,6 +8,8 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "exabot/executor/atomic_file.hpp"
+
 namespace exabot::features {
 namespace {
 
@@ -67,15 +69,15 @@ PairSet load_pair_set(const std::string& path) {
 }
 
 void save_pair_set(const std::string& path, const PairSet& set) {
-  const std::string tmp = path + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw PairSetError("pair set '" + tmp + "': cannot open for writing");
-  std::fprintf(f, "// Evolved BRIEF pair set (GRIEF), written by exabot_train_grief. Data, not code.\n");
-  for (const PairTest& t : set) std::fprintf(f, "{%d, %d, %d, %d},\n", t.x1, t.y1, t.x2, t.y2);
-  const bool ok = std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
-  std::fclose(f);
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw PairSetError("pair set '" + path + "': write or rename failed");
+  std::string text = "// Evolved BRIEF pair set (GRIEF), written by exabot_train_grief. Data, not code.\n";
+  for (const PairTest& t : set) {
+    text += "{" + std::to_string(t.x1) + ", " + std::to_string(t.y1) + ", " + std::to_string(t.x2) + ", " +
+            std::to_string(t.y2) + "},\n";
+  }
+  try {
+    write_file_atomically(path, text);
+  } catch (const FileWriteError& e) {
+    throw PairSetError("pair set " + std::string(e.what()));
   }
 }
 

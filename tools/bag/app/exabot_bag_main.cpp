@@ -20,6 +20,7 @@
 #include "exabot/bag/msg_definitions.hpp"
 #include "exabot/bag/player.hpp"
 #include "exabot/bag/recorder.hpp"
+#include "exabot/executor/atomic_file.hpp"
 
 namespace {
 
@@ -82,17 +83,6 @@ uint64_t to_u64(const std::string& opt, const std::string& v) {
   }
 }
 
-// Writes text to path atomically (temp file, fsync, rename).
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  FILE* f = std::fopen(tmp.c_str(), "w");
-  if (f == nullptr) throw std::runtime_error("cannot write '" + tmp + "'");
-  std::fwrite(text.data(), 1, text.size(), f);
-  std::fflush(f);
-  ::fsync(fileno(f));
-  std::fclose(f);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "'");
-}
 
 std::string json_escape(const std::string& s) {
   std::string o;
@@ -195,7 +185,7 @@ int cmd_record(const std::vector<std::string>& a) {
   js << "\n  ],\n  \"drops\": " << drops << "\n}\n";
   std::cout << "wrote " << opt.output_file << " (" << rec.writer_stats().messages << " messages, "
             << rec.writer_stats().bytes_written << " bytes); drops: " << drops << "\n";
-  if (!json.empty()) write_atomically(json, js.str());
+  if (!json.empty()) exabot::write_file_atomically(json, js.str());
   return 0;
 }
 
@@ -294,7 +284,7 @@ int cmd_info(const std::vector<std::string>& a) {
     first = false;
   }
   js << "\n  ]\n}\n";
-  if (!json.empty()) write_atomically(json, js.str());
+  if (!json.empty()) exabot::write_file_atomically(json, js.str());
   return 0;
 }
 

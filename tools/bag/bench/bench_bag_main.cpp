@@ -18,6 +18,7 @@
 
 #include "exabot/bag/mcap/reader.hpp"
 #include "exabot/bag/recorder.hpp"
+#include "exabot/executor/atomic_file.hpp"
 
 namespace fs = std::filesystem;
 using namespace exabot::bag;
@@ -152,16 +153,7 @@ int main(int argc, char** argv) {
     std::string text = "[\n";
     for (size_t i = 0; i < results.size(); ++i) text += "  " + results[i] + (i + 1 < results.size() ? ",\n" : "\n");
     text += "]\n";
-    const std::string t = json + ".tmp";
-    {
-      std::ofstream o(t);
-      o << text;
-      o.flush();
-    }
-    const int fd = ::open(t.c_str(), O_RDONLY);
-    ::fsync(fd);
-    ::close(fd);
-    fs::rename(t, json);
+    exabot::write_file_atomically(json, text);
   }
   fs::remove_all(tmp);
   return 0;

@@ -17,6 +17,7 @@
 
 #include "exabot/bench_transport/latency_stats.hpp"
 #include "exabot/executor/component.hpp"
+#include "exabot/executor/atomic_file.hpp"
 
 namespace exabot::bench_transport {
 namespace {
@@ -36,15 +37,6 @@ int same_as_published(uint64_t seq, const void* p) {
   return g_ring_ptr[seq % kRing].load(std::memory_order_relaxed) == p ? 1 : 0;
 }
 
-bool write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) return false;
-  bool ok = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
-  ok = ::fsync(fd) == 0 && ok;
-  ok = ::close(fd) == 0 && ok;
-  return ok && std::rename(tmp.c_str(), path.c_str()) == 0;
-}
 
 }  // namespace
 
@@ -164,8 +156,11 @@ class FrameReceiver : public Component {
 
   void stop() override {
     if (result_file_.empty()) return;
-    if (!write_file_atomically(result_file_, format_records(records_)))
-      ctx_.logger().error("cannot write " + result_file_ + ": " + std::strerror(errno));
+    try {
+      write_file_atomically(result_file_, format_records(records_));
+    } catch (const FileWriteError& e) {
+      ctx_.logger().error(std::string("cannot write the frame records: ") + e.what());
+    }
   }
 
  private:

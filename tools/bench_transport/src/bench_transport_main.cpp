@@ -21,6 +21,7 @@
 
 #include "exabot/bench_transport/latency_stats.hpp"
 #include "exabot/executor/executor.hpp"
+#include "exabot/executor/atomic_file.hpp"
 
 namespace fs = std::filesystem;
 using exabot::bench_transport::LatencySummary;
@@ -332,17 +333,6 @@ std::string to_json(const Options& o, const std::vector<ModeResult>& results) {
   return os.str();
 }
 
-void write_json_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  FILE* f = std::fopen(tmp.c_str(), "w");
-  if (f == nullptr) throw std::runtime_error("--json: cannot write '" + tmp + "': " + std::strerror(errno));
-  bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  ok = std::fflush(f) == 0 && ok;
-  ok = fsync(fileno(f)) == 0 && ok;
-  ok = std::fclose(f) == 0 && ok;
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("--json: cannot write '" + path + "': " + std::strerror(errno));
-}
 
 }  // namespace
 
@@ -396,7 +386,7 @@ int main(int argc, char** argv) {
   }
   if (!o.json.empty()) {
     try {
-      write_json_atomically(o.json, to_json(o, results));
+      exabot::write_file_atomically(o.json, to_json(o, results));
     } catch (const std::exception& e) {
       std::cerr << "exabot_bench_transport: " << e.what() << "\n";
       rc = 1;

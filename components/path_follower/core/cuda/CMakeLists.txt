@@ -98,4 +98,4 @@ target_compile_options(exabot_path_follower_cuda PRIVATE
 
 # CPU vs GPU time and agreement on real frames (exits 2 without a device).
 exabot_add_benchmark(exabot_bench_quick_shift_cuda SOURCES bench/bench_quick_shift_cuda.cpp
-  LIBS exabot_path_follower_cuda exabot_path_follower_core ${OpenCV_LIBS})
+  LIBS exabot_path_follower_cuda exabot_path_follower_core exabot_atomic_file ${OpenCV_LIBS})

@@ -21,6 +21,7 @@
 
 #include "exabot/path_follower/quick_shift_cuda.hpp"
 #include "exabot/path_follower/steps.hpp"
+#include "exabot/executor/atomic_file.hpp"
 
 using namespace exabot::path_follower;
 
@@ -54,16 +55,6 @@ double purity(const cv::Mat& a, const cv::Mat& b) {
   return double(matched) / double(a.total());
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot create '" + tmp + "': " + std::strerror(errno));
-  const bool written = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
-  if (!written || ::fsync(fd) != 0 || ::close(fd) != 0) throw std::runtime_error("cannot write '" + tmp + "'");
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(errno));
-  }
-}
 
 int parse_positive(const std::string& flag, const char* value) {
   char* end = nullptr;
@@ -161,7 +152,7 @@ int main(int argc, char** argv) {
   std::fputs(json.str().c_str(), stdout);
   if (!json_path.empty()) {
     try {
-      write_file_atomically(json_path, json.str());
+      exabot::write_file_atomically(json_path, json.str());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "exabot_bench_quick_shift_cuda: --json: %s\n", e.what());
       return 1;
