@@ -1,7 +1,5 @@
 #pragma once
 // Helpers of the executor tests: compositions written to temp files, child processes.
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -13,6 +11,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "../support/child_process.hpp"
 
 namespace exabot::testing {
 
@@ -38,56 +38,14 @@ inline std::string read_file(const std::string& path) {
   return ss.str();
 }
 
-// A child process with its stderr and stdout redirected to files.
-struct Child {
-  pid_t pid = -1;
-  std::string out_path, err_path;
-
+// A child process with its stdout and stderr in files of temp_dir().
+class Child : public ChildProcess {
+ public:
+  using ChildProcess::ChildProcess;
   static Child spawn(const std::vector<std::string>& argv, const std::vector<std::string>& env_add = {}) {
     static int counter = 0;
-    Child c;
-    c.out_path = temp_dir() + "/child" + std::to_string(++counter) + ".out";
-    c.err_path = temp_dir() + "/child" + std::to_string(counter) + ".err";
-    c.pid = fork();
-    if (c.pid == 0) {
-      for (const auto& e : env_add) putenv(const_cast<char*>(strdup(e.c_str())));
-      if (!freopen(c.out_path.c_str(), "w", stdout) || !freopen(c.err_path.c_str(), "w", stderr)) _exit(126);
-      std::vector<char*> args;
-      for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-      args.push_back(nullptr);
-      execv(args[0], args.data());
-      _exit(127);
-    }
-    return c;
-  }
-
-  // Waits up to timeout; kills on timeout and returns -1. Otherwise the exit status.
-  int wait(std::chrono::milliseconds timeout = std::chrono::milliseconds(20000)) {
-    auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
-      int status = 0;
-      pid_t r = waitpid(pid, &status, WNOHANG);
-      if (r == pid) {
-        pid = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    kill(pid, SIGKILL);
-    waitpid(pid, nullptr, 0);
-    pid = -1;
-    return -1;
-  }
-  void signal(int sig) const {
-    if (pid > 0) kill(pid, sig);
-  }
-  std::string err() const { return read_file(err_path); }
-  std::string out() const { return read_file(out_path); }
-  ~Child() {
-    if (pid > 0) {
-      kill(pid, SIGKILL);
-      waitpid(pid, nullptr, 0);
-    }
+    const std::string base = temp_dir() + "/child" + std::to_string(++counter);
+    return Child(argv, ChildOptions{env_add, base + ".out", base + ".err"});
   }
 };
 

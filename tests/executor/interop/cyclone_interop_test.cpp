@@ -143,7 +143,7 @@ TEST(CycloneInterop, GivenExecutorWithImageSourceAndProbe_WhenCycloneReadsAndWri
   ASSERT_GT(cmd_writer, 0);
 
   ChildProcess executor({(exabot::test::build_dir() / "bin/exabot_executor").string(), composition.string()},
-                        {{"ROS_DOMAIN_ID", std::to_string(domain)}}, (tmp.path() / "executor.log").string());
+                        exabot::test::logged_to(tmp.path() / "executor.log", {"ROS_DOMAIN_ID=" + std::to_string(domain)}));
 
   // WHEN Cyclone reads images and writes a Twist every 100 ms (linear.y numbers them) until it
   // has 3 images and an echo, or 20 s pass.
@@ -155,7 +155,7 @@ TEST(CycloneInterop, GivenExecutorWithImageSourceAndProbe_WhenCycloneReadsAndWri
   geometry_msgs_msg_dds__Twist_ last_echo{};
   const auto deadline = std::chrono::steady_clock::now() + 20s;
   while (std::chrono::steady_clock::now() < deadline && (received.size() < 3 || !echo_ok)) {
-    ASSERT_TRUE(executor.running()) << "exabot_executor exited early:\n" << executor.log_tail();
+    ASSERT_TRUE(executor.running()) << "exabot_executor exited early:\n" << executor.output_tail();
     geometry_msgs_msg_dds__Twist_ cmd{};
     cmd.linear.x = 0.25;
     cmd.linear.y = static_cast<double>(sent++);
@@ -198,7 +198,7 @@ TEST(CycloneInterop, GivenExecutorWithImageSourceAndProbe_WhenCycloneReadsAndWri
     std::this_thread::sleep_for(100ms);
   }
   const int exit_code = executor.terminate();
-  const std::string log = executor.log_tail();
+  const std::string log = executor.output_tail();
 
   // THEN three images arrived with the file's geometry, rgb8 and exactly its decoded pixels, the
   // Twist made the round trip through the probe component, and the executor shut down cleanly.

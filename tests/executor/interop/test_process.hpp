@@ -1,9 +1,7 @@
 #pragma once
 // Helpers for tests that run exabot_executor as a child process: a temporary folder removed at
-// scope exit, a child process killed at scope exit if still running, and result-file polling.
+// scope exit, the shared child process, and result-file polling.
 // Shared by tests/executor/interop and tests/executor/netns.
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +15,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "../../support/child_process.hpp"
 
 namespace exabot::test {
 
@@ -41,84 +41,12 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-// A child process (argv[0] is a path, not searched on PATH); stdout and stderr go to log_file.
-class ChildProcess {
- public:
-  ChildProcess(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env,
-               const std::string& log_file)
-      : log_file_(log_file) {
-    std::vector<char*> args;
-    for (auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    pid_ = ::fork();
-    if (pid_ < 0) throw std::runtime_error("fork failed");
-    if (pid_ == 0) {
-      // Child: only async-signal-safe calls until exec.
-      FILE* f = std::freopen(log_file.c_str(), "w", stdout);
-      if (f != nullptr) ::dup2(::fileno(stdout), 2);
-      for (auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
-      ::execv(args[0], args.data());
-      ::_exit(127);
-    }
-  }
-  ~ChildProcess() {
-    if (pid_ > 0 && !exited_) {
-      ::kill(pid_, SIGKILL);
-      int st = 0;
-      ::waitpid(pid_, &st, 0);
-    }
-  }
-  ChildProcess(const ChildProcess&) = delete;
-  ChildProcess& operator=(const ChildProcess&) = delete;
+using ChildProcess = exabot::testing::ChildProcess;  // tests/support/child_process.hpp
 
-  bool running() {
-    if (exited_) return false;
-    int st = 0;
-    pid_t r = ::waitpid(pid_, &st, WNOHANG);
-    if (r == pid_) {
-      exited_ = true;
-      status_ = st;
-      return false;
-    }
-    return true;
-  }
-  // SIGTERM, then SIGKILL after `grace`; returns the exit code (128+signal if killed).
-  int terminate(std::chrono::milliseconds grace = std::chrono::milliseconds(5000)) {
-    if (running()) ::kill(pid_, SIGTERM);
-    return wait(grace);
-  }
-  // Waits up to `timeout` for the exit (then SIGKILL); returns the exit code (128+signal).
-  int wait(std::chrono::milliseconds timeout) {
-    auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (running() && std::chrono::steady_clock::now() < deadline)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    if (running()) {
-      ::kill(pid_, SIGKILL);
-      int st = 0;
-      ::waitpid(pid_, &st, 0);
-      exited_ = true;
-      status_ = st;
-    }
-    if (WIFEXITED(status_)) return WEXITSTATUS(status_);
-    if (WIFSIGNALED(status_)) return 128 + WTERMSIG(status_);
-    return -1;
-  }
-  pid_t pid() const { return pid_; }
-  // The last `max_chars` characters of the child's output, for failure messages.
-  std::string log_tail(std::size_t max_chars = 3000) const {
-    std::ifstream in(log_file_);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string s = ss.str();
-    return s.size() > max_chars ? s.substr(s.size() - max_chars) : s;
-  }
-
- private:
-  std::string log_file_;
-  pid_t pid_ = -1;
-  bool exited_ = false;
-  int status_ = 0;
-};
+// Options for a child whose stdout and stderr both go to `log_file` (read with output_tail()).
+inline exabot::testing::ChildOptions logged_to(const std::filesystem::path& log_file, std::vector<std::string> env) {
+  return {std::move(env), log_file.string(), log_file.string()};
+}
 
 // Reads key=value lines (as written by exabot::interop::Probe); empty map if absent.
 inline std::map<std::string, std::string> read_key_values(const std::filesystem::path& file) {

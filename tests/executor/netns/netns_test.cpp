@@ -165,15 +165,15 @@ TEST(TwoHosts, GivenExecutorsInTwoNetworkNamespaces_WhenCameraPublishes_ThenFram
   // WHEN the camera runs in namespace a and the probe in namespace b (declared after `net`,
   // so that both processes are stopped before the namespaces are removed).
   ChildProcess probe({ip.string(), "netns", "exec", net.ns_b(), executor, probe_yaml_file.string()},
-                     {{"ROS_DOMAIN_ID", domain}}, (tmp.path() / "probe.log").string());
+                     exabot::test::logged_to(tmp.path() / "probe.log", {"ROS_DOMAIN_ID=" + domain}));
   ChildProcess camera({ip.string(), "netns", "exec", net.ns_a(), executor, camera_yaml.string()},
-                      {{"ROS_DOMAIN_ID", domain}}, (tmp.path() / "camera.log").string());
+                      exabot::test::logged_to(tmp.path() / "camera.log", {"ROS_DOMAIN_ID=" + domain}));
   const long long wanted = 20;  // 2 s of frames at 10 Hz after discovery
   std::map<std::string, std::string> kv;
   const auto deadline = std::chrono::steady_clock::now() + 30s;
   while (std::chrono::steady_clock::now() < deadline) {
-    ASSERT_TRUE(camera.running()) << "camera executor exited:\n" << camera.log_tail();
-    ASSERT_TRUE(probe.running()) << "probe executor exited:\n" << probe.log_tail();
+    ASSERT_TRUE(camera.running()) << "camera executor exited:\n" << camera.output_tail();
+    ASSERT_TRUE(probe.running()) << "probe executor exited:\n" << probe.output_tail();
     kv = exabot::test::read_key_values(result);
     if (exabot::test::value_or(kv, "images", 0) >= wanted) break;
     std::this_thread::sleep_for(100ms);
@@ -187,15 +187,15 @@ TEST(TwoHosts, GivenExecutorsInTwoNetworkNamespaces_WhenCameraPublishes_ThenFram
   // through b's veth, and both executors shut down cleanly.
   const long long count = exabot::test::value_or(kv, "images", 0);
   ASSERT_GE(count, wanted) << "probe result:\n" << exabot::test::value_or(kv, "images", -1) << " images\ncamera log:\n"
-                           << camera.log_tail() << "\nprobe log:\n" << probe.log_tail();
+                           << camera.output_tail() << "\nprobe log:\n" << probe.output_tail();
   EXPECT_EQ(exabot::test::value_or(kv, "width", 0), 1024);
   EXPECT_EQ(exabot::test::value_or(kv, "height", 0), 384);
   EXPECT_EQ(kv["encoding"], "rgb8");
   EXPECT_EQ(exabot::test::value_or(kv, "data_bytes", 0), 1024LL * 384 * 3);
   ASSERT_GE(rx_before, 0);
   EXPECT_GE(rx_after - rx_before, count * 1024LL * 384 * 3) << "fewer bytes through the veth than frames received";
-  EXPECT_EQ(camera_code, 0) << camera.log_tail();
-  EXPECT_EQ(probe_code, 0) << probe.log_tail();
+  EXPECT_EQ(camera_code, 0) << camera.output_tail();
+  EXPECT_EQ(probe_code, 0) << probe.output_tail();
 }
 
 }  // namespace

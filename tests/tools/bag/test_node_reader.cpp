@@ -14,7 +14,6 @@ using namespace exabot::bag;
 namespace bagtest = exabot::bag::testing;
 using exabot::bag::test::bin;
 using exabot::bag::test::Child;
-using exabot::bag::test::exited_ok;
 
 namespace {
 std::string find_program(const std::string& name) {
@@ -51,15 +50,15 @@ TEST(NodeReader, GivenARecordedFileWhenFoxgloveReadersDecodeItThenEveryMessageMa
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   Child pub({bin("exabot_bag_test_pub"), "--domain", domain, "--width", std::to_string(w), "--height",
              std::to_string(h), "--count", std::to_string(count), "--string-topic", "/exabot/test_string"});
-  ASSERT_TRUE(exited_ok(pub.wait(30)));
+  ASSERT_EQ(pub.wait(std::chrono::seconds(30)), 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   rec.signal(SIGINT);
-  ASSERT_TRUE(exited_ok(rec.wait(20)));
+  ASSERT_EQ(rec.wait(std::chrono::seconds(20)), 0);
 
   // WHEN Foxglove's readers decode it with the schema stored in the file
   const std::string out = (dir / "decoded.json").string();
   Child js({node, (node_dir / "decode_mcap.mjs").string(), file, out});
-  ASSERT_TRUE(exited_ok(js.wait(60))) << "node decode_mcap.mjs failed";
+  ASSERT_EQ(js.wait(std::chrono::seconds(60)), 0) << "node decode_mcap.mjs failed";
 
   // THEN every message decodes to the values that were published
   const YAML::Node doc = YAML::LoadFile(out);
@@ -113,7 +112,7 @@ TEST(NodeReader, GivenEveryProjectIdlTypeThenFoxgloveParsesItsSchema) {
   // WHEN @foxglove/rosmsg parses each schema and rosmsg2-serialization builds its decoder
   const std::string out = (dir / "schemas.json").string();
   Child js({node, (node_dir / "decode_mcap.mjs").string(), file, out, "--schemas-only"});
-  ASSERT_TRUE(exited_ok(js.wait(60))) << "a generated .msg text was rejected (see the node error above)";
+  ASSERT_EQ(js.wait(std::chrono::seconds(60)), 0) << "a generated .msg text was rejected (see the node error above)";
   // THEN all of them were accepted
   const YAML::Node doc = YAML::LoadFile(out);
   EXPECT_EQ(doc["schemas"].size(), defs.size());

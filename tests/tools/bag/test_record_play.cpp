@@ -27,7 +27,6 @@ using namespace exabot::bag;
 namespace bagtest = exabot::bag::testing;
 using exabot::bag::test::bin;
 using exabot::bag::test::Child;
-using exabot::bag::test::exited_ok;
 
 namespace {
 
@@ -49,15 +48,15 @@ void record_publisher(const std::string& file, const std::vector<std::string>& e
   std::vector<std::string> rec_args = {bin("exabot_bag"), "record", "-o", file, "--domain", domain_arg(),
                                        "--idl-dir", kIdlDir};
   rec_args.insert(rec_args.end(), extra_record_args.begin(), extra_record_args.end());
-  Child rec(rec_args, file + ".record.txt");
+  Child rec(rec_args, {.stdout_path = file + ".record.txt"});
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   Child pub({bin("exabot_bag_test_pub"), "--domain", domain_arg(), "--width", std::to_string(kWidth), "--height",
              std::to_string(kHeight), "--count", std::to_string(kCount), "--hz", "30", "--string-topic",
              "/exabot/test_string"});
-  ASSERT_TRUE(exited_ok(pub.wait(30))) << "test publisher failed";
+  ASSERT_EQ(pub.wait(std::chrono::seconds(30)), 0) << "test publisher failed";
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   rec.signal(SIGINT);
-  ASSERT_TRUE(exited_ok(rec.wait(20))) << "recorder did not finish cleanly on SIGINT";
+  ASSERT_EQ(rec.wait(std::chrono::seconds(20)), 0) << "recorder did not finish cleanly on SIGINT";
 }
 
 struct Collected {
@@ -181,7 +180,7 @@ TEST(RecordPlay, GivenAFastDdsWriterProcessWhenRecordedAndPlayedThenBytesMatch) 
     Sink clock_sink(p, "/clock", "rosgraph_msgs::msg::dds_::Clock_", false);
     Child play({bin("exabot_bag"), "play", file, "--domain", domain_arg(), "--rate", "2", "--clock", "100",
                 "--remap", "/camera/image_raw:=/replayed/image", "--wait-for-readers", "10"});
-    ASSERT_TRUE(exited_ok(play.wait(30)));
+    ASSERT_EQ(play.wait(std::chrono::seconds(30)), 0);
     for (int i = 0; i < 100 && images_sink.count() < kCount; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     // THEN every message arrives with identical bytes, in order
     std::lock_guard<std::mutex> lk(images_sink.got.m);
@@ -206,7 +205,7 @@ TEST(RecordPlay, GivenAFastDdsWriterProcessWhenRecordedAndPlayedThenBytesMatch) 
     Sink strings_sink(p, "/exabot/test_string", "std_msgs::msg::dds_::String_", true);
     Child play({bin("exabot_bag"), "play", file, "--domain", domain_arg(), "--rate", "4", "--topics",
                 "/exabot/test_string", "--wait-for-readers", "10"});
-    ASSERT_TRUE(exited_ok(play.wait(30)));
+    ASSERT_EQ(play.wait(std::chrono::seconds(30)), 0);
     for (int i = 0; i < 100 && strings_sink.count() < kCount; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     // THEN only the strings are published
     EXPECT_EQ(strings_sink.count(), static_cast<size_t>(kCount));
@@ -224,14 +223,14 @@ TEST(RecordPlay, GivenARecordingKilledWithSigkillThenInfoReportsRecoveredAndTheC
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   Child pub({bin("exabot_bag_test_pub"), "--domain", domain_arg(), "--width", std::to_string(kWidth), "--height",
              std::to_string(kHeight), "--count", "45", "--hz", "30"});
-  ASSERT_TRUE(exited_ok(pub.wait(30)));
+  ASSERT_EQ(pub.wait(std::chrono::seconds(30)), 0);
   // WHEN the recorder is killed without a chance to finish the file
   rec.signal(SIGKILL);
-  rec.wait(10);
+  rec.wait(std::chrono::seconds(10));
   // THEN info says recovered (JSON output) and the messages read are a gap-free, exact prefix
   const std::string json = file + ".info.json";
-  Child info({bin("exabot_bag"), "info", file, "--json", json}, file + ".info.txt");
-  ASSERT_TRUE(exited_ok(info.wait(20)));
+  Child info({bin("exabot_bag"), "info", file, "--json", json}, {.stdout_path = file + ".info.txt"});
+  ASSERT_EQ(info.wait(std::chrono::seconds(20)), 0);
   const YAML::Node j = YAML::LoadFile(json);
   EXPECT_TRUE(j["recovered"].as<bool>());
   const auto n = j["message_count"].as<uint64_t>();
@@ -245,14 +244,14 @@ TEST(RecordPlay, GivenARecordingKilledWithSigkillThenInfoReportsRecoveredAndTheC
 
 TEST(RecordPlay, GivenBadArgumentsThenTheProgramExitsWithAnError) {
   Child a({bin("exabot_bag"), "play", "/nonexistent/file.mcap"});
-  const int s1 = a.wait(10);
-  EXPECT_TRUE(WIFEXITED(s1) && WEXITSTATUS(s1) != 0);
+  const int s1 = a.wait(std::chrono::seconds(10));
+  EXPECT_TRUE(s1 > 0 && s1 < 128) << s1;
   Child b({bin("exabot_bag"), "record", "--compression", "gzip", "/x"});
-  const int s2 = b.wait(10);
-  EXPECT_TRUE(WIFEXITED(s2) && WEXITSTATUS(s2) == 2);
+  const int s2 = b.wait(std::chrono::seconds(10));
+  EXPECT_EQ(s2, 2);
   Child c({bin("exabot_bag"), "frobnicate"});
-  const int s3 = c.wait(10);
-  EXPECT_TRUE(WIFEXITED(s3) && WEXITSTATUS(s3) == 2);
+  const int s3 = c.wait(std::chrono::seconds(10));
+  EXPECT_EQ(s3, 2);
 }
 
 TEST(Player, GivenBadOptionsThenValidateThrows) {
