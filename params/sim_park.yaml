@@ -21,6 +21,9 @@ components:
       time_scale: 1.0
       bind_address: 127.0.0.1
       port: 17654
+      # robot_io below ticks on simulated time (use_sim_time) at 100 Hz; in lock-step the
+      # simulator waits for each of its ticks.
+      lockstep_command_period_ms: 10.0
       # A realistic robot: right wheel 1.5 % larger, track 1 % wider, random slip.
       right_wheel_scale: 1.015
       track_width_scale: 1.01

@@ -15,7 +15,7 @@ fi
 out="$build/demo"
 mkdir -p "$out"
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-42}"
-echo "demo: teaching and replaying a route in the simulated park (about a minute)..." >&2
+echo "demo: teaching and replaying a route in the simulated park (10-30 s)..." >&2
 "$tool" --scenario park_demo --json "$out/result.json" --out "$out" > /dev/null
 python3 - "$out/result.json" <<'PY' 2>/dev/null || cat "$out/result.json"
 import json, sys

@@ -1,6 +1,9 @@
 // path_follower: segmentation-based path following (thesis Ch. 4) as a component. Subscribes
 // camera images, runs the middleware-free PathDetector on the newest frame, publishes the
 // velocity command, the detection and (only while someone subscribes) the Fig. 4.5 overlay.
+#include <algorithm>
+#include <vector>
+
 #include <opencv2/imgproc.hpp>
 
 #include "exabot/executor/component.hpp"
@@ -37,6 +40,18 @@ class PathFollower : public Component {
     c.model.keep_best_if_none_covers = ctx.declare<bool>("model.keep_best_if_none_covers", d.model.keep_best_if_none_covers, {"", "keep the largest element when none reaches the coverage"});
     c.model.group_threshold = ctx.declare<double>("model.group_threshold", d.model.group_threshold, {"", "eq. 4.3 bound for grouping", 1e-6, 100.0});
     c.model.classify_threshold = ctx.declare<double>("model.classify_threshold", d.model.classify_threshold, {"", "eq. 4.3 bound for classification", 1e-6, 100.0});
+    // Eigenvalue floors of the path model (eq. 4.4), H deg^2, S^2, V^2. The V floor decides how
+    // much darker path still counts as path: hard sun shadows across a path need a large one
+    // (tools/experiment/README.md, park), grey roads beside grey pavement a small one (camvid).
+    const auto floors = ctx.declare<std::vector<double>>(
+        "model.classify_min_variance",
+        std::vector<double>(d.model.classify_min_variance.begin(), d.model.classify_min_variance.end()),
+        {"deg^2, 1, 1", "H, S, V variance floors of the path model for classification (eq. 4.4)", 1e-6, 1e6});
+    if (floors.size() != 3) {
+      throw ParameterError(ctx.name(), "model.classify_min_variance",
+                           "expected 3 values (H, S, V), got " + std::to_string(floors.size()));
+    }
+    std::copy(floors.begin(), floors.end(), c.model.classify_min_variance.begin());
     c.contour.opening_diameter_fraction = ctx.declare<double>("contour.opening_diameter_fraction", d.contour.opening_diameter_fraction, {"", "opening disc / image width (0 = none)", 0.0, 0.2});
     c.contour.fill_holes = ctx.declare<bool>("contour.fill_holes", d.contour.fill_holes, {"", "fill holes of the chosen region"});
     c.control.alpha = ctx.declare<double>("control.alpha", d.control.alpha, {"", "angular gain of the control law (thesis 4.8)", 0.0, 100.0});

@@ -8,10 +8,15 @@
 // declared here once with the DriveConfig defaults, DriveConfig::validate() judges them, and
 // its ConfigError becomes a ParameterError naming the key.
 //
-// Time: the driver's watchdogs run on the steady wall clock, because the link to the robot is
-// real time whatever the composition's clock; message stamps use the context clock.
-// Threading: everything runs on this component's executor strand (two wall timers: the link
-// poll and the command tick), never on a DDS listener thread.
+// Time: without use_sim_time the command tick, the acceleration limiter and the watchdogs
+// (cmd_timeout_ms, telemetry_timeout_ms) run on the steady wall clock, because the link to
+// the real robot is real time. With use_sim_time they follow the context clock (the tick is a
+// context-clock timer and the driver is given ctx.now()), so a lock-step simulation that owns
+// time sees the same command sequence on every run; while simulated time stands still no
+// command is sent and no watchdog fires. The link poll is I/O readiness and stays a wall
+// timer in both cases. Message stamps always use the context clock.
+// Threading: everything runs on this component's executor strand (the link poll timer and the
+// command tick timer), never on a DDS listener thread.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -88,7 +93,7 @@ std::chrono::nanoseconds period_of(double hz) {
 
 class RobotIo : public Component {
  public:
-  explicit RobotIo(Context& ctx) : ctx_(ctx) {
+  explicit RobotIo(Context& ctx) : ctx_(ctx), sim_time_(ctx.clock().use_sim_time()) {
     declare_link();
     declare_drive();
     driver_ = std::make_unique<RobotDriver>(checked(drive_));  // validated above; no I/O
@@ -96,7 +101,7 @@ class RobotIo : public Component {
 
     cmd_sub_ = ctx.create_subscription<geometry_msgs::msg::Twist>(
         "cmd_vel", QoS::default_profile(), [this](std::shared_ptr<const geometry_msgs::msg::Twist> m) {
-          driver_->on_cmd_vel(m->linear().x(), m->angular().z(), Clock::now());
+          driver_->on_cmd_vel(m->linear().x(), m->angular().z(), driver_now());
         });
     odom_pub_ = ctx.create_publisher<nav_msgs::msg::Odometry>("odom", QoS::default_profile());
     telemetry_pub_ = ctx.create_publisher<exabot_msgs::msg::Telemetry>("exabot/telemetry", QoS::sensor_data());
@@ -110,7 +115,8 @@ class RobotIo : public Component {
     // Latched history so that a monitor started late still sees the transitions.
     events_pub_ = ctx.create_publisher<EventMsg>("exabot/events", QoS::transient_local(32));
 
-    tick_timer_ = ctx.create_wall_timer(period_of(command_rate_hz_), [this] { tick(); });
+    tick_timer_ = sim_time_ ? ctx.create_timer(period_of(command_rate_hz_), [this] { tick(); })
+                            : ctx.create_wall_timer(period_of(command_rate_hz_), [this] { tick(); });
     poll_timer_ = ctx.create_wall_timer(std::chrono::microseconds(static_cast<int64_t>(poll_period_ms_ * 1000)),
                                         [this] { poll(); });
   }
@@ -272,6 +278,13 @@ class RobotIo : public Component {
 
   // ---- I/O (executor strand) -----------------------------------------------------------------
 
+  // The driver's time: the context clock (as a steady time point of the same nanoseconds)
+  // with use_sim_time, the steady wall clock otherwise (see the file comment).
+  Clock::time_point driver_now() const {
+    if (!sim_time_) return Clock::now();
+    return Clock::time_point(std::chrono::duration_cast<Clock::duration>(std::chrono::nanoseconds(ctx_.now().ns)));
+  }
+
   void send(const CommandBytes& packet) {
     const IoStatus s = link_->send(packet);
     const bool ok = s == IoStatus::ok;
@@ -285,7 +298,7 @@ class RobotIo : public Component {
 
   void tick() {
     if (!link_) return;
-    send(driver_->tick(Clock::now()));
+    send(driver_->tick(driver_now()));
     drain_events();
   }
 
@@ -296,7 +309,7 @@ class RobotIo : public Component {
   }
 
   void on_payload(std::span<const std::uint8_t> bytes) {
-    const TelemetryUpdate u = driver_->on_telemetry(bytes, Clock::now());
+    const TelemetryUpdate u = driver_->on_telemetry(bytes, driver_now());
     if (u.status != DecodeStatus::ok) return;  // counted; the first after a good one is an event
     const auto stamp = ctx_.now().to_msg();
     publish_odometry(u.odometry, stamp);
@@ -442,6 +455,7 @@ class RobotIo : public Component {
   }
 
   Context& ctx_;
+  const bool sim_time_;  // the composition's use_sim_time: tick and watchdogs on the context clock
   HostLinkConfig link_config_;
   DriveConfig drive_;
   std::unique_ptr<RobotDriver> driver_;

@@ -3,6 +3,8 @@
 // debug overlay out; bad frames rejected once with a reason; no path means no motion.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <opencv2/imgproc.hpp>
 
 #include "../../executor/test_support.hpp"
@@ -140,6 +142,79 @@ TEST_F(PathFollowerComponent, GivenRealTrailFrame_ThenAPathIsFoundAndSpeedBounde
   auto cmd = last_cmd();
   EXPECT_GE(cmd.linear().x(), 0.0);
   EXPECT_LE(std::abs(cmd.angular().z()), 0.8);
+}
+
+// The far part of the path (from the horizon down to 60 % of the height) under a shadow that
+// darkens it to 60 %, the near part (and the ROI) in the sun.
+path_follower::test::Scene shadowed_far_path(int& shadow_bottom_row) {
+  path_follower::test::Scene s = path_follower::test::make_scene();
+  shadow_bottom_row = static_cast<int>(0.6 * s.bgr.rows);
+  cv::Mat far = cv::Mat::zeros(s.path.size(), CV_8UC1);
+  s.path.rowRange(s.horizon_row, shadow_bottom_row).copyTo(far.rowRange(s.horizon_row, shadow_bottom_row));
+  cv::Mat darker;
+  s.bgr.convertTo(darker, -1, 0.6);
+  darker.copyTo(s.bgr, far);
+  return s;
+}
+
+// Runs one frame through a path_follower with `params` (YAML flow map) and returns the
+// farthest (smallest) row of its middle points, or -1 without a detection.
+int farthest_middle_row(const cv::Mat& bgr, const std::string& params) {
+  Executor ex(parse_composition(
+      std::string("components:\n  - name: path_follower\n    plugin: {library: ") + EXABOT_PATH_FOLLOWER_LIB +
+          ", class: exabot::path_follower::PathFollower}\n    parameters: " + params +
+          "\n    remappings: {image_raw: /camera/image_raw, cmd_vel: /cmd_vel}\n"
+          "  - name: probe\n    plugin: {library: builtin, class: exabot::testing::PathProbe}\n",
+      "shadow.yaml"));
+  ex.start();
+  auto* probe = dynamic_cast<exabot::testing::PathProbe*>(ex.component("probe"));
+  EXPECT_NE(probe, nullptr);
+  if (probe == nullptr) return -1;
+  probe->send(bgr);
+  EXPECT_TRUE(exabot::testing::eventually([&] { return probe->detection_count() > 0; }, 5000ms));
+  int row = -1;
+  {
+    std::lock_guard<std::mutex> lock(probe->mutex);
+    if (!probe->detections.empty() && probe->detections.back().found()) {
+      const auto& ys = probe->detections.back().middle_y();
+      if (!ys.empty()) row = static_cast<int>(*std::min_element(ys.begin(), ys.end()));
+    }
+  }
+  ex.shutdown();
+  return row;
+}
+
+// GIVEN a straight path whose far part lies in a shadow (60 % brightness), the ROI in the sun
+// WHEN the V variance floor of the path model is the core's default (800) or 12000
+//      (model.classify_min_variance, tools/experiment's park setting)
+// THEN with the default the shaded path is not path: the middle points end at the shadow;
+//      with the large V floor they reach into the shadow towards the horizon.
+TEST(PathFollowerParams, GivenShadowOverTheFarPath_WhenTheVFloorIsLarge_ThenTheShadedPathIsFollowed) {
+  setenv("ROS_DOMAIN_ID", "59", 1);
+  int shadow_bottom = 0;
+  const auto scene = shadowed_far_path(shadow_bottom);
+  const int tight = farthest_middle_row(scene.bgr, "{}");
+  const int loose = farthest_middle_row(scene.bgr, "{model.classify_min_variance: [400.0, 400.0, 12000.0]}");
+  std::fprintf(stderr, "shadow rows %d..%d: farthest middle point row %d (V floor 800), %d (V floor 12000)\n",
+               scene.horizon_row, shadow_bottom, tight, loose);
+  ASSERT_GE(tight, 0);
+  ASSERT_GE(loose, 0);
+  EXPECT_GE(tight, shadow_bottom - 5) << "the default model must not take the 40 % darker path for path";
+  EXPECT_LT(loose, shadow_bottom - 30) << "the large V floor must keep the shaded path";
+}
+
+TEST(PathFollowerParams, GivenClassifyMinVarianceNotThreeValues_ThenRejectedWithItsName) {
+  setenv("ROS_DOMAIN_ID", "59", 1);
+  Executor ex(parse_composition(std::string("components:\n  - name: pf\n    plugin: {library: ") + EXABOT_PATH_FOLLOWER_LIB +
+                                    ", class: exabot::path_follower::PathFollower}\n"
+                                    "    parameters: {model.classify_min_variance: [400.0, 800.0]}\n",
+                                "bad.yaml"));
+  try {
+    ex.load();
+    FAIL() << "two values for H, S, V must be rejected";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("classify_min_variance"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PathFollowerParams, GivenOutOfRangeCoreParameter_ThenRejectedWithItsName) {

@@ -114,16 +114,9 @@ inline double planar_distance(const PoseRecord& a, const PoseRecord& b) {
   return std::hypot(b.x_m - a.x_m, b.y_m - a.y_m);
 }
 
-// A child process on the heap (Child has no move: its destructor kills the process, so the
-// temporary returned by Child::spawn must give up its pid).
+// A child process on the heap, so that a test can replace it (restart the simulator).
 inline std::unique_ptr<exabot::testing::Child> spawn_owned(const std::vector<std::string>& argv) {
-  exabot::testing::Child tmp = exabot::testing::Child::spawn(argv);
-  auto owned = std::make_unique<exabot::testing::Child>();
-  owned->pid = tmp.pid;
-  owned->out_path = tmp.out_path;
-  owned->err_path = tmp.err_path;
-  tmp.pid = -1;
-  return owned;
+  return std::make_unique<exabot::testing::Child>(exabot::testing::Child::spawn(argv));
 }
 
 inline Probe* probe_of(const Executor& ex) { return dynamic_cast<Probe*>(ex.component("probe")); }

@@ -95,11 +95,17 @@ FastClock::FastClock(Context& ctx) {
   const double speed = ctx.declare<double>("speed", 2.0, {"", "simulated seconds per wall second", 0.1, 100});
   constexpr int64_t kPeriodNs = 2'000'000;  // 2 ms wall per /clock sample
   step_ns_ = static_cast<int64_t>(speed * kPeriodNs);
+  const double stop_after_s = ctx.declare<double>("stop_after_s", 0.0, {"s", "simulated time stands still after this; 0 = never", 0, 1e6});
+  if (stop_after_s > 0) stop_at_ns_ = sim_ns_ + static_cast<int64_t>(stop_after_s * 1e9);
   pub_ = ctx.create_publisher<rosgraph_msgs::msg::Clock>("/clock");
   timer_ = ctx.create_wall_timer(std::chrono::nanoseconds(kPeriodNs), [this] {
     rosgraph_msgs::msg::Clock c;
     c.clock(Time{sim_ns_}.to_msg());
     pub_->publish(c);
+    if (stop_at_ns_ > 0 && sim_ns_ + step_ns_ > stop_at_ns_) {
+      stopped = true;
+      return;
+    }
     sim_ns_ += step_ns_;
   });
 }

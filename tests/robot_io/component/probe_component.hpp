@@ -59,12 +59,16 @@ class Probe : public Component {
   Timer::SharedPtr timer_;
 };
 
-// FastClock: publishes /clock running `speed` simulated seconds per wall second (from 100 s).
+// FastClock: publishes /clock running `speed` simulated seconds per wall second (from 100 s);
+// with `stop_after_s` > 0 simulated time stands still after that many simulated seconds (the
+// same value keeps being published) and `stopped` is set.
 class FastClock : public Component {
  public:
   explicit FastClock(Context& ctx);
+  std::atomic<bool> stopped{false};
 
  private:
+  int64_t stop_at_ns_ = 0;  // 0 = never
   Publisher<rosgraph_msgs::msg::Clock>::SharedPtr pub_;
   Timer::SharedPtr timer_;
   int64_t sim_ns_ = 100'000'000'000;

@@ -283,7 +283,7 @@ TEST(RobotIoComponentUdp, GivenRightWheel3PercentLarger_WhenDriving_ThenOdomErro
 // THEN the emulator follows /clock: twice the telemetry packets per wall second (~20 instead
 // of ~10).
 TEST(RobotIoComponentUdp, GivenUseSimTimeAt2x_ThenTheEmulatorFollowsClock) {
-  setenv("ROS_DOMAIN_ID", "77", 1);
+  setenv("ROS_DOMAIN_ID", "79", 1);
   const int port = free_udp_port();
   Executor sim(parse_composition("use_sim_time: true\n" +
                                      composition(sim_entry("{bind_address: 127.0.0.1, port: " + std::to_string(port) + "}")),
@@ -312,4 +312,54 @@ TEST(RobotIoComponentUdp, GivenUseSimTimeAt2x_ThenTheEmulatorFollowsClock) {
   EXPECT_LE(packets, 48);
   host.shutdown();
   sim.shutdown();
+}
+
+// GIVEN robot_io with use_sim_time (20 Hz commands, 200 ms cmd_timeout) driving a recording
+// robot in real time, /cmd_vel at 0.2 m/s, and /clock running 1 s of simulated time, then
+// standing still (the same value keeps coming)
+// WHEN simulated time stands still for 1 s of wall time, and /cmd_vel stops for 0.6 s of it
+// THEN no motor command goes on the wire and no CMD_TIMEOUT is raised: the command tick and the
+// watchdogs follow the context clock (on the wall clock: ~20 commands and a timeout); while
+// the clock ran, 0.2 m/s reached the wire as 6 pulses.
+TEST(RobotIoComponentUdp, GivenUseSimTime_WhenSimulatedTimeStandsStill_ThenNoCommandsAndNoTimeout) {
+  setenv("ROS_DOMAIN_ID", "78", 1);
+  WireRecorderRobot robot;
+  Executor ex(parse_composition(
+      "use_sim_time: true\n" +
+          composition(robot_io_entry("{robot_address: 127.0.0.1, robot_port: " + std::to_string(robot.port()) +
+                                     ", command_rate_hz: 20, cmd_timeout_ms: 200, telemetry_timeout_ms: 60000}") +
+                      probe_entry() +
+                      component_entry("clock", EXABOT_PROBE_LIB, "exabot::robot_io::testing::FastClock",
+                                      "{speed: 1.0, stop_after_s: 1.0}")),
+      "sim_time.yaml"));
+  ex.load();
+  Probe* probe = probe_of(ex);
+  auto* clock = dynamic_cast<FastClock*>(ex.component("clock"));
+  ASSERT_NE(probe, nullptr);
+  ASSERT_NE(clock, nullptr);
+  probe->linear_mps = 0.2;
+  probe->publishing = true;
+  ex.start();
+  auto motor_packets = [&] {
+    int n = 0;
+    for (const auto& p : robot.packets()) n += p.command.opcode == Opcode::both_motors ? 1 : 0;
+    return n;
+  };
+  ASSERT_TRUE(eventually([&] { return clock->stopped.load(); }, 20000ms));
+  std::this_thread::sleep_for(100ms);  // a tick triggered by the last advancing /clock
+  const int while_running = motor_packets();
+  bool six_pulses = false;
+  for (const auto& p : robot.packets()) six_pulses = six_pulses || (p.command.opcode == Opcode::both_motors && p.command.right_pulses == 6);
+  std::this_thread::sleep_for(400ms);
+  probe->publishing = false;
+  std::this_thread::sleep_for(600ms);
+  const int after = motor_packets();
+  std::fprintf(stderr, "use_sim_time: %d motor commands while 1 s of simulated time ran, %d more while it stood\n",
+               while_running, after - while_running);
+  EXPECT_TRUE(six_pulses) << "0.2 m/s should arrive as 6 pulses while simulated time runs";
+  EXPECT_GE(while_running, 15) << "20 Hz over 1 s of simulated time";
+  EXPECT_LE(while_running, 22) << "20 Hz over 1 s of simulated time";
+  EXPECT_EQ(after, while_running) << "no command tick while simulated time stands still";
+  EXPECT_EQ(probe->count_events(Codes::CMD_TIMEOUT), 0) << "200 ms of wall time without /cmd_vel is no simulated time";
+  ex.shutdown();
 }

@@ -1,26 +1,29 @@
-// The scripted parts of the closed-loop experiments, as components of a composition with the
-// simulator and robot_io (tools/experiment/README.md):
+// The scripted and scoring parts of the closed-loop experiments, as components of a composition
+// with the simulator, robot_io and the real navigation components (tools/experiment/README.md).
+// None of them navigates: the navigation under test is done by landmark_mapper,
+// landmark_navigator and path_follower, loaded from their libraries.
 //
-// exabot::experiment::TeachReplayOperator (thesis Ch. 5)
-//   role teach:  a scripted operator drives a waypoint route turn-move style, watching
-//                /sim/ground_truth (like a person who sees the marked route), and teaches the
-//                landmark map with the teach_replay core (Mapper over STAR/BRIEF of the camera
-//                frames, distances and headings from /odom only); saves the map.
-//   role replay: loads the map, replays it `loops` times with the teach_replay Navigator
-//                (distances and headings from /odom only, steering from the camera), records
-//                the true pose at the end of each loop.
-//   This is the fallback the brief allows while the landmark_mapper / landmark_navigator
-//   component shells are not ready: the same cores, called from this component.
-// exabot::experiment::PathRecoveryOperator (thesis Ch. 4)
-//   drives with the path_follower core (PathDetector) on the camera frames and scores the true
-//   lateral distance to the world's path centreline.
+// exabot::experiment::TeachOperator (thesis 5.3.3)
+//   A person who sees the marked route: drives a waypoint route turn-move style from
+//   /sim/ground_truth (ScriptedTeachDriver) on /cmd_vel and tells landmark_mapper when a segment
+//   starts and ends (exabot_msgs/TeachCommand on /teach/command); at the end SAVE_MAP.
+//   Lock-step: each frame is answered on /cmd_vel only after the mapper reported it processed
+//   that frame (its ~/status) and, where a command was sent, that it applied the command, so
+//   the simulator's frame gate also waits for the mapper.
+// exabot::experiment::ReplayScorer (thesis 5.3.4, 5.5)
+//   Watches landmark_navigator's ~/status and the true pose: the true position at each loop's
+//   end and at the end of the replay. Once the navigator is done it holds the robot still
+//   (zero /cmd_vel per frame and per /odom, which keeps the lock-step gates answered) for
+//   `hold_s`, then reports.
+// exabot::experiment::PathScorer (thesis 4.9.2)
+//   Watches path_follower's ~/detection and the true pose: the signed distance of the true
+//   position to the world's path centreline over time.
 //
-// Both answer every camera frame with one cmd_vel (the simulator's lock-step gate), record the
-// true and odometric trajectories, write a result JSON and CSVs at the end and request
-// shutdown (exit code 0 = finished, 2 = time limit).
+// All record the true and odometric trajectories, write a result JSON and CSVs at the end and
+// request shutdown (exit code 0 = finished, 2 = simulated time limit, 4 = navigation failed or
+// files not written).
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <iomanip>
 #include <memory>
 #include <optional>
@@ -28,36 +31,18 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/imgproc.hpp>
-
 #include "exabot/executor/component.hpp"
 #include "exabot/experiment/scenario_core.hpp"
-#include "exabot/features/features.hpp"
 #include "exabot/maps/map_storage.hpp"
-#include "exabot/path_follower/path_detector.hpp"
 #include "exabot/sim/world.hpp"
-#include "exabot/teach_replay/navigator.hpp"
-#include "exabot/teach_replay/teacher.hpp"
 
 namespace exabot::experiment {
 
 namespace {
 
-double yaw_of(double qz, double qw) { return 2.0 * std::atan2(qz, qw); }
+namespace TC = exabot_msgs::msg::TeachCommand_Constants;
 
-// Wraps an rgb8/bgr8/mono8 message without copying.
-cv::Mat image_view(const sensor_msgs::msg::Image& m, int& code) {
-  const auto& enc = m.encoding();
-  int type = CV_8UC3;
-  code = cv::COLOR_RGB2GRAY;
-  if (enc == "bgr8") code = cv::COLOR_BGR2GRAY;
-  if (enc == "mono8") {
-    type = CV_8UC1;
-    code = -1;
-  }
-  return cv::Mat(static_cast<int>(m.height()), static_cast<int>(m.width()), type,
-                 const_cast<std::uint8_t*>(m.data().data()), m.step());
-}
+double yaw_of(double qz, double qw) { return 2.0 * std::atan2(qz, qw); }
 
 std::string json_array(const std::vector<double>& v) {
   std::ostringstream s;
@@ -67,7 +52,7 @@ std::string json_array(const std::vector<double>& v) {
   return s.str();
 }
 
-// Shared plumbing: trajectories from /odom and /sim/ground_truth, the cmd_vel answer, limits.
+// Shared plumbing: true and odometric trajectories, the result file, the time limit.
 class OperatorBase : public Component {
  public:
   explicit OperatorBase(Context& ctx) : ctx_(ctx) {
@@ -75,31 +60,22 @@ class OperatorBase : public Component {
     truth_csv_ = ctx.declare<std::string>("truth_csv", "", {"", "true trajectory CSV written at the end"});
     odom_csv_ = ctx.declare<std::string>("odom_csv", "", {"", "odometric trajectory CSV written at the end"});
     max_sim_time_s_ = ctx.declare<double>("max_sim_time_s", 600.0, {"s", "give up (exit code 2) after this", 1, 1e6});
-    cmd_pub_ = ctx.create_publisher<geometry_msgs::msg::Twist>("cmd_vel", QoS::default_profile());
     odom_sub_ = ctx.create_subscription<nav_msgs::msg::Odometry>(
         "odom", QoS::default_profile(), [this](std::shared_ptr<const nav_msgs::msg::Odometry> m) { on_odom(*m); });
     truth_sub_ = ctx.create_subscription<geometry_msgs::msg::PoseStamped>(
         "sim/ground_truth", QoS::default_profile(),
         [this](std::shared_ptr<const geometry_msgs::msg::PoseStamped> m) { on_truth(*m); });
-    image_sub_ = ctx.create_subscription<sensor_msgs::msg::Image>(
-        "camera/image_raw", QoS::camera(), [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { on_frame(*m); });
   }
 
  protected:
-  virtual void on_image(const sensor_msgs::msg::Image& m, double time_s) = 0;
-
-  void answer(double linear, double angular) {
-    geometry_msgs::msg::Twist t;
-    t.linear().x(linear);
-    t.angular().z(angular);
-    cmd_pub_->publish(std::move(t));
-  }
+  // The true pose of a camera frame (the simulator publishes it just before the frame).
+  virtual void on_frame_truth(double time_s) = 0;
+  virtual void on_odom_sample() {}
 
   // Writes CSVs and the result, then asks the executor to stop.
   void finish(const std::string& fields, int exit_code, const std::string& reason) {
     if (finished_) return;
     finished_ = true;
-    answer(0, 0);
     try {
       if (!truth_csv_.empty()) write_trajectory_csv(truth_csv_, truth_);
       if (!odom_csv_.empty()) write_trajectory_csv(odom_csv_, odom_);
@@ -116,13 +92,24 @@ class OperatorBase : public Component {
     ctx_.request_shutdown(reason, exit_code);
   }
 
+  // The latest true pose at or before `time_s` (the true pose of that frame).
+  const TrajectorySample& truth_at(double time_s) const {
+    for (auto it = truth_.rbegin(); it != truth_.rend(); ++it) {
+      if (it->time_s <= time_s + 1e-9) return *it;
+    }
+    return truth_.front();
+  }
+
   Context& ctx_;
   bool finished_ = false;
+  // Trajectories are recorded until this is cleared (the end of the run as scripted, so that
+  // what follows it while files are written does not depend on the wall clock).
+  bool recording_ = true;
   bool have_truth_ = false, have_odom_ = false;
   TrajectorySample truth_now_, odom_now_;
+  std::int64_t truth_stamp_ns_ = 0;  // stamp of truth_now_ (= its camera frame's)
   double odometer_m_ = 0.0;  // path length integrated from /odom positions
   double last_time_s_ = 0.0;
-  double max_sim_time_s_ = 600;
   std::vector<TrajectorySample> truth_, odom_;
 
  private:
@@ -133,265 +120,299 @@ class OperatorBase : public Component {
     if (have_odom_) odometer_m_ += std::hypot(s.x_m - odom_now_.x_m, s.y_m - odom_now_.y_m);
     odom_now_ = s;
     have_odom_ = true;
-    odom_.push_back(s);
+    if (recording_) odom_.push_back(s);
+    if (!finished_) on_odom_sample();
   }
   void on_truth(const geometry_msgs::msg::PoseStamped& m) {
     const auto& p = m.pose();
     truth_now_ = TrajectorySample{Time::from_msg(m.header().stamp()).seconds(), p.position().x(), p.position().y(),
                                   yaw_of(p.orientation().z(), p.orientation().w())};
+    truth_stamp_ns_ = Time::from_msg(m.header().stamp()).ns;
     have_truth_ = true;
-    truth_.push_back(truth_now_);
-  }
-  void on_frame(const sensor_msgs::msg::Image& m) {
+    if (recording_) truth_.push_back(truth_now_);
     if (finished_) return;
-    last_time_s_ = Time::from_msg(m.header().stamp()).seconds();
+    last_time_s_ = truth_now_.time_s;
     if (last_time_s_ > max_sim_time_s_) {
       finish("", 2, "time limit of " + std::to_string(max_sim_time_s_) + " s simulated reached");
       return;
     }
-    on_image(m, last_time_s_);
+    on_frame_truth(last_time_s_);
   }
 
   std::string result_path_, truth_csv_, odom_csv_;
-  Publisher<geometry_msgs::msg::Twist>::SharedPtr cmd_pub_;
+  double max_sim_time_s_ = 600;
   Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
   Subscription<geometry_msgs::msg::PoseStamped>::SharedPtr truth_sub_;
-  Subscription<sensor_msgs::msg::Image>::SharedPtr image_sub_;
 };
 
 }  // namespace
 
-class TeachReplayOperator : public OperatorBase {
+class TeachOperator : public OperatorBase {
  public:
-  explicit TeachReplayOperator(Context& ctx) : OperatorBase(ctx) {
-    role_ = ctx.declare<std::string>("role", "teach", ParamInfo("", "teach a route or replay a map").one_of({"teach", "replay"}));
-    map_dir_ = ctx.declare<std::string>("map_dir", "", {"", "map folder (teach: written; replay: read)"});
+  explicit TeachOperator(Context& ctx) : OperatorBase(ctx) {
+    map_dir_ = ctx.declare<std::string>("map_dir", "", {"", "folder the mapper is told to save the map to (SAVE_MAP)"});
     const auto xs = ctx.declare<std::vector<double>>("route_x_m", {}, {"m", "teach route waypoints, world x"});
     const auto ys = ctx.declare<std::vector<double>>("route_y_m", {}, {"m", "teach route waypoints, world y"});
-    loops_ = ctx.declare<int>("loops", 1, {"", "replay: times the whole map is repeated", 1, 100});
-    t_close_loop_ = ctx.declare<bool>("close_loop", false,
-                                      {"", "teach: the route is a loop; end facing the first leg and report the heading drift"});
-    loop_heading_offset_rad_ = ctx.declare<double>(
-        "loop_heading_offset_rad", 0.0,
-        {"rad", "replay: odometric heading drift of one loop (teach's loop_heading_drift_rad), added per repeated loop", -7, 7});
-    target_x_m_ = ctx.declare<double>("target_x_m", 0.0, {"m", "replay: true position where the map ends (teach end)"});
-    target_y_m_ = ctx.declare<double>("target_y_m", 0.0, {"m", "replay: true position where the map ends (teach end)"});
-    const std::string detector = ctx.declare<std::string>("detector", "star", {"", "feature detector (thesis: star)"});
-    const std::string extractor = ctx.declare<std::string>("extractor", "brief", {"", "descriptor (thesis: brief)"});
-    max_features_ = ctx.declare<int>("max_features", 1000, {"", "strongest features kept per frame", 10, 100000});
-    TeachDriverConfig& t = teach_config_;
-    t.forward_speed_mps = ctx.declare<double>("forward_speed_mps", 0.3, {"m/s", "teach and replay forward speed", 0.05, 1.3});
-    t.settle_s = ctx.declare<double>("settle_s", t.settle_s, {"s", "teach: standing still after each leg", 0, 10});
+    close_loop_ = ctx.declare<bool>("close_loop", false,
+                                    {"", "the route is a loop; end facing the first leg and report the heading drift"});
+    TeachDriverConfig t;
+    t.forward_speed_mps = ctx.declare<double>("forward_speed_mps", 0.3, {"m/s", "forward speed along a leg", 0.05, 1.3});
+    t.settle_s = ctx.declare<double>("settle_s", t.settle_s, {"s", "standing still after each leg", 0, 10});
     // Wheel speeds are whole pulses per PID period (0.0395 m/s): turning in place needs
     // |omega| >= 0.22 rad/s to command one pulse, so a P gain of 1.5/s (thesis default) stalls
     // 0.15 rad short of the azimuth and the turn never ends; 10/s stalls below 0.022 rad,
     // inside the 0.03 rad tolerance.
     t.turn_gain_per_s = ctx.declare<double>("turn_gain_per_s", 10.0, {"1/s", "turn in place: omega = gain * heading error", 0.1, 20});
     t.turn_tolerance_rad = 0.03;
-    t.face_first_leg_at_end = t_close_loop_;
-    nav_config_.turn_gain_per_s = t.turn_gain_per_s;
-    nav_config_.forward_speed_mps = t.forward_speed_mps;
-    nav_config_.steering_gain_radps_per_px = ctx.declare<double>(
-        "steering_gain_radps_per_px", nav_config_.steering_gain_radps_per_px, {"rad/s/px", "replay: omega = c * mode", 0, 1});
-    nav_config_.max_angular_speed_radps = ctx.declare<double>(
-        "max_angular_speed_radps", nav_config_.max_angular_speed_radps, {"rad/s", "replay: steering limit", 0.01, 5});
-    try {
-      detector_ = features::make_detector(detector);
-      extractor_ = features::make_extractor(extractor);
-      nav_config_.validate();
-      if (role_ == "teach") {
-        if (xs.size() != ys.size()) {
-          throw ExperimentError("experiment.route_y_m: " + std::to_string(ys.size()) + " values for " +
-                                std::to_string(xs.size()) + " x values");
-        }
-        std::vector<Point2> route;
-        for (std::size_t i = 0; i < xs.size(); ++i) route.push_back({xs[i], ys[i]});
-        route_ = route;
-        driver_.emplace(route, t);
-      }
-    } catch (const std::exception& e) {
-      const std::string what = e.what();
-      std::string key = what.substr(0, what.find(':'));
-      key = key.substr(key.rfind('.') + 1);
-      throw ParameterError(ctx.name(), key, what);
-    }
+    t.face_first_leg_at_end = close_loop_;
     if (map_dir_.empty()) throw ParameterError(ctx.name(), "map_dir", "must be set");
-  }
-
-  void start() override {
-    if (role_ != "replay") return;
+    if (xs.size() != ys.size()) {
+      throw ParameterError(ctx.name(), "route_y_m", std::to_string(ys.size()) + " values for " + std::to_string(xs.size()) + " x values");
+    }
+    std::vector<Point2> route;
+    for (std::size_t i = 0; i < xs.size(); ++i) route.push_back({xs[i], ys[i]});
     try {
-      const maps::TopologicalMap map = maps::load_map(map_dir_);
-      segments_per_loop_ = teach_replay::landmark_segments(map);
-    } catch (const std::exception& e) {
-      throw ComponentError("component '" + ctx_.name() + "': parameter 'map_dir'", e.what());
+      driver_.emplace(route, t);
+    } catch (const ExperimentError& e) {
+      throw ParameterError(ctx.name(), "route_x_m", e.what());
     }
-    if (segments_per_loop_.empty()) throw ComponentError("component '" + ctx_.name() + "': map", "has no segments");
-    std::vector<maps::LandmarkSegment> all;
-    // The map's azimuths are odometric headings of one teach loop. On loop k the odometry has
-    // drifted k times the loop's drift (measured at the teach's loop closure), so the azimuths
-    // of that loop are shifted by it; otherwise a 1.5 % wheel error (~90 deg per 20 m loop)
-    // sends the second loop off at a wrong angle.
-    for (int i = 0; i < loops_; ++i) {
-      for (maps::LandmarkSegment seg : segments_per_loop_) {
-        seg.azimuth_rad = teach_replay::wrap_angle_rad(seg.azimuth_rad + i * loop_heading_offset_rad_);
-        all.push_back(std::move(seg));
-      }
-    }
-    navigator_.emplace(nav_config_);
-    navigator_->start(std::move(all));
+    const std::string status_topic = ctx.declare<std::string>(
+        "mapper_status_topic", "/landmark_mapper/status", {"", "landmark_mapper's ~/status (exabot_msgs/LandmarkTeachStatus)"});
+    cmd_pub_ = ctx.create_publisher<geometry_msgs::msg::Twist>("cmd_vel");
+    command_pub_ = ctx.create_publisher<exabot_msgs::msg::TeachCommand>("/teach/command");
+    status_sub_ = ctx.create_subscription<exabot_msgs::msg::LandmarkTeachStatus>(
+        status_topic, QoS::default_profile(),
+        [this](std::shared_ptr<const exabot_msgs::msg::LandmarkTeachStatus> m) { on_status(*m); });
   }
 
  protected:
-  void on_image(const sensor_msgs::msg::Image& m, double time_s) override {
-    if (!have_truth_ || !have_odom_) {
+  void on_frame_truth(double time_s) override {
+    if (awaiting_ == Awaiting::kSaved) {
       answer(0, 0);
       return;
     }
-    if (role_ == "teach") {
-      teach(m, time_s);
-    } else {
-      replay(m, time_s);
+    if (awaiting_ != Awaiting::kNone) {
+      // The mapper did not report the previous frame before the simulator's gate gave up (it
+      // is counted there too): carry out what that frame asked for without waiting.
+      ++mapper_late_;
+      if (awaiting_ == Awaiting::kFrame) send_command(step_.action);
+      complete_frame();
+      if (awaiting_ == Awaiting::kSaved) return;
     }
+    if (!have_odom_) {  // the mapper skips frames without odometry, and so does the driver
+      answer(0, 0);
+      return;
+    }
+    if (!teach_start_) teach_start_ = truth_now_;
+    step_ = driver_->update(time_s, truth_now_.x_m, truth_now_.y_m, truth_now_.yaw_rad);
+    awaiting_ = Awaiting::kFrame;
+    frame_stamp_ns_ = truth_stamp_ns_;
   }
 
  private:
-  void extract(const sensor_msgs::msg::Image& m) {
-    int code = 0;
-    const cv::Mat view = image_view(m, code);
-    if (code >= 0) {
-      cv::cvtColor(view, gray_, code);
+  enum class Awaiting { kNone, kFrame, kStarted, kEnded, kSaved };
+
+  void answer(double linear, double angular) {
+    geometry_msgs::msg::Twist t;
+    t.linear().x(linear);
+    t.angular().z(angular);
+    cmd_pub_->publish(std::move(t));
+  }
+
+  // true when a command was sent (its confirmation is then awaited).
+  bool send_command(TeachAction action) {
+    exabot_msgs::msg::TeachCommand c;
+    if (action == TeachAction::kStartSegment) {
+      if (!first_azimuth_rad_) first_azimuth_rad_ = odom_now_.yaw_rad;  // the mapper's azimuth: the latest /odom
+      c.command(TC::START_SEGMENT);
+      awaiting_ = Awaiting::kStarted;
+    } else if (action == TeachAction::kEndSegment) {
+      c.command(TC::END_SEGMENT);
+      awaiting_ = Awaiting::kEnded;
+      EXABOT_INFO(ctx_.logger(), "segment " << step_.leg << " ends at t " << last_time_s_ << " s, odometer " << odometer_m_ << " m");
     } else {
-      view.copyTo(gray_);
+      return false;
     }
-    detector_->detect(gray_, keypoints_, max_features_);
-    extractor_->compute(gray_, keypoints_, descriptors_);
+    command_pub_->publish(std::move(c));
+    return true;
   }
 
-  void teach(const sensor_msgs::msg::Image& m, double time_s) {
-    if (!teach_start_) teach_start_ = truth_now_;
-    const TeachStep step = driver_->update(time_s, truth_now_.x_m, truth_now_.y_m, truth_now_.yaw_rad);
-    if (step.action == TeachAction::kStartSegment) {
-      if (!first_azimuth_rad_) first_azimuth_rad_ = odom_now_.yaw_rad;
-      mapper_.command(teach_replay::TeachCommand::kStartSegment, odometer_m_, odom_now_.yaw_rad);
-    }
-    if (mapper_.learning()) {
-      extract(m);
-      mapper_.process(keypoints_, descriptors_, odometer_m_);
-      ++frames_learned_;
-    }
-    if (step.action == TeachAction::kEndSegment) {
-      mapper_.command(teach_replay::TeachCommand::kEndSegment, odometer_m_, odom_now_.yaw_rad);
-      EXABOT_INFO(ctx_.logger(), "taught segment " << step.leg << " at t " << time_s << " s, odometer " << odometer_m_ << " m");
-    }
-    if (step.done) {
-      std::ostringstream f;
-      f << std::setprecision(9);
-      try {
-        maps::save_map(mapper_.map(), map_dir_);
-      } catch (const std::exception& e) {
-        ctx_.logger().error(std::string("cannot save the map: ") + e.what());
-        finish("", 4, "map not saved");
-        return;
-      }
-      std::size_t landmarks = 0;
-      for (const auto& seg : teach_replay::landmark_segments(mapper_.map())) landmarks += seg.landmarks.size();
-      f << "\"role\": \"teach\", \"segments\": " << driver_->legs() << ", \"landmarks\": " << landmarks
-        << ", \"frames_learned\": " << frames_learned_ << ", \"odometer_m\": " << odometer_m_
-        << ", \"start_true\": [" << teach_start_->x_m << ", " << teach_start_->y_m << ", " << teach_start_->yaw_rad << "]"
-        << ", \"end_true\": [" << truth_now_.x_m << ", " << truth_now_.y_m << ", " << truth_now_.yaw_rad << "]"
-        << ", \"end_odom\": [" << odom_now_.x_m << ", " << odom_now_.y_m << ", " << odom_now_.yaw_rad << "]";
-      if (t_close_loop_ && first_azimuth_rad_) {
-        f << ", \"loop_heading_drift_rad\": " << wrap_rad(odom_now_.yaw_rad - *first_azimuth_rad_);
-      }
-      finish(f.str(), 0, "route taught");
-      return;
-    }
-    answer(step.linear_mps, step.angular_radps);
-  }
-
-  void replay(const sensor_msgs::msg::Image& m, double time_s) {
-    using teach_replay::NavigationPhase;
-    if (navigator_->phase() == NavigationPhase::kFinished) {
-      // Let the robot stop, then measure where it stands.
-      if (finished_at_s_ < 0) finished_at_s_ = time_s;
-      if (time_s - finished_at_s_ >= 1.0) report();
+  void complete_frame() {
+    awaiting_ = Awaiting::kNone;
+    if (step_.done) {
+      // The route is taught: what is reported is this frame's; the frames that pass while the
+      // mapper saves are not recorded.
+      recording_ = false;
+      end_true_ = truth_now_;
+      end_odom_ = odom_now_;
+      end_odometer_m_ = odometer_m_;
       answer(0, 0);
+      exabot_msgs::msg::TeachCommand c;
+      c.command(TC::SAVE_MAP);
+      c.argument(map_dir_);
+      command_pub_->publish(std::move(c));
+      awaiting_ = Awaiting::kSaved;
       return;
     }
-    teach_replay::NavigationOutput out;
-    if (navigator_->phase() == NavigationPhase::kFollowing) {
-      extract(m);
-      out = navigator_->update(keypoints_, descriptors_, odometer_m_, odom_now_.yaw_rad);
-      if (out.replay && out.replay->mode.valid) mode_px_.push_back(out.replay->mode.mode_px);
-    } else {
-      out = navigator_->update(odometer_m_, odom_now_.yaw_rad);
+    answer(step_.linear_mps, step_.angular_radps);
+  }
+
+  void on_status(const exabot_msgs::msg::LandmarkTeachStatus& s) {
+    if (finished_) return;
+    const std::string& event = s.event();
+    const bool frame_event = event == "idle" || event == "frame" || event == "before_segment";
+    if (event == "frame") ++frames_learned_;
+    if (awaiting_ == Awaiting::kFrame && frame_event && Time::from_msg(s.header().stamp()).ns == frame_stamp_ns_) {
+      if (!send_command(step_.action)) complete_frame();
+    } else if ((awaiting_ == Awaiting::kStarted && event == "started") || (awaiting_ == Awaiting::kEnded && event == "ended")) {
+      complete_frame();
+    } else if (awaiting_ == Awaiting::kSaved && (event == "saved" || event == "save_failed")) {
+      report(event == "saved");
     }
-    const int per_loop = static_cast<int>(segments_per_loop_.size());
-    const int seg = out.phase == NavigationPhase::kFinished ? per_loop * loops_ : out.segment;
-    while (seg >= per_loop * (static_cast<int>(loop_end_error_m_.size()) + 1)) {
-      loop_end_error_m_.push_back(std::hypot(truth_now_.x_m - target_x_m_, truth_now_.y_m - target_y_m_));
-      EXABOT_INFO(ctx_.logger(), "loop " << loop_end_error_m_.size() << " done at t " << time_s << " s: error "
+  }
+
+  void report(bool saved) {
+    if (!saved) {
+      finish("", 4, "the mapper could not save the map");
+      return;
+    }
+    std::size_t landmarks = 0, segments = 0;
+    try {
+      const maps::TopologicalMap map = maps::load_map(map_dir_);
+      for (const auto& e : map.edges()) {
+        if (const auto* seg = std::get_if<maps::LandmarkSegment>(&e.kind)) {
+          landmarks += seg->landmarks.size();
+          ++segments;
+        }
+      }
+    } catch (const std::exception& e) {
+      ctx_.logger().error(std::string("the saved map does not load: ") + e.what());
+      finish("", 4, "map not loadable");
+      return;
+    }
+    std::ostringstream f;
+    f << std::setprecision(9) << "\"role\": \"teach\", \"segments\": " << segments << ", \"landmarks\": " << landmarks
+      << ", \"frames_learned\": " << frames_learned_ << ", \"mapper_late_frames\": " << mapper_late_
+      << ", \"odometer_m\": " << end_odometer_m_ << ", \"start_true\": [" << teach_start_->x_m << ", " << teach_start_->y_m
+      << ", " << teach_start_->yaw_rad << "]"
+      << ", \"end_true\": [" << end_true_.x_m << ", " << end_true_.y_m << ", " << end_true_.yaw_rad << "]"
+      << ", \"end_odom\": [" << end_odom_.x_m << ", " << end_odom_.y_m << ", " << end_odom_.yaw_rad << "]";
+    if (close_loop_ && first_azimuth_rad_) {
+      f << ", \"loop_heading_drift_rad\": " << wrap_rad(end_odom_.yaw_rad - *first_azimuth_rad_);
+    }
+    finish(f.str(), 0, "route taught");
+  }
+
+  std::string map_dir_;
+  bool close_loop_ = false;
+  std::optional<ScriptedTeachDriver> driver_;
+  TeachStep step_;
+  Awaiting awaiting_ = Awaiting::kNone;
+  std::int64_t frame_stamp_ns_ = 0;  // the frame whose processing by the mapper is awaited
+  int frames_learned_ = 0, mapper_late_ = 0;
+  std::optional<TrajectorySample> teach_start_;
+  std::optional<double> first_azimuth_rad_;
+  TrajectorySample end_true_, end_odom_;  // at the frame the route was done
+  double end_odometer_m_ = 0.0;
+  Publisher<geometry_msgs::msg::Twist>::SharedPtr cmd_pub_;
+  Publisher<exabot_msgs::msg::TeachCommand>::SharedPtr command_pub_;
+  Subscription<exabot_msgs::msg::LandmarkTeachStatus>::SharedPtr status_sub_;
+};
+
+class ReplayScorer : public OperatorBase {
+ public:
+  explicit ReplayScorer(Context& ctx) : OperatorBase(ctx) {
+    segments_per_loop_ = ctx.declare<int>("segments_per_loop", 1, {"", "segments of one taught loop in the replayed map", 1, 1000});
+    loops_ = ctx.declare<int>("loops", 1, {"", "loops in the replayed map", 1, 100});
+    target_x_m_ = ctx.declare<double>("target_x_m", 0.0, {"m", "true position where the map ends (teach end)"});
+    target_y_m_ = ctx.declare<double>("target_y_m", 0.0, {"m", "true position where the map ends (teach end)"});
+    hold_s_ = ctx.declare<double>("hold_s", 1.0, {"s", "standing still after the replay before the end is measured", 0, 10});
+    const std::string status_topic = ctx.declare<std::string>(
+        "navigator_status_topic", "/landmark_navigator/status", {"", "landmark_navigator's ~/status"});
+    cmd_pub_ = ctx.create_publisher<geometry_msgs::msg::Twist>("cmd_vel");
+    status_sub_ = ctx.create_subscription<exabot_msgs::msg::LandmarkNavStatus>(
+        status_topic, QoS::default_profile(),
+        [this](std::shared_ptr<const exabot_msgs::msg::LandmarkNavStatus> m) { on_status(*m); });
+  }
+
+ protected:
+  void on_frame_truth(double time_s) override {
+    if (done_at_s_ < 0) return;
+    if (time_s - done_at_s_ >= hold_s_) {
+      report();
+      return;
+    }
+    hold_still();
+  }
+  void on_odom_sample() override {
+    if (done_at_s_ >= 0) hold_still();
+  }
+
+ private:
+  void hold_still() { cmd_pub_->publish(geometry_msgs::msg::Twist{}); }
+
+  void on_status(const exabot_msgs::msg::LandmarkNavStatus& s) {
+    if (finished_ || done_at_s_ >= 0 || !have_truth_) return;
+    const double t = Time::from_msg(s.header().stamp()).seconds();
+    if (s.state() == "failed") {
+      finish("", 4, "the navigator failed to start the replay");
+      return;
+    }
+    if (s.state() == "following" && s.landmarks_expected() > 0) {
+      ++frames_following_;
+      if (s.confidence() > 0) {
+        ++frames_with_mode_;
+        abs_mode_sum_px_ += std::abs(s.mode_px());
+      }
+    }
+    const bool done = s.state() == "done";
+    const int seg = done ? segments_per_loop_ * loops_ : static_cast<int>(s.segment_index());
+    while (seg >= segments_per_loop_ * (static_cast<int>(loop_end_error_m_.size()) + 1)) {
+      const TrajectorySample& p = truth_at(t);
+      loop_end_error_m_.push_back(std::hypot(p.x_m - target_x_m_, p.y_m - target_y_m_));
+      EXABOT_INFO(ctx_.logger(), "loop " << loop_end_error_m_.size() << " done at t " << t << " s: error "
                                         << loop_end_error_m_.back() << " m");
     }
-    answer(out.linear_mps, out.angular_radps);
+    if (done) done_at_s_ = t;
   }
 
   void report() {
     const double end_error = std::hypot(truth_now_.x_m - target_x_m_, truth_now_.y_m - target_y_m_);
-    double mean_abs_mode = 0;
-    for (double v : mode_px_) mean_abs_mode += std::abs(v);
-    if (!mode_px_.empty()) mean_abs_mode /= static_cast<double>(mode_px_.size());
     std::ostringstream f;
-    f << std::setprecision(9) << "\"role\": \"replay\", \"loops\": " << loops_
-      << ", \"segments_per_loop\": " << segments_per_loop_.size()
+    f << std::setprecision(9) << "\"role\": \"replay\", \"loops\": " << loops_ << ", \"segments_per_loop\": " << segments_per_loop_
       << ", \"loop_end_error_m\": " << json_array(loop_end_error_m_) << ", \"end_error_m\": " << end_error
       << ", \"end_true\": [" << truth_now_.x_m << ", " << truth_now_.y_m << ", " << truth_now_.yaw_rad << "]"
-      << ", \"odometer_m\": " << odometer_m_ << ", \"frames_with_mode\": " << mode_px_.size()
-      << ", \"mean_abs_mode_px\": " << mean_abs_mode;
+      << ", \"odometer_m\": " << odometer_m_ << ", \"done_at_s\": " << done_at_s_
+      << ", \"frames_following\": " << frames_following_ << ", \"frames_with_mode\": " << frames_with_mode_
+      << ", \"mean_abs_mode_px\": " << (frames_with_mode_ ? abs_mode_sum_px_ / frames_with_mode_ : 0.0);
     finish(f.str(), 0, "map replayed");
   }
 
-  std::string role_, map_dir_;
-  int loops_ = 1, max_features_ = 1000;
-  double target_x_m_ = 0, target_y_m_ = 0;
-  TeachDriverConfig teach_config_;
-  teach_replay::NavigatorConfig nav_config_;
-  std::vector<Point2> route_;
-  std::optional<ScriptedTeachDriver> driver_;
-  teach_replay::Mapper mapper_;
-  std::optional<teach_replay::Navigator> navigator_;
-  std::vector<maps::LandmarkSegment> segments_per_loop_;
-  std::unique_ptr<features::Detector> detector_;
-  std::unique_ptr<features::Extractor> extractor_;
-  cv::Mat gray_, descriptors_;
-  std::vector<cv::KeyPoint> keypoints_;
-  std::optional<TrajectorySample> teach_start_;
-  std::optional<double> first_azimuth_rad_;
-  bool t_close_loop_ = false;
-  double loop_heading_offset_rad_ = 0.0;
-  int frames_learned_ = 0;
-  double finished_at_s_ = -1;
-  std::vector<double> loop_end_error_m_, mode_px_;
+  int segments_per_loop_ = 1, loops_ = 1;
+  double target_x_m_ = 0, target_y_m_ = 0, hold_s_ = 1.0;
+  double done_at_s_ = -1;
+  int frames_following_ = 0, frames_with_mode_ = 0;
+  double abs_mode_sum_px_ = 0;
+  std::vector<double> loop_end_error_m_;
+  Publisher<geometry_msgs::msg::Twist>::SharedPtr cmd_pub_;
+  Subscription<exabot_msgs::msg::LandmarkNavStatus>::SharedPtr status_sub_;
 };
 
-class PathRecoveryOperator : public OperatorBase {
+class PathScorer : public OperatorBase {
  public:
-  explicit PathRecoveryOperator(Context& ctx) : OperatorBase(ctx) {
+  explicit PathScorer(Context& ctx) : OperatorBase(ctx) {
     world_path_ = ctx.declare<std::string>("world", "params/worlds/park.yaml", {"", "world YAML (for the path centreline)"});
     region_ = ctx.declare<std::string>("path_region", "", {"", "name of the path region scored (empty: the first path)"});
     duration_s_ = ctx.declare<double>("duration_s", 30.0, {"s", "simulated run length", 1, 1e5});
-    max_linear_mps_ = ctx.declare<double>("max_linear_mps", 0.3, {"m/s", "linear command at detector output 1", 0.01, 1.3});
-    max_angular_radps_ = ctx.declare<double>("max_angular_radps", 0.8, {"rad/s", "angular command at detector output 1", 0.01, 5});
     settle_threshold_m_ = ctx.declare<double>(
         "settle_threshold_m", 0.25,
         {"m", "recovered when |lateral error| first drops below this; settled once it stays below", 0.01, 10});
     sample_period_s_ = ctx.declare<double>("sample_period_s", 0.5, {"s", "lateral_error_m series sampling", 0.01, 100});
-    try {
-      detector_.emplace(path_follower::PathFollowerConfig{});
-    } catch (const std::exception& e) {
-      throw ParameterError(ctx.name(), "path_follower", e.what());
-    }
+    const std::string detection_topic = ctx.declare<std::string>(
+        "detection_topic", "/path_follower/detection", {"", "path_follower's ~/detection"});
+    detection_sub_ = ctx.create_subscription<exabot_msgs::msg::PathDetection>(
+        detection_topic, QoS::default_profile(),
+        [this](std::shared_ptr<const exabot_msgs::msg::PathDetection> m) { on_detection(*m); });
   }
 
   void start() override {
@@ -414,11 +435,7 @@ class PathRecoveryOperator : public OperatorBase {
   }
 
  protected:
-  void on_image(const sensor_msgs::msg::Image& m, double time_s) override {
-    if (!have_truth_) {
-      answer(0, 0);
-      return;
-    }
+  void on_frame_truth(double time_s) override {
     if (start_s_ < 0) start_s_ = time_s;
     const double t = time_s - start_s_;
     const double lateral = signed_lateral_error_m(centreline_, closed_, {truth_now_.x_m, truth_now_.y_m});
@@ -430,47 +447,41 @@ class PathRecoveryOperator : public OperatorBase {
     if (std::abs(lateral) >= settle_threshold_m_) last_outside_s_ = t;
     if (recovered_at_s_ < 0 && std::abs(lateral) < settle_threshold_m_) recovered_at_s_ = t;
     if (recovered_at_s_ >= 0) max_after_recovery_m_ = std::max(max_after_recovery_m_, std::abs(lateral));
-    if (t >= duration_s_) {
-      double max_after = 0;
-      for (std::size_t i = 0; i < times_.size(); ++i)
-        if (times_[i] > last_outside_s_) max_after = std::max(max_after, std::abs(lateral_[i]));
-      std::ostringstream f;
-      f << std::setprecision(6) << "\"lateral_error_m\": " << json_array(lateral_) << ", \"time_s\": " << json_array(times_)
-        << ", \"settled_after_s\": " << (last_outside_s_ < duration_s_ - 1.0 ? last_outside_s_ : -1.0)
-        << ", \"settle_threshold_m\": " << settle_threshold_m_ << ", \"max_abs_error_after_settling_m\": " << max_after
-        << ", \"recovered_after_s\": " << recovered_at_s_
-        << ", \"max_abs_error_after_recovery_m\": " << (recovered_at_s_ >= 0 ? max_after_recovery_m_ : -1.0)
-        << ", \"frames\": " << frames_ << ", \"frames_path_found\": " << found_ << ", \"detector_ms_mean\": "
-        << (frames_ ? detector_ms_ / frames_ : 0.0);
-      finish(f.str(), 0, "path run done");
-      return;
-    }
-    int code = 0;
-    const cv::Mat view = image_view(m, code);
-    cv::cvtColor(view, bgr_, m.encoding() == "bgr8" ? cv::COLOR_BGR2RGB : cv::COLOR_RGB2BGR);
-    const auto t0 = std::chrono::steady_clock::now();
-    detector_->process(bgr_, result_);
-    detector_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    ++frames_;
-    if (result_.found) ++found_;
-    answer(result_.linear * max_linear_mps_, result_.angular * max_angular_radps_);
+    if (t < duration_s_) return;
+    double max_after = 0;
+    for (std::size_t i = 0; i < times_.size(); ++i)
+      if (times_[i] > last_outside_s_) max_after = std::max(max_after, std::abs(lateral_[i]));
+    std::ostringstream f;
+    f << std::setprecision(6) << "\"lateral_error_m\": " << json_array(lateral_) << ", \"time_s\": " << json_array(times_)
+      << ", \"settled_after_s\": " << (last_outside_s_ < duration_s_ - 1.0 ? last_outside_s_ : -1.0)
+      << ", \"settle_threshold_m\": " << settle_threshold_m_ << ", \"max_abs_error_after_settling_m\": " << max_after
+      << ", \"recovered_after_s\": " << recovered_at_s_
+      << ", \"max_abs_error_after_recovery_m\": " << (recovered_at_s_ >= 0 ? max_after_recovery_m_ : -1.0)
+      << ", \"frames\": " << frames_ << ", \"frames_path_found\": " << found_
+      << ", \"detector_ms_mean\": " << (frames_ ? detector_ms_ / frames_ : 0.0);
+    finish(f.str(), 0, "path run done");
   }
 
  private:
+  void on_detection(const exabot_msgs::msg::PathDetection& d) {
+    ++frames_;
+    if (d.found()) ++found_;
+    for (float ms : d.step_ms()) detector_ms_ += ms;
+  }
+
   std::string world_path_, region_;
-  double duration_s_ = 30, max_linear_mps_ = 0.3, max_angular_radps_ = 0.8, settle_threshold_m_ = 0.15;
+  double duration_s_ = 30, settle_threshold_m_ = 0.25;
   double sample_period_s_ = 0.5, next_sample_s_ = 0, start_s_ = -1, last_outside_s_ = 0, detector_ms_ = 0;
   double recovered_at_s_ = -1, max_after_recovery_m_ = 0;
   int frames_ = 0, found_ = 0;
   std::vector<Point2> centreline_;
   bool closed_ = false;
-  std::optional<path_follower::PathDetector> detector_;
-  path_follower::PathResult result_;
-  cv::Mat bgr_;
   std::vector<double> times_, lateral_;
+  Subscription<exabot_msgs::msg::PathDetection>::SharedPtr detection_sub_;
 };
 
 }  // namespace exabot::experiment
 
-EXABOT_REGISTER_COMPONENT(exabot::experiment::TeachReplayOperator)
-EXABOT_REGISTER_COMPONENT(exabot::experiment::PathRecoveryOperator)
+EXABOT_REGISTER_COMPONENT(exabot::experiment::TeachOperator)
+EXABOT_REGISTER_COMPONENT(exabot::experiment::ReplayScorer)
+EXABOT_REGISTER_COMPONENT(exabot::experiment::PathScorer)

@@ -13,10 +13,18 @@
 //
 // Time modes (`mode`):
 // - lockstep: after publishing a frame, simulated time stands still until the controller
-//   answered (a message on `cmd_topic`) and robot_io forwarded it (two agreeing UDP command datagrams),
-//   each gate bounded by `lockstep_timeout_ms` of wall time; after each telemetry packet it
-//   waits for robot_io's `odom_topic` message, so the controller sees the odometry of the frame
-//   it processes. Experiments thus run as fast as the machine allows, and the controller sees
+//   answered (a message on `cmd_topic`) and robot_io forwarded it; after each telemetry packet
+//   it waits for robot_io's `odom_topic` message (and, with `lockstep_wait_cmd_after_odom`, for
+//   the controller's answer to it), so the controller sees the odometry of the frame it
+//   processes. How robot_io's forwarding is awaited depends on its clock:
+//   `lockstep_command_period_ms` 0: robot_io ticks on the wall clock; after the controller's
+//   answer time waits until two consecutive UDP command datagrams agree.
+//   `lockstep_command_period_ms` P > 0: robot_io ticks on the simulated clock every P ms
+//   (use_sim_time, command_rate_hz = 1000 / P); time waits at every tick instant for that
+//   tick's datagram and applies it, so commands reach the emulator at the same simulated
+//   instants on every run. With use_sim_time, every /clock value is awaited until the
+//   context clock shows it, before anything else happens in that step.
+//   Each gate is bounded by `lockstep_timeout_ms` of wall time. Experiments thus run as fast as the machine allows, and the controller sees
 //   the same sequence of inputs on an idle or a loaded machine (gates that time out are counted
 //   and logged: they are where determinism is lost).
 // - realtime: free-running at `time_scale` x wall time; commands applied as they arrive.
@@ -84,6 +92,15 @@ class Simulator : public Component {
                                   {"", "lock-step: after cmd_vel, also wait until two robot_io UDP commands agree"});
     wait_odom_ = ctx.declare<bool>("lockstep_wait_odom", true,
                                    {"", "lock-step: after each telemetry packet, wait for robot_io's odometry"});
+    wait_cmd_after_odom_ = ctx.declare<bool>(
+        "lockstep_wait_cmd_after_odom", false,
+        {"", "lock-step: after robot_io's odometry, also wait for a message on cmd_topic (controllers that answer "
+             "every /odom, e.g. landmark_navigator)"});
+    command_period_ms_ = ctx.declare<double>(
+        "lockstep_command_period_ms", 0.0,
+        {"ms", "lock-step: robot_io's command period on the simulated clock (use_sim_time; 1000 / command_rate_hz), "
+               "awaited at every tick; 0 = robot_io ticks on the wall clock (two agreeing datagrams after each answer)",
+         0.0, 1000.0});
     time_scale_ = ctx.declare<double>("time_scale", 1.0, {"", "realtime mode: simulated seconds per wall second", 0.01, 100});
     max_sim_time_s_ = ctx.declare<double>("max_sim_time_s", 0.0,
                                           {"s", "request shutdown (exit code 3) at this simulated time; 0 = never", 0, 1e7});
@@ -133,10 +150,6 @@ class Simulator : public Component {
     image_pub_ = ctx.create_publisher<sensor_msgs::msg::Image>("camera/image_raw", QoS::camera());
     mask_pub_ = ctx.create_publisher<sensor_msgs::msg::Image>("sim/path_mask", QoS::camera());
     truth_pub_ = ctx.create_publisher<geometry_msgs::msg::PoseStamped>("sim/ground_truth", QoS::default_profile());
-    cmd_sub_ = ctx.create_subscription<geometry_msgs::msg::Twist>(
-        cmd_topic_, QoS::default_profile(), [this](std::shared_ptr<const geometry_msgs::msg::Twist>) { bump(cmd_count_); });
-    odom_sub_ = ctx.create_subscription<nav_msgs::msg::Odometry>(
-        odom_topic_, QoS::default_profile(), [this](std::shared_ptr<const nav_msgs::msg::Odometry>) { bump(odom_count_); });
     // Time starts only once the executor runs callbacks (components are started before the
     // executor threads): the first wall-timer callback launches the step thread, so frame 0
     // already finds every controller able to answer.
@@ -170,6 +183,13 @@ class Simulator : public Component {
     emulator_config_.start_theta_rad = std::atan2(std::sin(yaw), std::cos(yaw));
     renderer_.emplace(std::move(world), camera_, render_seed_);
     emulator_.emplace(emulator_config_);
+    // One robot_io tick per PID period at most: a context-clock timer fires once per /clock
+    // sample, however many of its periods the sample crossed.
+    if (command_period_ms_ > 0 && command_period_ms_ * 1e-3 < emulator_->period_s()) {
+      throw ComponentError("component '" + ctx_.name() + "': parameter 'lockstep_command_period_ms'",
+                           std::to_string(command_period_ms_) + " ms is shorter than the PID period of " +
+                               std::to_string(emulator_->period_s() * 1e3) + " ms");
+    }
     try {
       udp_.emplace(bind_address_, port_);
     } catch (const std::exception& e) {
@@ -178,6 +198,14 @@ class Simulator : public Component {
     EXABOT_INFO(ctx_.logger(), "simulated ExaBot on udp " << bind_address_ << ":" << udp_->port() << ", world '"
                                                          << world_path_ << "', " << camera_.width_px << "x"
                                                          << camera_.height_px << " at " << fps_ << " fps, " << mode_);
+    // The gates' subscriptions are made here, after every component of the composition was
+    // constructed: a message goes to the subscriptions in this process in the order they were
+    // made, so robot_io (and any controller) has each /cmd_vel and /odom queued on its strand
+    // before a gate opens and time moves on (e.g. before robot_io's next tick is posted).
+    cmd_sub_ = ctx_.create_subscription<geometry_msgs::msg::Twist>(
+        cmd_topic_, QoS::default_profile(), [this](std::shared_ptr<const geometry_msgs::msg::Twist>) { bump(cmd_count_); });
+    odom_sub_ = ctx_.create_subscription<nav_msgs::msg::Odometry>(
+        odom_topic_, QoS::default_profile(), [this](std::shared_ptr<const nav_msgs::msg::Odometry>) { bump(odom_count_); });
     running_.store(true);
   }
 
@@ -195,7 +223,8 @@ class Simulator : public Component {
     const double mean_ms = frames_ > 0 ? render_ms_sum_ / static_cast<double>(frames_) : 0.0;
     EXABOT_INFO(ctx_.logger(), frames_ << " frames over " << sim_time_s_ << " s simulated in " << wall_s_
                                       << " s wall, render mean " << mean_ms << " ms, lock-step timeouts cmd "
-                                      << timeouts_cmd_ << " udp " << timeouts_udp_ << " odom " << timeouts_odom_);
+                                      << timeouts_cmd_ << " udp " << timeouts_udp_ << " odom " << timeouts_odom_
+                                      << " odom_cmd " << timeouts_odom_cmd_ << " clock " << timeouts_clock_);
     if (!stats_path_.empty()) write_stats(mean_ms);
     udp_.reset();
   }
@@ -253,7 +282,7 @@ class Simulator : public Component {
         if (lockstep) {
           if (!wait_for(cmd_count_, cmds_before)) {
             if (running_.load()) ++timeouts_cmd_;
-          } else if (wait_udp_) {
+          } else if (wait_udp_ && command_period_ms_ <= 0) {
             // Older datagrams are applied now (the newest wins anyway); then the one robot_io
             // sends after it saw this cmd_vel.
             udp_->poll(*emulator_);
@@ -274,17 +303,37 @@ class Simulator : public Component {
               previous = now;
             }
           }
-          udp_->poll(*emulator_);
+          if (command_period_ms_ <= 0) udp_->poll(*emulator_);
         }
       }
       if (!lockstep) udp_->poll(*emulator_);
       const bool telemetry_due = emulator_->step();
       ++step;
       publish_clock(schedule.time_ns(step));
+      if (lockstep) {
+        await_clock(schedule.time_ns(step));
+        if (command_period_ms_ > 0) {
+          // robot_io's context-clock timer fires once when /clock reaches a multiple of its
+          // period (its periods count from simulated time 0); its datagram is applied before
+          // this step's telemetry, so robot_io's tick never races its telemetry handling.
+          const auto period_ns = static_cast<std::int64_t>(std::llround(command_period_ms_ * 1e6));
+          if (schedule.time_ns(step) / period_ns > schedule.time_ns(step - 1) / period_ns && !await_datagram() &&
+              running_.load()) {
+            ++timeouts_udp_;
+          }
+        }
+      }
       if (telemetry_due) {
         const std::uint64_t odom_before = read(odom_count_);
+        const std::uint64_t cmds_before = read(cmd_count_);
         const bool sent = udp_->send(emulator_->telemetry());
-        if (lockstep && wait_odom_ && sent && !wait_for(odom_count_, odom_before) && running_.load()) ++timeouts_odom_;
+        if (lockstep && wait_odom_ && sent) {
+          if (!wait_for(odom_count_, odom_before)) {
+            if (running_.load()) ++timeouts_odom_;
+          } else if (wait_cmd_after_odom_ && !wait_for(cmd_count_, cmds_before) && running_.load()) {
+            ++timeouts_odom_cmd_;
+          }
+        }
       }
       if (!lockstep) {
         const auto due = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -294,6 +343,21 @@ class Simulator : public Component {
       sim_time_s_ = schedule.time_s(step);
     }
     wall_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  }
+
+  // With use_sim_time, waits (wall time, bounded) until the context clock shows `ns`, so that
+  // every component stamps and times what follows with this step's time.
+  void await_clock(std::int64_t ns) {
+    if (!ctx_.clock().use_sim_time()) return;
+    const auto give_up = std::chrono::steady_clock::now() +
+                         std::chrono::microseconds(static_cast<int64_t>(lockstep_timeout_ms_ * 1000));
+    while (ctx_.now().ns < ns && running_.load()) {
+      if (std::chrono::steady_clock::now() >= give_up) {
+        ++timeouts_clock_;
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(20));
+    }
   }
 
   std::pair<int, int> targets() const { return {emulator_->motor(0).target(), emulator_->motor(1).target()}; }
@@ -379,7 +443,8 @@ class Simulator : public Component {
         << ", \"render_ms_mean\": " << mean_ms << ", \"render_fps_one_core\": " << (mean_ms > 0 ? 1000.0 / mean_ms : 0.0)
         << ", \"realtime_factor\": " << (wall_s_ > 0 ? sim_time_s_ / wall_s_ : 0.0)
         << ", \"lockstep_timeouts\": {\"cmd\": " << timeouts_cmd_ << ", \"udp\": " << timeouts_udp_
-        << ", \"odom\": " << timeouts_odom_ << "}}\n";
+        << ", \"odom\": " << timeouts_odom_ << ", \"odom_cmd\": " << timeouts_odom_cmd_
+        << ", \"clock\": " << timeouts_clock_ << "}}\n";
     }
     std::error_code ec;
     std::filesystem::rename(tmp, stats_path_, ec);
@@ -393,7 +458,8 @@ class Simulator : public Component {
   bool kicked_off_ = false;
   Timer::SharedPtr kickoff_timer_;
   double fps_ = 30, lockstep_timeout_ms_ = 100, time_scale_ = 1, max_sim_time_s_ = 0;
-  bool wait_udp_ = true, wait_odom_ = true;
+  bool wait_udp_ = true, wait_odom_ = true, wait_cmd_after_odom_ = false;
+  double command_period_ms_ = 0;
   std::uint64_t render_seed_ = 1;
   int port_ = 7654;
   bool start_from_world_ = true;
@@ -413,7 +479,7 @@ class Simulator : public Component {
   cv::Mat bgr_, mask_;
   std::int64_t frames_ = 0;
   double render_ms_sum_ = 0, sim_time_s_ = 0, wall_s_ = 0;
-  std::int64_t timeouts_cmd_ = 0, timeouts_udp_ = 0, timeouts_odom_ = 0;
+  std::int64_t timeouts_cmd_ = 0, timeouts_udp_ = 0, timeouts_odom_ = 0, timeouts_odom_cmd_ = 0, timeouts_clock_ = 0;
   bool limit_reported_ = false;
 
   Publisher<rosgraph_msgs::msg::Clock>::SharedPtr clock_pub_;

@@ -50,6 +50,8 @@ struct SimSetup {
   std::string extra_sim;    // more "      key: value\n" lines
   bool mask = false;
   std::string stats_path;
+  // robot_io ticks on the simulated clock (use_sim_time) every 10 ms (command_rate_hz 100)
+  double command_period_ms = 10.0;
 };
 
 std::string composition(const SimSetup& s, int port) {
@@ -59,6 +61,7 @@ std::string composition(const SimSetup& s, int port) {
     << "  - name: simulator\n    plugin: {library: exabot_simulator_component, class: exabot::sim::Simulator}\n"
     << "    parameters:\n      world: \"" << s.world << "\"\n      mode: " << s.mode << "\n      fps: " << s.fps
     << "\n      port: " << port << "\n      lockstep_timeout_ms: 500\n"
+    << "      lockstep_command_period_ms: " << s.command_period_ms << "\n"
     << (s.stats_path.empty() ? "" : "      stats_path: \"" + s.stats_path + "\"\n") << s.extra_sim
     << "  - name: robot_io\n    plugin: {library: exabot_robot_io_component, class: exabot::robot_io::RobotIo}\n"
     << "    parameters: {robot_address: 127.0.0.1, robot_port: " << port
@@ -272,4 +275,7 @@ TEST(SimulatorComponent, GivenBadConfiguration_WhenLoading_ThenErrorNamesParamet
   SimSetup bad_camera;
   bad_camera.extra_sim = "      tilt_deg: 90.0\n";
   expect_error(bad_camera, "tilt_deg", false);
+  SimSetup bad_command_period;  // a robot_io tick shorter than the 8.1 ms PID period
+  bad_command_period.command_period_ms = 5.0;
+  expect_error(bad_command_period, "lockstep_command_period_ms", true);
 }
