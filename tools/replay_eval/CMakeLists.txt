@@ -2,7 +2,7 @@
 add_library(exabot_replay_eval_common STATIC replay_common.cpp)
 target_include_directories(exabot_replay_eval_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 exabot_target_defaults(exabot_replay_eval_common)
-target_link_libraries(exabot_replay_eval_common PUBLIC exabot_atomic_file)
+target_link_libraries(exabot_replay_eval_common PUBLIC exabot_atomic_file exabot_teach_replay)
 if(TARGET exabot_features)
   target_link_libraries(exabot_replay_eval_common PUBLIC exabot_features opencv_imgproc opencv_core)
   target_compile_definitions(exabot_replay_eval_common PRIVATE EXABOT_HAVE_FEATURES=1)

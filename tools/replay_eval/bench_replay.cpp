@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -40,6 +41,13 @@ options:
   --landmarks N     size of the all-active segment (default 3000)
   --repeats R       passes over the repeat frames (default 3)
   --frames F        frames used per run (default 101)
+  --max-features N  strongest keypoints per frame (default 1000)
+  --extractor NAME  descriptor (default brief); --extractor2 NAME adds a second channel (its own
+                    map and replay per frame, votes combined in one histogram, timed together)
+  --clahe CLIP      CLAHE before detection (default 0 = off); --clahe-tiles N (default 8)
+  --replay-ratio R  ratio test of the "extended" runs (default 0.8; teach stays 0.8)
+  --vote-weight W   vote weights of the "extended" runs: none (default) | ratio | distance;
+                    --weight-exponent G (default 1)
   --json FILE       also write the JSON there (atomically)
   --help            this text
 )";
@@ -88,7 +96,12 @@ int main(int argc, char** argv) {
   try {
     fs::path data = fs::path(EXABOT_SHARED_DIR) / "data" / "season_pair";
     fs::path json_file;
-    long landmarks_target = 3000, repeats = 3, max_frames = 101;
+    long landmarks_target = 3000, repeats = 3, max_frames = 101, max_features = 1000;
+    std::string extractor_name = "brief", extractor2_name;
+    replay_eval::ExtractOptions extract_options;
+    float extended_ratio = 0.8F;
+    std::string vote_weight = "none";
+    float weight_exponent = 1.0F;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       if (a == "--help" || a == "-h") {
@@ -102,14 +115,29 @@ int main(int argc, char** argv) {
       else if (a == "--landmarks") landmarks_target = parse_count(a, v);
       else if (a == "--repeats") repeats = parse_count(a, v);
       else if (a == "--frames") max_frames = parse_count(a, v);
+      else if (a == "--max-features") max_features = parse_count(a, v);
+      else if (a == "--extractor") extractor_name = v;
+      else if (a == "--extractor2") extractor2_name = v;
+      else if (a == "--clahe") extract_options.clahe_clip = std::strtod(v.c_str(), nullptr);
+      else if (a == "--clahe-tiles") extract_options.clahe_tiles = static_cast<int>(parse_count(a, v));
+      else if (a == "--vote-weight") vote_weight = v;
+      else if (a == "--weight-exponent") weight_exponent = static_cast<float>(std::strtod(v.c_str(), nullptr));
+      else if (a == "--replay-ratio") extended_ratio = static_cast<float>(std::strtod(v.c_str(), nullptr));
       else throw replay_eval::UsageError("unknown option '" + a + "' (see --help)");
     }
     cv::setNumThreads(1);
     const auto teach_paths = replay_eval::list_frames(data / "season_00");
     const auto repeat_paths = replay_eval::list_frames(data / "season_01");
     const std::size_t n = std::min({teach_paths.size(), repeat_paths.size(), static_cast<std::size_t>(max_frames)});
-    replay_eval::FeatureExtractor extractor("star", "brief", 1000);
-    std::vector<replay_eval::Features> teach, repeat;
+    std::vector<std::unique_ptr<replay_eval::FeatureExtractor>> extractors;
+    extractors.push_back(std::make_unique<replay_eval::FeatureExtractor>("star", extractor_name,
+                                                                         static_cast<int>(max_features), extract_options));
+    if (!extractor2_name.empty()) {
+      extractors.push_back(std::make_unique<replay_eval::FeatureExtractor>(
+          "star", extractor2_name, static_cast<int>(max_features), extract_options));
+    }
+    const std::size_t channels = extractors.size();
+    std::vector<std::vector<replay_eval::Features>> teach(channels), repeat(channels);  // [channel][frame]
     std::vector<double> extract_ms;
     cv::Size size;
     double feature_count = 0;
@@ -119,48 +147,69 @@ int main(int argc, char** argv) {
       const cv::Mat b = cv::imread(repeat_paths[i].string());
       if (a.empty() || b.empty()) throw replay_eval::UsageError("cannot read frame " + std::to_string(i) + " under " + data.string());
       size = b.size();
-      teach.push_back(extractor.extract(a));
-      const auto t0 = teach_replay::Clock::now();
-      repeat.push_back(extractor.extract(b));
-      extract_ms.push_back(std::chrono::duration<double, std::milli>(teach_replay::Clock::now() - t0).count());
-      feature_count += static_cast<double>(repeat.back().keypoints.size());
+      double frame_ms = 0.0;
+      for (std::size_t c = 0; c < channels; ++c) {
+        teach[c].push_back(extractors[c]->extract(a));
+        const auto t0 = teach_replay::Clock::now();
+        repeat[c].push_back(extractors[c]->extract(b));
+        frame_ms += std::chrono::duration<double, std::milli>(teach_replay::Clock::now() - t0).count();
+        feature_count += static_cast<double>(repeat[c].back().keypoints.size());
+      }
+      extract_ms.push_back(frame_ms);
     }
     const double d_step = 0.2;
-    teach_replay::SegmentTeacher teacher;
-    teacher.start(0.0);
-    std::vector<double> teach_ms;
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto t0 = teach_replay::Clock::now();
-      teacher.process(teach[i].keypoints, teach[i].descriptors, static_cast<double>(i) * d_step);
-      teach_ms.push_back(std::chrono::duration<double, std::milli>(teach_replay::Clock::now() - t0).count());
-    }
-    const maps::LandmarkSegment full = teacher.finish(static_cast<double>(n - 1) * d_step);
+    std::vector<double> teach_ms(n, 0.0);
+    std::vector<maps::LandmarkSegment> full(channels), all_active(channels);
+    for (std::size_t c = 0; c < channels; ++c) {
+      teach_replay::SegmentTeacher teacher;
+      teacher.start(0.0);
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto t0 = teach_replay::Clock::now();
+        teacher.process(teach[c][i].keypoints, teach[c][i].descriptors, static_cast<double>(i) * d_step);
+        teach_ms[i] += std::chrono::duration<double, std::milli>(teach_replay::Clock::now() - t0).count();
+      }
+      full[c] = teacher.finish(static_cast<double>(n - 1) * d_step);
 
-    // All-active segment: landmarks of the first teach frames until the target size.
-    teach_replay::SegmentTeacher small_teacher;
-    small_teacher.start(0.0);
-    std::size_t used = 0;
-    maps::LandmarkSegment all_active;
-    for (; used < n; ++used) {
-      small_teacher.process(teach[used].keypoints, teach[used].descriptors, static_cast<double>(used) * d_step);
-      if (small_teacher.tracked() + small_teacher.finished_landmarks() >= static_cast<std::size_t>(landmarks_target)) break;
+      // All-active segment: landmarks of the first teach frames until the target size.
+      teach_replay::SegmentTeacher small_teacher;
+      small_teacher.start(0.0);
+      std::size_t used = 0;
+      for (; used < n; ++used) {
+        small_teacher.process(teach[c][used].keypoints, teach[c][used].descriptors, static_cast<double>(used) * d_step);
+        if (small_teacher.tracked() + small_teacher.finished_landmarks() >= static_cast<std::size_t>(landmarks_target)) break;
+      }
+      all_active[c] = small_teacher.finish(static_cast<double>(used) * d_step);
+      if (all_active[c].landmarks.size() > static_cast<std::size_t>(landmarks_target)) {
+        all_active[c].landmarks.resize(static_cast<std::size_t>(landmarks_target));
+      }
+      for (auto& l : all_active[c].landmarks) {
+        l.first_distance_m = 0.0;
+        l.last_distance_m = all_active[c].length_m;
+      }
     }
-    all_active = small_teacher.finish(static_cast<double>(used) * d_step);
-    if (all_active.landmarks.size() > static_cast<std::size_t>(landmarks_target)) {
-      all_active.landmarks.resize(static_cast<std::size_t>(landmarks_target));
-    }
-    for (auto& l : all_active.landmarks) {
-      l.first_distance_m = 0.0;
-      l.last_distance_m = all_active.length_m;
+    std::size_t full_landmarks = 0, all_active_landmarks = 0;
+    for (std::size_t c = 0; c < channels; ++c) {
+      full_landmarks += full[c].landmarks.size();
+      all_active_landmarks += all_active[c].landmarks.size();
     }
 
     teach_replay::ReplayConfig thesis;
     teach_replay::ReplayConfig extended;
     extended.vertical_bin_width_px = 20.0F;
     extended.peak_by_window = true;
+    extended.ratio = extended_ratio;
+    if (vote_weight == "ratio") extended.vote_weight = teach_replay::VoteWeight::kRatio;
+    else if (vote_weight == "distance") extended.vote_weight = teach_replay::VoteWeight::kDistance;
+    else if (vote_weight != "none") throw replay_eval::UsageError("--vote-weight must be none, ratio or distance");
+    extended.weight_exponent = weight_exponent;
+    try {
+      extended.validate();
+    } catch (const teach_replay::ConfigError& e) {
+      throw replay_eval::UsageError(e.what());
+    }
     struct Run {
       const char* name;
-      const maps::LandmarkSegment* segment;
+      const std::vector<maps::LandmarkSegment>* segment;
       const teach_replay::ReplayConfig* config;
       bool fixed_distance;
     };
@@ -171,26 +220,42 @@ int main(int argc, char** argv) {
     std::ostringstream json;
     json << "{\n  \"benchmark\": \"exabot_bench_replay\",\n  \"image\": \"" << size.width << "x" << size.height
          << "\",\n  \"threads\": 1,\n  \"frames\": " << n << ",\n  \"repeats\": " << repeats
+         << ",\n  \"features\": \"" << extractors.front()->name() << (channels > 1 ? "+" + extractors.back()->name() : "")
+         << "\",\n  \"max_features\": " << max_features << ",\n  \"clahe_clip\": " << extract_options.clahe_clip
+         << ",\n  \"extended_replay_ratio\": " << extended_ratio << ",\n  \"extended_vote_weight\": \"" << vote_weight
+         << "\", \"extended_weight_exponent\": " << weight_exponent
          << ",\n  \"features_per_frame_mean\": " << feature_count / static_cast<double>(n)
-         << ",\n  \"full_segment_landmarks\": " << full.landmarks.size()
-         << ",\n  \"all_active_landmarks\": " << all_active.landmarks.size()
+         << ",\n  \"full_segment_landmarks\": " << full_landmarks
+         << ",\n  \"all_active_landmarks\": " << all_active_landmarks
          << ",\n  \"extract_star_brief\": " << json_stats(stats(extract_ms))
          << ",\n  \"teach_per_frame\": " << json_stats(stats(teach_ms));
     double load[3] = {0, 0, 0};
     if (getloadavg(load, 3) > 0) json << ",\n  \"load_average_1min\": " << load[0];
     for (const Run& run : runs) {
-      teach_replay::SegmentReplayer replayer(*run.config);
-      replayer.set_segment(*run.segment);
+      std::vector<teach_replay::SegmentReplayer> replayers;
+      for (std::size_t c = 0; c < channels; ++c) {
+        replayers.emplace_back(*run.config);
+        replayers.back().set_segment((*run.segment)[c]);
+      }
+      teach_replay::DisplacementHistogram combined(*run.config);
+      combined.reserve(all_active_landmarks + full_landmarks);
+      std::vector<const replay_eval::Features*> frame(channels);
       std::vector<double> ms, cpu;
       double active = 0;
       for (long r = 0; r < repeats; ++r) {
         for (std::size_t i = 0; i < n; ++i) {
-          const double d = run.fixed_distance ? 0.5 * run.segment->length_m : static_cast<double>(i) * d_step;
+          const double d = run.fixed_distance ? 0.5 * (*run.segment)[0].length_m : static_cast<double>(i) * d_step;
+          const auto w0 = teach_replay::Clock::now();
           const double c0 = thread_cpu_ms();
-          const auto result = replayer.process(repeat[i].keypoints, repeat[i].descriptors, d);
+          for (std::size_t c = 0; c < channels; ++c) {
+            const auto result = replayers[c].process(repeat[c][i].keypoints, repeat[c][i].descriptors, d);
+            active += result.active_landmarks;
+            frame[c] = &repeat[c][i];
+          }
+          const auto mode = replay_eval::combined_mode(replayers, frame, combined);
           cpu.push_back(thread_cpu_ms() - c0);
-          ms.push_back(result.elapsed_ms);
-          active += result.active_landmarks;
+          ms.push_back(std::chrono::duration<double, std::milli>(teach_replay::Clock::now() - w0).count());
+          if (mode.total_votes < 0) std::cerr << "";  // keep the estimate from being optimised away
         }
       }
       json << ",\n  \"" << run.name << "\": {\"active_landmarks_mean\": "

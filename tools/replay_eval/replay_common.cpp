@@ -60,16 +60,38 @@ struct FeatureExtractor::Impl {
 #else
   cv::Ptr<cv::ORB> orb;
 #endif
-  cv::Mat gray;
+  ExtractOptions options;
+  cv::Ptr<cv::CLAHE> clahe;
+  cv::Mat gray, equalised, blurred;
 };
 
-FeatureExtractor::FeatureExtractor(const std::string& detector, const std::string& extractor, int max_features)
+FeatureExtractor::FeatureExtractor(const std::string& detector, const std::string& extractor, int max_features,
+                                   const ExtractOptions& options)
     : impl_(std::make_unique<Impl>()) {
   if (max_features <= 0) throw UsageError("--max-features must be > 0");
+  if (options.clahe_clip < 0.0 || options.clahe_tiles < 1 || options.clahe_tiles > 64) {
+    throw UsageError("--clahe must be >= 0 and --clahe-tiles in [1, 64]");
+  }
+  if (options.describe_blur_sigma < 0.0 || options.describe_blur_sigma > 20.0) {
+    throw UsageError("--describe-blur must be in [0, 20]");
+  }
   impl_->max_features = max_features;
+  impl_->options = options;
+  if (options.clahe_clip > 0.0) {
+    impl_->clahe = cv::createCLAHE(options.clahe_clip, cv::Size(options.clahe_tiles, options.clahe_tiles));
+  }
 #ifdef EXABOT_HAVE_FEATURES
   try {
-    impl_->detector = features::make_detector(detector);
+    features::DetectorConfig dc;
+    if (options.star_response_threshold >= 0.0) dc.star_response_threshold = static_cast<float>(options.star_response_threshold);
+    if (options.star_max_size_px >= 0) dc.star_max_size_px = options.star_max_size_px;
+    if (options.star_line_threshold_projected >= 0.0) {
+      dc.star_line_threshold_projected = static_cast<float>(options.star_line_threshold_projected);
+    }
+    if (options.star_line_threshold_binarized >= 0.0) {
+      dc.star_line_threshold_binarized = static_cast<float>(options.star_line_threshold_binarized);
+    }
+    impl_->detector = features::make_detector(detector, dc);
     impl_->extractor = features::make_extractor(extractor);
   } catch (const std::exception& e) {
     throw UsageError(std::string("features: ") + e.what());
@@ -97,14 +119,42 @@ Features FeatureExtractor::extract(const cv::Mat& image) {
   } else {
     impl_->gray = image;
   }
+  const cv::Mat* source = &impl_->gray;
+  if (impl_->clahe) {
+    impl_->clahe->apply(impl_->gray, impl_->equalised);
+    source = &impl_->equalised;
+  }
+  const cv::Mat* described = source;
+  if (impl_->options.describe_blur_sigma > 0.0) {
+    cv::GaussianBlur(*source, impl_->blurred, cv::Size(), impl_->options.describe_blur_sigma);
+    described = &impl_->blurred;
+  }
 #ifdef EXABOT_HAVE_FEATURES
-  impl_->detector->detect(impl_->gray, f.keypoints, impl_->max_features);
-  impl_->extractor->compute(impl_->gray, f.keypoints, f.descriptors);
+  impl_->detector->detect(*source, f.keypoints, impl_->max_features);
+  impl_->extractor->compute(*described, f.keypoints, f.descriptors);
 #else
-  impl_->orb->detectAndCompute(impl_->gray, cv::noArray(), f.keypoints, f.descriptors);
+  if (described == source) {
+    impl_->orb->detectAndCompute(*source, cv::noArray(), f.keypoints, f.descriptors);
+  } else {
+    impl_->orb->detect(*source, f.keypoints);
+    impl_->orb->compute(*described, f.keypoints, f.descriptors);
+  }
 #endif
   return f;
 }
 
+teach_replay::ModeEstimate combined_mode(const std::vector<teach_replay::SegmentReplayer>& replayers,
+                                         const std::vector<const Features*>& frame,
+                                         teach_replay::DisplacementHistogram& scratch) {
+  if (replayers.size() == 1) return replayers.front().histogram().estimate();
+  scratch.reset();
+  for (std::size_t c = 0; c < replayers.size() && c < frame.size(); ++c) {
+    for (const auto& corr : replayers[c].correspondences()) {
+      const float dy = corr.predicted_px.y - frame[c]->keypoints[corr.feature].pt.y;
+      scratch.add(corr.difference_px, dy, corr.weight);
+    }
+  }
+  return scratch.estimate();
+}
 
 }  // namespace exabot::replay_eval

@@ -14,7 +14,9 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -56,6 +58,19 @@ options:
   --vertical-bin-px PX      2-D (dx, dy) voting with this vertical cell size (default 0 =
                             off, thesis 1-D); --vertical-bins N cells (default 15)
   --peak-by-window          choose the histogram peak by its +-window votes (default off)
+  --vote-weight W           none (default, thesis) | ratio (w = 1 - best/second Hamming
+                            distance, a soft ratio test) | distance (w = 1 - best/S)
+  --weight-scale-bits S     distance weighting: S bits give weight 0 (default 128)
+  --weight-exponent G       w^G (default 1)
+  --lower-rows-from PX      votes of features at row y >= PX are multiplied by
+  --lower-rows-weight W     W in [0, 1] (default off / 1)
+  --extractor2 NAME         a second extractor (e.g. grief with brief): its own map and
+                            matching, all votes in one histogram (default none)
+  --clahe CLIP              CLAHE with this clip limit before detection (default 0 = off);
+                            --clahe-tiles N grid (default 8)
+  --describe-blur SIGMA     Gaussian blur of the image the descriptor sees (default 0 = off)
+  --star-threshold T, --star-max-size PX, --star-line-projected T, --star-line-binarized T
+                            STAR detector settings (default: exabot_features defaults)
   --save-map DIR            save the taught map there and replay the reloaded copy
   --debug-dir DIR           write the Fig. 5.2 overlay of every repeat frame as PNG
   --help                    this text
@@ -77,6 +92,13 @@ struct Options {
   float vertical_bin_px = 0.0F;
   int vertical_bins = 15;
   double visibility_margin_m = 0.0;
+  std::string vote_weight = "none";
+  float weight_scale_bits = 128.0F;
+  float weight_exponent = 1.0F;
+  float lower_rows_from_px = -1.0F;
+  float lower_rows_weight = 1.0F;
+  std::string extractor2;
+  replay_eval::ExtractOptions extract;
   fs::path stromovka;
 };
 
@@ -125,7 +147,23 @@ Options parse(int argc, char** argv) {
     else if (a == "--vertical-bins") o.vertical_bins = static_cast<int>(parse_number(a, v));
     else if (a == "--stromovka") o.stromovka = v;
     else if (a == "--max-vertical-px") o.max_vertical_px = static_cast<float>(parse_number(a, v));
+    else if (a == "--vote-weight") o.vote_weight = v;
+    else if (a == "--weight-scale-bits") o.weight_scale_bits = static_cast<float>(parse_number(a, v));
+    else if (a == "--weight-exponent") o.weight_exponent = static_cast<float>(parse_number(a, v));
+    else if (a == "--lower-rows-from") o.lower_rows_from_px = static_cast<float>(parse_number(a, v));
+    else if (a == "--lower-rows-weight") o.lower_rows_weight = static_cast<float>(parse_number(a, v));
+    else if (a == "--extractor2") o.extractor2 = v;
+    else if (a == "--clahe") o.extract.clahe_clip = parse_number(a, v);
+    else if (a == "--clahe-tiles") o.extract.clahe_tiles = static_cast<int>(parse_number(a, v));
+    else if (a == "--describe-blur") o.extract.describe_blur_sigma = parse_number(a, v);
+    else if (a == "--star-threshold") o.extract.star_response_threshold = parse_number(a, v);
+    else if (a == "--star-max-size") o.extract.star_max_size_px = static_cast<int>(parse_number(a, v));
+    else if (a == "--star-line-projected") o.extract.star_line_threshold_projected = parse_number(a, v);
+    else if (a == "--star-line-binarized") o.extract.star_line_threshold_binarized = parse_number(a, v);
     else throw replay_eval::UsageError("unknown option '" + a + "' (see --help)");
+  }
+  if (o.vote_weight != "none" && o.vote_weight != "ratio" && o.vote_weight != "distance") {
+    throw replay_eval::UsageError("--vote-weight must be none, ratio or distance");
   }
   if (!o.stromovka.empty()) return o;
   if (o.teach.empty()) throw replay_eval::UsageError("--teach DIR is required (see --help)");
@@ -159,19 +197,54 @@ teach_replay::ReplayConfig replay_config_of(const Options& o) {
   c.vertical_bin_width_px = o.vertical_bin_px;
   c.vertical_bins = o.vertical_bins;
   c.peak_by_window = o.peak_by_window;
-  c.validate();
+  c.vote_weight = o.vote_weight == "ratio"      ? teach_replay::VoteWeight::kRatio
+                  : o.vote_weight == "distance" ? teach_replay::VoteWeight::kDistance
+                                                : teach_replay::VoteWeight::kNone;
+  c.weight_distance_scale_bits = o.weight_scale_bits;
+  c.weight_exponent = o.weight_exponent;
+  c.lower_rows_from_px = o.lower_rows_from_px;
+  c.lower_rows_weight = o.lower_rows_weight;
+  try {
+    c.validate();
+  } catch (const teach_replay::ConfigError& e) {
+    throw replay_eval::UsageError(e.what());
+  }
   return c;
+}
+
+// One feature channel per extractor (--extractor, and --extractor2 when given).
+std::vector<std::unique_ptr<replay_eval::FeatureExtractor>> make_extractors(const Options& o) {
+  std::vector<std::unique_ptr<replay_eval::FeatureExtractor>> out;
+  out.push_back(std::make_unique<replay_eval::FeatureExtractor>(o.detector, o.extractor, o.max_features, o.extract));
+  if (!o.extractor2.empty()) {
+    out.push_back(std::make_unique<replay_eval::FeatureExtractor>(o.detector, o.extractor2, o.max_features, o.extract));
+  }
+  return out;
+}
+
+std::string channels_name(const std::vector<std::unique_ptr<replay_eval::FeatureExtractor>>& extractors) {
+  std::string name;
+  for (const auto& e : extractors) {
+    if (!name.empty()) name += '+';
+    name += e->name();
+  }
+  return name;
 }
 
 // Thesis Ch. 6 protocol with the replay core: for each location and ordered month pair (i, j)
 // a one-frame segment taught from month i is replayed on month j at d = 0; the truth is
 // location_L.txt entry (i, j) (a point at x in month i is at x + M[i][j] in month j).
 int run_stromovka(const Options& o) {
-  replay_eval::FeatureExtractor extractor(o.detector, o.extractor, o.max_features);
+  auto extractors = make_extractors(o);
+  const std::size_t channels = extractors.size();
   const teach_replay::ReplayConfig replay_config = replay_config_of(o);
+  teach_replay::DisplacementHistogram combined(replay_config);
   teach_replay::TeachConfig teach_config;
   teach_config.ratio = o.ratio;
   int within = 0, failures = 0, total = 0;
+  std::vector<double> abs_errors;
+  std::string per_location;
+  double inlier_share_sum = 0.0;
   for (int location = 1; location <= 5; ++location) {
     const fs::path truth_file = o.stromovka / "ground_truth" / ("location_" + std::to_string(location) + ".txt");
     std::ifstream in(truth_file);
@@ -182,34 +255,65 @@ int run_stromovka(const Options& o) {
         if (!(in >> v)) throw replay_eval::UsageError(truth_file.string() + ": expected a 12x12 matrix");
       }
     }
-    std::vector<replay_eval::Features> months;
+    std::vector<std::vector<replay_eval::Features>> months(channels);  // [channel][month]
     for (int m = 1; m <= 12; ++m) {
       char name[32];
       std::snprintf(name, sizeof name, "%02d%02d.png", m, location);
-      months.push_back(extractor.extract(read_image(o.stromovka / "images" / name)));
+      const cv::Mat image = read_image(o.stromovka / "images" / name);
+      for (std::size_t c = 0; c < channels; ++c) months[c].push_back(extractors[c]->extract(image));
     }
+    int location_within = 0;
     for (int i = 0; i < 12; ++i) {
-      teach_replay::SegmentTeacher teacher(teach_config);
-      teacher.start(0.0);
-      teacher.process(months[static_cast<std::size_t>(i)].keypoints, months[static_cast<std::size_t>(i)].descriptors, 0.0);
-      teach_replay::SegmentReplayer replayer(replay_config);
-      replayer.set_segment(teacher.finish(0.0));
+      std::vector<teach_replay::SegmentReplayer> replayers;
+      for (std::size_t c = 0; c < channels; ++c) {
+        const auto& taught = months[c][static_cast<std::size_t>(i)];
+        teach_replay::SegmentTeacher teacher(teach_config);
+        teacher.start(0.0);
+        teacher.process(taught.keypoints, taught.descriptors, 0.0);
+        replayers.emplace_back(replay_config);
+        replayers.back().set_segment(teacher.finish(0.0));
+      }
       for (int j = 0; j < 12; ++j) {
         if (i == j) continue;
-        const auto& f = months[static_cast<std::size_t>(j)];
-        const auto r = replayer.process(f.keypoints, f.descriptors, 0.0);
+        std::vector<const replay_eval::Features*> frame;
+        for (std::size_t c = 0; c < channels; ++c) {
+          const auto& f = months[c][static_cast<std::size_t>(j)];
+          replayers[c].process(f.keypoints, f.descriptors, 0.0);
+          frame.push_back(&f);
+        }
+        const teach_replay::ModeEstimate mode = replay_eval::combined_mode(replayers, frame, combined);
+        // Diagnostic: share of the (weighted) votes within 30 px of the truth.
+        double agreeing = 0.0, all = 0.0;
+        for (const auto& rep : replayers) {
+          for (const auto& corr : rep.correspondences()) {
+            all += corr.weight;
+            if (std::abs(-corr.difference_px - truth[i][j]) < 30.0) agreeing += corr.weight;
+          }
+        }
+        inlier_share_sum += all > 0.0 ? agreeing / all : 0.0;
         ++total;
-        if (!r.mode.valid) {
+        if (!mode.valid) {
           ++failures;
-        } else if (std::abs(-r.mode.mode_px - truth[i][j]) <= o.tolerance_px) {
+          continue;
+        }
+        const double error = std::abs(-mode.mode_px - truth[i][j]);
+        abs_errors.push_back(error);
+        if (error <= o.tolerance_px) {
           ++within;
+          ++location_within;
         }
       }
     }
+    per_location += ' ';
+    per_location += std::to_string(location_within);
     std::cerr << "location " << location << " done\n";
   }
-  std::printf("stromovka comparisons %d  within_%.0fpx %.3f  failures %d  (%s)\n", total, o.tolerance_px,
-              static_cast<double>(within) / total, failures, extractor.name().c_str());
+  std::sort(abs_errors.begin(), abs_errors.end());
+  const double median = abs_errors.empty() ? NAN : abs_errors[abs_errors.size() / 2];
+  std::printf("stromovka comparisons %d  within_%.0fpx %.3f  failures %d  (%s)  median_abs_error_px %.1f  per_location%s /132  "
+              "inlier_share %.4f\n",
+              total, o.tolerance_px, static_cast<double>(within) / total, failures, channels_name(extractors).c_str(),
+              median, per_location.c_str(), inlier_share_sum / total);
   return 0;
 }
 
@@ -223,40 +327,60 @@ int run(const Options& o) {
     throw replay_eval::UsageError((o.repeat / "displacements.txt").string() + ": " + std::to_string(truth.size()) +
                                   " lines for " + std::to_string(repeat_frames.size()) + " frames");
   }
-  replay_eval::FeatureExtractor extractor(o.detector, o.extractor, o.max_features);
+  auto extractors = make_extractors(o);
+  const std::size_t channels = extractors.size();
+  if (channels > 1 && (!o.save_map.empty() || !o.debug_dir.empty())) {
+    throw replay_eval::UsageError("--save-map and --debug-dir need a single extractor (no --extractor2)");
+  }
 
   teach_replay::TeachConfig teach_config;
   teach_config.ratio = o.ratio;
   teach_config.validate();
   const teach_replay::ReplayConfig replay_config = replay_config_of(o);
 
-  // Teach: frame i at d_i = i * distance_per_frame.
-  teach_replay::SegmentTeacher teacher(teach_config);
-  teacher.start(0.0);
+  // Teach: frame i at d_i = i * distance_per_frame (one segment per channel).
+  std::vector<teach_replay::SegmentTeacher> teachers;
+  for (std::size_t c = 0; c < channels; ++c) {
+    teachers.emplace_back(teach_config);
+    teachers.back().start(0.0);
+  }
   double teach_ms = 0.0;
   for (std::size_t i = 0; i < frames; ++i) {
-    const replay_eval::Features f = extractor.extract(read_image(teach_frames[i]));
-    const auto t0 = teach_replay::Clock::now();
-    const auto r = teacher.process(f.keypoints, f.descriptors, static_cast<double>(i) * o.distance_per_frame_m);
-    teach_ms += std::chrono::duration<double, std::milli>(teach_replay::Clock::now() - t0).count();
-    if ((i + 1) % 20 == 0 || i + 1 == frames) {
-      std::cerr << "teach " << i + 1 << "/" << frames << ": " << f.keypoints.size() << " features, "
-                << r.tracked << " tracked, " << r.map_landmarks << " finished\n";
+    const cv::Mat image = read_image(teach_frames[i]);
+    for (std::size_t c = 0; c < channels; ++c) {
+      const replay_eval::Features f = extractors[c]->extract(image);
+      const auto t0 = teach_replay::Clock::now();
+      const auto r = teachers[c].process(f.keypoints, f.descriptors, static_cast<double>(i) * o.distance_per_frame_m);
+      teach_ms += std::chrono::duration<double, std::milli>(teach_replay::Clock::now() - t0).count();
+      if ((i + 1) % 20 == 0 || i + 1 == frames) {
+        std::cerr << "teach " << i + 1 << "/" << frames << " (" << extractors[c]->name() << "): " << f.keypoints.size()
+                  << " features, " << r.tracked << " tracked, " << r.map_landmarks << " finished\n";
+      }
     }
   }
-  maps::LandmarkSegment segment = teacher.finish(static_cast<double>(frames - 1) * o.distance_per_frame_m);
-  std::cerr << "segment: s = " << segment.length_m << " m, " << segment.landmarks.size() << " landmarks\n";
+  std::vector<maps::LandmarkSegment> segments;
+  std::size_t segment_landmarks = 0;
+  for (auto& t : teachers) {
+    segments.push_back(t.finish(static_cast<double>(frames - 1) * o.distance_per_frame_m));
+    segment_landmarks += segments.back().landmarks.size();
+    std::cerr << "segment: s = " << segments.back().length_m << " m, " << segments.back().landmarks.size()
+              << " landmarks\n";
+  }
   if (!o.save_map.empty()) {
-    maps::TopologicalMap map(extractor.name());
-    map.append_edge(segment);
+    maps::TopologicalMap map(extractors.front()->name());
+    map.append_edge(segments.front());
     maps::save_map(map, o.save_map);
-    segment = std::get<maps::LandmarkSegment>(maps::load_map(o.save_map).edges().front().kind);
+    segments.front() = std::get<maps::LandmarkSegment>(maps::load_map(o.save_map).edges().front().kind);
     std::cerr << "map saved to and reloaded from " << o.save_map << "\n";
   }
   if (!o.debug_dir.empty()) fs::create_directories(o.debug_dir);
 
-  teach_replay::SegmentReplayer replayer(replay_config);
-  replayer.set_segment(segment);
+  std::vector<teach_replay::SegmentReplayer> replayers;
+  for (std::size_t c = 0; c < channels; ++c) {
+    replayers.emplace_back(replay_config);
+    replayers.back().set_segment(segments[c]);
+  }
+  teach_replay::DisplacementHistogram combined(replay_config);
   std::ostringstream per_frame;
   int within = 0;
   int failures = 0;
@@ -264,18 +388,37 @@ int run(const Options& o) {
   std::vector<double> replay_ms;
   for (std::size_t i = 0; i < frames; ++i) {
     const cv::Mat image = read_image(repeat_frames[i]);
-    const replay_eval::Features f = extractor.extract(image);
     const double d = static_cast<double>(i) * o.distance_per_frame_m;
-    const teach_replay::ReplayResult r = replayer.process(f.keypoints, f.descriptors, d);
-    replay_ms.push_back(r.elapsed_ms);
+    std::vector<replay_eval::Features> features;
+    std::vector<const replay_eval::Features*> frame;
+    features.reserve(channels);
+    teach_replay::ReplayResult r;  // channel 0's result; counts summed over channels
+    double elapsed_ms = 0.0;
+    int active = 0, matched = 0;
+    std::size_t feature_count = 0;
+    for (std::size_t c = 0; c < channels; ++c) {
+      features.push_back(extractors[c]->extract(image));
+      frame.push_back(&features.back());
+      const teach_replay::ReplayResult rc = replayers[c].process(features[c].keypoints, features[c].descriptors, d);
+      if (c == 0) r = rc;
+      elapsed_ms += rc.elapsed_ms;
+      active += rc.active_landmarks;
+      matched += rc.matched_landmarks;
+      feature_count += features[c].keypoints.size();
+    }
+    const teach_replay::ModeEstimate mode = replay_eval::combined_mode(replayers, frame, combined);
+    const char* status = channels == 1 ? teach_replay::to_string(r.status) : (mode.valid ? "ok" : "no_mode");
+    replay_ms.push_back(elapsed_ms);
     const double truth_dx = truth[i].x;
-    const bool ok = r.mode.valid;
-    const double estimate = ok ? -static_cast<double>(r.mode.mode_px) : NAN;
+    const bool ok = mode.valid;
+    const double estimate = ok ? -static_cast<double>(mode.mode_px) : NAN;
     const double error = ok ? estimate - truth_dx : NAN;
     // Diagnostic: how many votes agree with the truth (a mode is possible only if enough do).
     int truth_votes = 0;
-    for (const auto& c : replayer.correspondences()) {
-      if (std::abs(-c.difference_px - truth_dx) < 30.0) ++truth_votes;
+    for (const auto& rep : replayers) {
+      for (const auto& c : rep.correspondences()) {
+        if (std::abs(-c.difference_px - truth_dx) < 30.0) ++truth_votes;
+      }
     }
     if (ok) {
       abs_errors.push_back(std::abs(error));
@@ -286,13 +429,16 @@ int run(const Options& o) {
     per_frame << (i == 0 ? "\n    " : ",\n    ") << "{\"frame\": \"" << repeat_frames[i].filename().string()
               << "\", \"distance_m\": " << json_number(d) << ", \"truth_dx_px\": " << json_number(truth_dx)
               << ", \"estimated_dx_px\": " << json_number(estimate) << ", \"error_px\": " << json_number(error)
-              << ", \"status\": \"" << teach_replay::to_string(r.status) << "\", \"features\": " << f.keypoints.size()
-              << ", \"active_landmarks\": " << r.active_landmarks << ", \"matched\": " << r.matched_landmarks
-              << ", \"peak_votes\": " << r.mode.peak_votes << ", \"truth_window_votes\": " << truth_votes << ", \"confidence\": " << json_number(r.mode.confidence)
-              << ", \"replay_ms\": " << json_number(r.elapsed_ms) << "}";
+              << ", \"status\": \"" << status << "\", \"features\": " << feature_count
+              << ", \"active_landmarks\": " << active << ", \"matched\": " << matched
+              << ", \"peak_votes\": " << mode.peak_votes << ", \"truth_window_votes\": " << truth_votes
+              << ", \"confidence\": " << json_number(mode.confidence)
+              << ", \"window_weight\": " << json_number(mode.window_weight)
+              << ", \"total_weight\": " << json_number(mode.total_weight)
+              << ", \"replay_ms\": " << json_number(elapsed_ms) << "}";
     if (!o.debug_dir.empty()) {
       cv::imwrite((o.debug_dir / (repeat_frames[i].stem().string() + ".png")).string(),
-                  teach_replay::draw_debug(image, f.keypoints, replayer, r));
+                  teach_replay::draw_debug(image, features[0].keypoints, replayers[0], r));
     }
   }
   std::sort(abs_errors.begin(), abs_errors.end());
@@ -302,9 +448,10 @@ int run(const Options& o) {
                             : 0.5 * (abs_errors[abs_errors.size() / 2 - 1] + abs_errors[abs_errors.size() / 2]);
   std::sort(replay_ms.begin(), replay_ms.end());
   const double within_fraction = static_cast<double>(within) / static_cast<double>(frames);
+  const std::string name = channels_name(extractors);
 
   std::ostringstream json;
-  json << "{\n  \"tool\": \"exabot_replay_eval\",\n  \"features\": \"" << extractor.name()
+  json << "{\n  \"tool\": \"exabot_replay_eval\",\n  \"features\": \"" << name
        << "\",\n  \"teach\": \"" << o.teach.string() << "\",\n  \"repeat\": \"" << o.repeat.string()
        << "\",\n  \"distance_per_frame_m\": " << json_number(o.distance_per_frame_m)
        << ",\n  \"max_features\": " << o.max_features << ",\n  \"ratio\": " << json_number(o.ratio)
@@ -316,8 +463,18 @@ int run(const Options& o) {
        << ",\n  \"vertical_bin_px\": " << json_number(o.vertical_bin_px)
        << ",\n  \"vertical_bins\": " << o.vertical_bins
        << ",\n  \"peak_by_window\": " << (o.peak_by_window ? "true" : "false")
+       << ",\n  \"vote_weight\": \"" << o.vote_weight << "\""
+       << ",\n  \"weight_scale_bits\": " << json_number(o.weight_scale_bits)
+       << ",\n  \"weight_exponent\": " << json_number(o.weight_exponent)
+       << ",\n  \"lower_rows_from_px\": " << json_number(o.lower_rows_from_px)
+       << ",\n  \"lower_rows_weight\": " << json_number(o.lower_rows_weight)
+       << ",\n  \"clahe_clip\": " << json_number(o.extract.clahe_clip)
+       << ",\n  \"clahe_tiles\": " << o.extract.clahe_tiles
+       << ",\n  \"describe_blur_sigma\": " << json_number(o.extract.describe_blur_sigma)
+       << ",\n  \"star_response_threshold\": " << json_number(o.extract.star_response_threshold)
+       << ",\n  \"star_max_size_px\": " << o.extract.star_max_size_px
        << ",\n  \"tolerance_px\": " << json_number(o.tolerance_px)
-       << ",\n  \"segment_landmarks\": " << segment.landmarks.size() << ",\n  \"frames\": " << frames
+       << ",\n  \"segment_landmarks\": " << segment_landmarks << ",\n  \"frames\": " << frames
        << ",\n  \"within_35px\": " << json_number(within_fraction) << ",\n  \"within_tolerance\": " << within
        << ",\n  \"median_abs_error_px\": " << json_number(median) << ",\n  \"failures\": " << failures
        << ",\n  \"teach_ms_per_frame\": " << json_number(teach_ms / static_cast<double>(frames))
@@ -326,7 +483,7 @@ int run(const Options& o) {
        << "\n  ]\n}\n";
   if (!o.json.empty()) replay_eval::write_file_atomically(o.json, json.str());
   std::printf("frames %zu  within_%.0fpx %.3f  median_abs_error_px %.1f  failures %d  landmarks %zu  (%s)\n", frames,
-              o.tolerance_px, within_fraction, median, failures, segment.landmarks.size(), extractor.name().c_str());
+              o.tolerance_px, within_fraction, median, failures, segment_landmarks, name.c_str());
   return 0;
 }
 

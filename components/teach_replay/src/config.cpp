@@ -35,6 +35,15 @@ void ReplayConfig::validate() const {
   require(max_vertical_difference_px < 0.0F || in(max_vertical_difference_px, 0.0, 10000.0),
           "replay.max_vertical_difference_px", "must be < 0 (off) or in [0, 10000]");
   require(in(visibility_margin_m, 0.0, 100.0), "replay.visibility_margin_m", "must be in [0, 100]");
+  require(vote_weight == VoteWeight::kNone || vote_weight == VoteWeight::kRatio ||
+              vote_weight == VoteWeight::kDistance,
+          "replay.vote_weight", "must be none, ratio or distance");
+  require(in(weight_distance_scale_bits, 0.0, 256.0) && weight_distance_scale_bits > 0.0F,
+          "replay.weight_distance_scale_bits", "must be in (0, 256]");
+  require(in(weight_exponent, 0.0, 16.0) && weight_exponent > 0.0F, "replay.weight_exponent", "must be in (0, 16]");
+  require(lower_rows_from_px < 0.0F || in(lower_rows_from_px, 0.0, 100000.0), "replay.lower_rows_from_px",
+          "must be < 0 (off) or in [0, 100000]");
+  require(in(lower_rows_weight, 0.0, 1.0), "replay.lower_rows_weight", "must be in [0, 1]");
   require(in(frame_budget_ms, 0.0, 10000.0), "replay.frame_budget_ms", "must be in [0, 10000] (0 = unlimited)");
   require(deadline_check_interval >= 1 && deadline_check_interval <= 4096, "replay.deadline_check_interval",
           "must be in [1, 4096]");

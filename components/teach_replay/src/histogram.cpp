@@ -1,5 +1,6 @@
 #include "exabot/teach_replay/histogram.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -9,11 +10,13 @@ DisplacementHistogram::DisplacementHistogram(const ReplayConfig& config)
     : bin_width_px_(config.bin_width_px), window_px_(config.mode_window_px), min_votes_(config.min_votes) {
   config.validate();
   bins_.assign(static_cast<std::size_t>(config.histogram_bins), 0);
+  weights_.assign(bins_.size(), 0.0F);
   vertical_bin_width_px_ = config.vertical_bin_width_px;
   peak_by_window_ = config.peak_by_window;
   if (vertical_bin_width_px_ > 0.0F) {
     vertical_bins_ = config.vertical_bins;
     bins2d_.assign(bins_.size() * static_cast<std::size_t>(vertical_bins_), 0);
+    weights2d_.assign(bins2d_.size(), 0.0F);
   }
 }
 
@@ -26,13 +29,17 @@ int DisplacementHistogram::vertical_bin_of(float dy_px) const {
 void DisplacementHistogram::reserve(std::size_t votes) {
   votes_.reserve(votes);
   votes_dy_.reserve(votes);
+  votes_weight_.reserve(votes);
 }
 
 void DisplacementHistogram::reset() {
   std::fill(bins_.begin(), bins_.end(), 0);
   std::fill(bins2d_.begin(), bins2d_.end(), 0);
+  std::fill(weights_.begin(), weights_.end(), 0.0F);
+  std::fill(weights2d_.begin(), weights2d_.end(), 0.0F);
   votes_.clear();
   votes_dy_.clear();
+  votes_weight_.clear();
   out_of_range_ = 0;
 }
 
@@ -48,7 +55,8 @@ float DisplacementHistogram::bin_centre_px(int bin) const {
   return static_cast<float>(bin - static_cast<int>(bins_.size()) / 2) * bin_width_px_;
 }
 
-void DisplacementHistogram::add(float difference_px, float dy_px) {
+void DisplacementHistogram::add(float difference_px, float dy_px, float weight) {
+  if (!(weight >= 0.0F) || !std::isfinite(weight)) weight = 0.0F;
   const int bin = bin_of(difference_px);
   const int vbin = bins2d_.empty() ? 0 : vertical_bin_of(dy_px);
   if (bin < 0 || vbin < 0) {
@@ -56,9 +64,15 @@ void DisplacementHistogram::add(float difference_px, float dy_px) {
     return;
   }
   ++bins_[static_cast<std::size_t>(bin)];
-  if (!bins2d_.empty()) ++bins2d_[static_cast<std::size_t>(vbin) * bins_.size() + static_cast<std::size_t>(bin)];
+  weights_[static_cast<std::size_t>(bin)] += weight;
+  if (!bins2d_.empty()) {
+    const std::size_t c = static_cast<std::size_t>(vbin) * bins_.size() + static_cast<std::size_t>(bin);
+    ++bins2d_[c];
+    weights2d_[c] += weight;
+  }
   votes_.push_back(difference_px);
   votes_dy_.push_back(dy_px);
+  votes_weight_.push_back(weight);
 }
 
 ModeEstimate DisplacementHistogram::estimate() const {
@@ -84,15 +98,22 @@ ModeEstimate DisplacementHistogram::estimate() const {
     return bins2d_.empty() ? bins_[static_cast<std::size_t>(b)]
                            : bins2d_[static_cast<std::size_t>(vb) * bins_.size() + static_cast<std::size_t>(b)];
   };
-  int best_score = 0;
+  // Scores are summed weights; with unit weights these are exact integers (float holds them
+  // exactly up to 2^24), so the unweighted choice is the thesis' vote count.
+  auto cell_weight = [&](int b, int vb) {
+    return bins2d_.empty() ? weights_[static_cast<std::size_t>(b)]
+                           : weights2d_[static_cast<std::size_t>(vb) * bins_.size() + static_cast<std::size_t>(b)];
+  };
+  float best_score = 0.0F;
   for (int vb = 0; vb < vertical_bins_; ++vb) {
     for (int b = 0; b < nb; ++b) {
       const int own = cell(b, vb);
       if (own == 0) continue;
-      int score = 0;
+      float score = 0.0F;
       for (int y = std::max(0, vb - rv); y <= std::min(vertical_bins_ - 1, vb + rv); ++y) {
-        for (int x = std::max(0, b - r); x <= std::min(nb - 1, b + r); ++x) score += cell(x, y);
+        for (int x = std::max(0, b - r); x <= std::min(nb - 1, b + r); ++x) score += cell_weight(x, y);
       }
+      if (!(score > 0.0F)) continue;  // only zero-weight votes here
       if (score > best_score || (score == best_score && nearer(b, vb))) {
         best_score = score;
         m.peak_votes = own;
@@ -101,20 +122,25 @@ ModeEstimate DisplacementHistogram::estimate() const {
       }
     }
   }
+  for (const float w : votes_weight_) m.total_weight += w;
+  if (m.peak_bin < 0) return m;  // every vote has weight 0
   const float centre = bin_centre_px(m.peak_bin);
   const float vcentre = static_cast<float>(peak_vbin - vhalf) * vertical_bin_width_px_;
   double sum = 0.0;
+  double weight_sum = 0.0;
   for (std::size_t i = 0; i < votes_.size(); ++i) {
     if (std::abs(votes_[i] - centre) < window_px_ &&
         (bins2d_.empty() || std::abs(votes_dy_[i] - vcentre) < window_px_)) {
-      sum += votes_[i];
+      sum += static_cast<double>(votes_weight_[i]) * votes_[i];
+      weight_sum += votes_weight_[i];
       ++m.window_votes;
     }
   }
+  m.window_weight = static_cast<float>(weight_sum);
   m.confidence = static_cast<float>(m.window_votes) / static_cast<float>(m.total_votes);
-  if (m.window_votes >= min_votes_) {
+  if (m.window_votes >= min_votes_ && weight_sum > 0.0) {
     m.valid = true;
-    m.mode_px = static_cast<float>(sum / m.window_votes);
+    m.mode_px = static_cast<float>(sum / weight_sum);
   }
   return m;
 }

@@ -23,6 +23,27 @@ const char* to_string(ReplayStatus status) {
 
 SegmentReplayer::SegmentReplayer(const ReplayConfig& config) : config_(config), histogram_(config) {}
 
+float vote_weight(const ReplayConfig& config, int best_distance, int second_distance) {
+  float w = 1.0F;
+  switch (config.vote_weight) {
+    case VoteWeight::kNone: return 1.0F;
+    case VoteWeight::kRatio:
+      w = second_distance > 0 && second_distance <= 256
+              ? 1.0F - static_cast<float>(best_distance) / static_cast<float>(second_distance)
+              : 0.0F;
+      break;
+    case VoteWeight::kDistance:
+      w = 1.0F - static_cast<float>(best_distance) / config.weight_distance_scale_bits;
+      break;
+  }
+  w = std::max(w, 0.0F);
+  return config.weight_exponent == 1.0F ? w : std::pow(w, config.weight_exponent);
+}
+
+float SegmentReplayer::vote_weight(const BestTwo& m) const {
+  return teach_replay::vote_weight(config_, m.best_distance, m.second_distance);
+}
+
 void SegmentReplayer::set_segment(const maps::LandmarkSegment& segment) {
   const std::size_t n = segment.landmarks.size();
   std::vector<std::uint32_t> order(n);
@@ -48,6 +69,7 @@ void SegmentReplayer::set_segment(const maps::LandmarkSegment& segment) {
   }
   histogram_.reserve(n);
   candidates_.reserve(n);
+  candidate_weights_.reserve(n);
   correspondences_.reserve(n);
   predictions_.reserve(n);
   length_m_ = segment.length_m;
@@ -99,16 +121,20 @@ ReplayResult SegmentReplayer::process(const std::vector<cv::KeyPoint>& keypoints
   const bool vertical_gate = config_.max_vertical_difference_px >= 0.0F;
   const bool mutual = config_.mutual_check;
   const double margin_m = config_.visibility_margin_m;
+  const bool lower_rows = config_.lower_rows_from_px >= 0.0F;
+  std::vector<float>& weights = candidate_weights_;
+  if (mutual) weights.clear();
   if (mutual) {
     feature_best_distance_.assign(n_features, 257);
     feature_best_landmark_.assign(n_features, 0);
     candidates_.clear();
   }
-  auto vote = [&](std::uint32_t landmark, std::uint32_t feature, const cv::Point2f& p) {
+  auto vote = [&](std::uint32_t landmark, std::uint32_t feature, const cv::Point2f& p, float weight) {
     const float difference = p.x - keypoints[feature].pt.x;
     ++result.matched_landmarks;
-    histogram_.add(difference, p.y - keypoints[feature].pt.y);
-    correspondences_.push_back(Correspondence{original_index_[landmark], feature, p, difference});
+    if (lower_rows && keypoints[feature].pt.y >= config_.lower_rows_from_px) weight *= config_.lower_rows_weight;
+    histogram_.add(difference, p.y - keypoints[feature].pt.y, weight);
+    correspondences_.push_back(Correspondence{original_index_[landmark], feature, p, difference, weight});
   };
   for (std::size_t i = 0; i < n; ++i) {
     if (count_[i] < config_.min_landmark_count) break;  // sorted by decreasing k
@@ -136,15 +162,18 @@ ReplayResult SegmentReplayer::process(const std::vector<cv::KeyPoint>& keypoints
     if (!passes_ratio(m, config_.ratio)) continue;
     const auto feature = static_cast<std::uint32_t>(m.best_index);
     if (vertical_gate && std::abs(keypoints[feature].pt.y - p.y) > config_.max_vertical_difference_px) continue;
+    const float w = vote_weight(m);
     if (mutual) {
       candidates_.push_back(Candidate{static_cast<std::uint32_t>(i), feature, p});
+      weights.push_back(w);
     } else {
-      vote(static_cast<std::uint32_t>(i), feature, p);
+      vote(static_cast<std::uint32_t>(i), feature, p, w);
     }
   }
   if (mutual) {
-    for (const Candidate& c : candidates_) {
-      if (feature_best_landmark_[c.feature] == c.landmark) vote(c.landmark, c.feature, c.predicted);
+    for (std::size_t c = 0; c < candidates_.size(); ++c) {
+      const Candidate& cand = candidates_[c];
+      if (feature_best_landmark_[cand.feature] == cand.landmark) vote(cand.landmark, cand.feature, cand.predicted, weights[c]);
     }
   }
   result.mode = histogram_.estimate();

@@ -1,11 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <bitset>
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "exabot/teach_replay/config.hpp"
 #include "exabot/teach_replay/hamming.hpp"
 #include "exabot/teach_replay/histogram.hpp"
+#include "exabot/teach_replay/replayer.hpp"
 
 namespace exabot::teach_replay {
 namespace {
@@ -146,6 +149,84 @@ TEST(Histogram, GivenAPeakSplitAcrossTwoBinsThenPeakByWindowFindsIt) {
   EXPECT_NEAR(b.estimate().mode_px, 30.0F, 1e-4);
 }
 
+TEST(Histogram, GivenWeightsThenAHeavyClusterBeatsALargerLightOneAndTheModeIsTheWeightedMean) {
+  ReplayConfig c;
+  DisplacementHistogram unweighted(c), weighted(c);
+  // Four light votes around -100 against two heavy ones around 60.
+  for (float v : {-101.0F, -99.0F, -100.0F, -102.0F}) {
+    unweighted.add(v);
+    weighted.add(v, 0.0F, 0.1F);
+  }
+  unweighted.add(56.0F);
+  unweighted.add(64.0F);
+  weighted.add(56.0F, 0.0F, 0.9F);
+  weighted.add(64.0F, 0.0F, 0.3F);
+  EXPECT_NEAR(unweighted.estimate().mode_px, -100.5F, 1e-4);
+  const ModeEstimate m = weighted.estimate();
+  ASSERT_TRUE(m.valid);
+  EXPECT_NEAR(m.mode_px, (0.9F * 56.0F + 0.3F * 64.0F) / 1.2F, 1e-3) << "weighted mean, not 60";
+  EXPECT_EQ(m.window_votes, 2);
+  EXPECT_NEAR(m.window_weight, 1.2F, 1e-5);
+  EXPECT_NEAR(m.total_weight, 1.6F, 1e-5);
+  EXPECT_EQ(m.total_votes, 6);
+}
+
+TEST(Histogram, GivenUnitWeightsThenTheEstimateEqualsTheUnweightedOne) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> dx(-300.0F, 300.0F), dy(-140.0F, 140.0F);
+  for (const bool two_d : {false, true}) {
+    ReplayConfig c;
+    if (two_d) {
+      c.vertical_bin_width_px = 20.0F;
+      c.peak_by_window = true;
+    }
+    DisplacementHistogram a(c), b(c);
+    for (int i = 0; i < 500; ++i) {
+      const float x = i % 3 == 0 ? 42.0F + static_cast<float>(i % 7) : dx(rng);
+      const float y = dy(rng);
+      a.add(x, y);
+      b.add(x, y, 1.0F);
+    }
+    const ModeEstimate ma = a.estimate(), mb = b.estimate();
+    EXPECT_EQ(ma.peak_bin, mb.peak_bin);
+    EXPECT_EQ(ma.mode_px, mb.mode_px);
+    EXPECT_EQ(ma.window_votes, mb.window_votes);
+    EXPECT_FLOAT_EQ(mb.window_weight, static_cast<float>(mb.window_votes));
+  }
+}
+
+TEST(Histogram, GivenOnlyZeroOrInvalidWeightsThenThereIsNoMode) {
+  DisplacementHistogram h;
+  h.add(10.0F, 0.0F, 0.0F);
+  h.add(12.0F, 0.0F, -1.0F);  // negative -> 0
+  h.add(14.0F, 0.0F, std::numeric_limits<float>::quiet_NaN());
+  const ModeEstimate m = h.estimate();
+  EXPECT_FALSE(m.valid);
+  EXPECT_EQ(m.peak_bin, -1);
+  EXPECT_EQ(m.total_votes, 3);
+  h.add(-50.0F, 0.0F, 0.5F);
+  EXPECT_TRUE(h.estimate().valid);
+  EXPECT_FLOAT_EQ(h.estimate().mode_px, -50.0F);
+}
+
+TEST(VoteWeight, GivenDistancesThenEachRuleGivesItsWeight) {
+  ReplayConfig c;
+  EXPECT_FLOAT_EQ(vote_weight(c, 30, 60), 1.0F) << "thesis: unweighted";
+  c.vote_weight = VoteWeight::kRatio;
+  EXPECT_FLOAT_EQ(vote_weight(c, 30, 60), 0.5F);
+  EXPECT_FLOAT_EQ(vote_weight(c, 40, 40), 0.0F);
+  EXPECT_FLOAT_EQ(vote_weight(c, 0, 0), 0.0F) << "duplicate rows: no information";
+  EXPECT_FLOAT_EQ(vote_weight(c, 10, 257), 0.0F) << "no second row";
+  c.weight_exponent = 2.0F;
+  EXPECT_FLOAT_EQ(vote_weight(c, 30, 60), 0.25F);
+  c = ReplayConfig{};
+  c.vote_weight = VoteWeight::kDistance;
+  EXPECT_FLOAT_EQ(vote_weight(c, 64, 70), 0.5F);
+  EXPECT_FLOAT_EQ(vote_weight(c, 200, 210), 0.0F);
+  c.weight_distance_scale_bits = 80.0F;
+  EXPECT_FLOAT_EQ(vote_weight(c, 20, 70), 0.75F);
+}
+
 TEST(Config, GivenEachInvalidFieldThenValidateThrowsNamingIt) {
   const std::vector<std::pair<const char*, void (*)(ReplayConfig&)>> cases = {
       {"replay.ratio", [](ReplayConfig& c) { c.ratio = 0.0F; }},
@@ -159,6 +240,12 @@ TEST(Config, GivenEachInvalidFieldThenValidateThrowsNamingIt) {
       {"replay.min_landmark_count", [](ReplayConfig& c) { c.min_landmark_count = 0; }},
       {"replay.max_vertical_difference_px", [](ReplayConfig& c) { c.max_vertical_difference_px = 1e6F; }},
       {"replay.visibility_margin_m", [](ReplayConfig& c) { c.visibility_margin_m = -0.1; }},
+      {"replay.vote_weight", [](ReplayConfig& c) { c.vote_weight = static_cast<VoteWeight>(7); }},
+      {"replay.weight_distance_scale_bits", [](ReplayConfig& c) { c.weight_distance_scale_bits = 0.0F; }},
+      {"replay.weight_distance_scale_bits", [](ReplayConfig& c) { c.weight_distance_scale_bits = 300.0F; }},
+      {"replay.weight_exponent", [](ReplayConfig& c) { c.weight_exponent = 0.0F; }},
+      {"replay.lower_rows_from_px", [](ReplayConfig& c) { c.lower_rows_from_px = std::nanf(""); }},
+      {"replay.lower_rows_weight", [](ReplayConfig& c) { c.lower_rows_weight = 1.5F; }},
       {"replay.frame_budget_ms", [](ReplayConfig& c) { c.frame_budget_ms = -1.0; }},
       {"replay.deadline_check_interval", [](ReplayConfig& c) { c.deadline_check_interval = 0; }},
   };

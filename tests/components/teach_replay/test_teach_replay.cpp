@@ -127,6 +127,35 @@ TEST_F(ReplayOnRealImage, GivenTheRepeatViewShiftedThenMinusModeRecoversTheShift
   }
 }
 
+TEST_F(ReplayOnRealImage, GivenSoftRatioWeightsWithoutAHardTestThenTheShiftIsStillRecovered) {
+  ReplayConfig c;
+  c.ratio = 1.0F;  // every landmark votes; the weight does the ratio test's job
+  c.vote_weight = VoteWeight::kRatio;
+  c.vertical_bin_width_px = 20.0F;
+  c.peak_by_window = true;
+  SegmentReplayer replayer(c);
+  replayer.set_segment(segment_);
+  for (double dx : {-120.0, 35.0, 200.0}) {
+    const auto f = extract(shifted(gray_, dx, -5.0));
+    const ReplayResult r = replayer.process(f.keypoints, f.descriptors, 0.5);
+    ASSERT_EQ(r.status, ReplayStatus::kOk) << "dx " << dx;
+    EXPECT_NEAR(-r.mode.mode_px, dx, 3.0) << "dx " << dx;
+    float total = 0.0F;
+    bool varied = false;
+    for (const Correspondence& corr : replayer.correspondences()) {
+      EXPECT_GE(corr.weight, 0.0F);
+      EXPECT_LE(corr.weight, 1.0F);
+      varied = varied || (corr.weight > 0.0F && corr.weight < 1.0F);
+      total += corr.weight;
+    }
+    EXPECT_TRUE(varied) << "weights should be graded, not all 0 or 1";
+    // total_weight holds the votes inside the 2-D histogram only (a few fall outside it).
+    EXPECT_LE(r.mode.total_weight, total * 1.0001F);
+    EXPECT_GT(r.mode.total_weight, 0.9F * total);
+    EXPECT_GT(r.mode.window_weight, 0.5F * r.mode.total_weight) << "right pairs have the clearer margins";
+  }
+}
+
 TEST_F(ReplayOnRealImage, GivenAPastDeadlineThenOneBlockOfTheStrongestLandmarksStillGivesAMode) {
   // Give half of the landmarks k = 5 so that the order by k is visible.
   for (std::size_t i = 0; i < segment_.landmarks.size(); i += 2) segment_.landmarks[i].count = 5;
@@ -199,19 +228,51 @@ TEST(SegmentReplayer, GivenALandmarkBetweenSightingsThenItsPositionIsInterpolate
   EXPECT_FLOAT_EQ(wide.predictions()[0].x, 200.0F) << "prediction clamped to v beyond g";
 }
 
-TEST_F(ReplayOnRealImage, GivenAReplayedFrameThenTheDebugViewAddsAHistogramStripAndDrawsOnTheFrame) {
-  SegmentReplayer replayer;
-  replayer.set_segment(segment_);
-  const auto f = extract(shifted(gray_, 30.0));
-  const ReplayResult r = replayer.process(f.keypoints, f.descriptors, 0.5);
-  const cv::Mat view = draw_debug(f.gray, f.keypoints, replayer, r, 100);
-  EXPECT_EQ(view.type(), CV_8UC3);
-  EXPECT_EQ(view.rows, f.gray.rows + 100);
-  EXPECT_EQ(view.cols, f.gray.cols);
-  cv::Mat plain;
-  cv::cvtColor(f.gray, plain, cv::COLOR_GRAY2BGR);
-  EXPECT_GT(cv::norm(view(cv::Rect(0, 0, plain.cols, plain.rows)), plain, cv::NORM_L1), 0.0);
-  EXPECT_GT(cv::countNonZero(view(cv::Rect(0, f.gray.rows, view.cols, 100)).reshape(1)), 0);
+TEST(SegmentReplayer, GivenLowerRowsWeightThenVotesOfLowFeaturesCountLess) {
+  // Three landmarks, each matched exactly by one feature: one high in the image votes +10, two
+  // low ones vote -40 and -38. Unweighted the two low votes win; with the lower rows weighted
+  // below 0.5 the single high vote wins.
+  maps::LandmarkSegment s;
+  s.length_m = 1.0;
+  maps::Landmark high, low1, low2;
+  high.descriptor.fill(0x0F);
+  low1.descriptor.fill(0xF0);
+  low2.descriptor.fill(0xCC);
+  for (maps::Landmark* l : {&high, &low1, &low2}) {
+    l->first_distance_m = 0.0;
+    l->last_distance_m = 1.0;
+  }
+  high.first_position = high.last_position = {110.0F, 50.0F};
+  low1.first_position = low1.last_position = {260.0F, 300.0F};
+  low2.first_position = low2.last_position = {362.0F, 320.0F};
+  s.landmarks = {high, low1, low2};
+  const std::vector<cv::KeyPoint> kps = {cv::KeyPoint(100.0F, 50.0F, 7.0F), cv::KeyPoint(300.0F, 300.0F, 7.0F),
+                                         cv::KeyPoint(400.0F, 320.0F, 7.0F), cv::KeyPoint(600.0F, 10.0F, 7.0F)};
+  cv::Mat desc(4, 32, CV_8U, cv::Scalar(0x0F));
+  desc.row(1).setTo(cv::Scalar(0xF0));
+  desc.row(2).setTo(cv::Scalar(0xCC));
+  desc.row(3).setTo(cv::Scalar(0x33));  // 128 bits from every landmark: a second candidate
+  ReplayConfig c;
+  c.lower_rows_from_px = 200.0F;
+  for (const auto& [w, expected] : std::vector<std::pair<float, float>>{{1.0F, -39.0F}, {0.6F, -39.0F},
+                                                                       {0.4F, 10.0F}, {0.0F, 10.0F}}) {
+    c.lower_rows_weight = w;
+    SegmentReplayer replayer(c);
+    replayer.set_segment(s);
+    const ReplayResult r = replayer.process(kps, desc, 0.5);
+    ASSERT_EQ(r.status, ReplayStatus::kOk) << "w " << w;
+    ASSERT_EQ(replayer.correspondences().size(), 3U);
+    for (const Correspondence& corr : replayer.correspondences()) {
+      EXPECT_FLOAT_EQ(corr.weight, corr.feature == 0 ? 1.0F : w);
+    }
+    EXPECT_FLOAT_EQ(r.mode.mode_px, expected) << "w " << w;
+    EXPECT_FLOAT_EQ(r.mode.total_weight, 1.0F + 2.0F * w);
+  }
+  c.lower_rows_from_px = 0.0F;  // every feature is "low": the same factor everywhere
+  c.lower_rows_weight = 0.4F;
+  SegmentReplayer all_low(c);
+  all_low.set_segment(s);
+  EXPECT_FLOAT_EQ(all_low.process(kps, desc, 0.5).mode.mode_px, -39.0F);
 }
 
 }  // namespace

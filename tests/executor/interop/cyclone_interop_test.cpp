@@ -64,7 +64,8 @@ std::unique_ptr<dds_qos_t, QosDeleter> reliable_qos(int32_t depth) {
 }
 
 // A domain id of its own per test run (ROS_DOMAIN_ID), so that parallel runs do not meet.
-int unique_domain(int base) { return base + static_cast<int>(::getpid() % 40); }
+// base + 0..29: the interop tests use 150..179, disjoint from the bag (100..139) and netns (180..219) tests.
+int unique_domain(int base) { return base + static_cast<int>(::getpid() % 30); }
 
 struct ReceivedImage {
   uint32_t width = 0, height = 0, step = 0;

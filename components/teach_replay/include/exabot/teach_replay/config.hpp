@@ -20,6 +20,14 @@ struct TeachConfig {
   void validate() const;
 };
 
+// How much one landmark-feature pair counts in the histogram (our extension; kNone = thesis,
+// every accepted pair is one vote).
+enum class VoteWeight {
+  kNone,      // weight 1
+  kRatio,     // soft ratio test: w = 1 - best / second Hamming distance (0 when they are equal)
+  kDistance,  // w = max(0, 1 - best / weight_distance_scale_bits)
+};
+
 // Algorithm 5 (traverse one segment) and histogram voting (thesis 5.3.5).
 struct ReplayConfig {
   float ratio = 0.8F;                  // ratio test; (0, 1]
@@ -45,6 +53,15 @@ struct ReplayConfig {
                                        // false = thesis. Votes are then cast after the loop
   double visibility_margin_m = 0.0;    // landmark active when f - margin <= d <= g + margin
                                        // (prediction clamped to [u, v]); [0, 100]; 0 = thesis
+  // Vote weights (our extension, off by default). The peak is chosen by the summed weights of
+  // its cell (or window) and the mode is the weighted mean of the window; min_votes still counts
+  // votes. w = base^weight_exponent; then votes of features at image row y >= lower_rows_from_px
+  // are multiplied by lower_rows_weight (e.g. to trust the sky line more than the ground).
+  VoteWeight vote_weight = VoteWeight::kNone;
+  float weight_distance_scale_bits = 128.0F;  // kDistance: distance of weight 0; (0, 256]
+  float weight_exponent = 1.0F;               // (0, 16]
+  float lower_rows_from_px = -1.0F;           // < 0 = off; else [0, 100000]
+  float lower_rows_weight = 1.0F;             // [0, 1]
   double frame_budget_ms = 0.0;        // per-frame matching budget; 0 = unlimited; [0, 10000].
                                        // Landmarks are processed by decreasing k (thesis 5.3.5)
   int deadline_check_interval = 16;    // landmarks between clock reads; [1, 4096]

@@ -24,6 +24,8 @@ struct ModeEstimate {
   // window_votes / total_votes in [0, 1]: near 1 for a clear peak, about 3/31 for a flat
   // histogram (thesis 5.3.5: a flat histogram means an unreliable steering value).
   float confidence = 0.0F;
+  float window_weight = 0.0F;  // summed weights of the window votes (= window_votes unweighted)
+  float total_weight = 0.0F;   // summed weights of all votes in range
 };
 
 class DisplacementHistogram {
@@ -34,8 +36,9 @@ class DisplacementHistogram {
   void reserve(std::size_t votes);
   void reset();
   // dy_px is used only with 2-D voting (config.vertical_bin_width_px > 0); votes outside the
-  // vertical range then count as out_of_range.
-  void add(float difference_px, float dy_px = 0.0F);
+  // vertical range then count as out_of_range. weight (>= 0; non-finite or negative -> 0)
+  // scales the vote in the peak choice and the window mean; 1 = the thesis' plain vote.
+  void add(float difference_px, float dy_px = 0.0F, float weight = 1.0F);
   ModeEstimate estimate() const;
 
   const std::vector<int>& bins() const { return bins_; }
@@ -49,6 +52,9 @@ class DisplacementHistogram {
   std::vector<int> bins2d_;   // [vertical][horizontal] when 2-D voting is on
   std::vector<float> votes_;
   std::vector<float> votes_dy_;
+  std::vector<float> votes_weight_;
+  std::vector<float> weights_;    // summed weights per horizontal bin / per 2-D cell
+  std::vector<float> weights2d_;
   float vertical_bin_width_px_ = 0.0F;
   int vertical_bins_ = 1;
   bool peak_by_window_ = false;

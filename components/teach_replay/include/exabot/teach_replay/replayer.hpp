@@ -37,6 +37,7 @@ struct Correspondence {
   std::uint32_t feature = 0;    // index into the frame's keypoints
   cv::Point2f predicted_px;     // p
   float difference_px = 0.0F;   // p_x - u_ax
+  float weight = 1.0F;          // its histogram weight (ReplayConfig::vote_weight; 1 = thesis)
 };
 
 struct ReplayResult {
@@ -48,6 +49,12 @@ struct ReplayResult {
   bool cut_short = false;       // the deadline stopped the loop before T was exhausted
   double elapsed_ms = 0.0;      // time spent in process()
 };
+
+struct BestTwo;
+
+// The histogram weight of a pair whose nearest / second-nearest Hamming distances are given
+// (before the lower-rows factor): 1 for VoteWeight::kNone, else see VoteWeight; in [0, 1].
+float vote_weight(const ReplayConfig& config, int best_distance, int second_distance);
 
 class SegmentReplayer {
  public:
@@ -95,6 +102,8 @@ class SegmentReplayer {
     cv::Point2f predicted;
   };
   std::vector<Candidate> candidates_;
+  std::vector<float> candidate_weights_;
+  float vote_weight(const BestTwo& m) const;
   std::vector<Correspondence> correspondences_;
   std::vector<cv::Point2f> predictions_;
 };
