@@ -21,9 +21,9 @@
 namespace exabot::testing {
 
 struct ChildOptions {
-  std::vector<std::string> env;  // "NAME=value" added to the inherited environment
-  std::string stdout_path;       // empty: inherited
-  std::string stderr_path;       // empty: inherited; equal to stdout_path: both in one file
+  std::vector<std::string> env{};  // "NAME=value" added to the inherited environment
+  std::string stdout_path{};       // empty: inherited
+  std::string stderr_path{};       // empty: inherited; equal to stdout_path: both in one file
 };
 
 class ChildProcess {

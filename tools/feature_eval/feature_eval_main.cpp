@@ -2,6 +2,9 @@
 // Results (Markdown table) on stdout, progress on stderr, --json FILE written atomically.
 #include "dataset.hpp"
 #include "grief_training.hpp"
+#include "voting.hpp"
+
+#include <opencv2/imgproc.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -27,7 +30,10 @@ Scores heading estimation from matched features (thesis Ch. 6).
                          against frame i of season_01 (truth: season_01/displacements.txt)
   --detector NAME        star (default), usurf, sift, orb, brisk, fast
   --descriptor NAME      brief (default), brief16, brief64, grief, usurf, sift, orb, brisk
-  --method M             histogram (default, thesis 6.10.3) or epipolar (6.10.2)
+  --method M             histogram (default, thesis 6.10.3), epipolar (6.10.2) or vote (the
+                         teach_replay core's 2-D windowed voting with soft ratio weights and a
+                         confidence score; with --cross-validate a failure threshold on the
+                         confidence is calibrated per fold on the training locations only)
   --features N           strongest detections per image (default 1000)
   --tolerance-px T       an estimate within T px of the truth is correct (default 35)
   --ratio R              ratio test (default 0.8)
@@ -40,6 +46,17 @@ Scores heading estimation from matched features (thesis Ch. 6).
                          without it (leave-one-location-out); --generations G (default 250)
   --calibrate-e PCT      with --cross-validate: choose e per fold on the training locations
                          so that at most PCT/2 % of their comparisons are incorrect
+  vote method: --weight-exponent W (soft ratio weight (1-d1/d2)^W, 0 = unit, default 0.5),
+                         --vertical-bin-px PX (default 20, 0 = 1-D), --separation-px PX (second
+                         peak distance, default 60), --confidence share|wshare|margin|relmargin|auto
+                         (default auto: per fold, the score keeping most training comparisons),
+                         --max-train-incorrect PCT (default 0.5: training incorrect <= PCT %),
+                         --with-brief (grief: also BRIEF votes in the same histogram);
+                         --config-grid (brief): each fold also picks the voting configuration
+                         from a fixed grid (CLAHE 0/4, 1000/3000 features, ratio 0.8/1.0,
+                         1-D/2-D, exponent 0/0.5) on its training locations;
+                         --cross-validate also works with --descriptor brief (nothing evolved)
+  --clahe CLIP           OpenCV CLAHE on every grey image first (0 = off, default); --clahe-tiles N (8)
   --all                  every detector/descriptor pair of the thesis' table
   --no-sweep             skip by_features (success rate for 100..1600 features)
   --threads N            worker threads for matching (default 2)
@@ -61,6 +78,12 @@ struct Args {
   int features = 1000, threads = 2, generations = 250, e = 2, bin_width = 20;
   float tolerance_px = 35.0f, ratio = 0.8f, max_dy = -1.0f, calibrate_pct = -1.0f;
   bool cross_check = false, all = false, cross_validate = false, sweep = true;
+  // --method vote
+  float weight_exponent = 0.5f, vertical_bin_px = 20.0f, separation_px = 60.0f, max_train_incorrect_pct = 0.5f;
+  std::string confidence = "auto";
+  bool with_brief = false, config_grid = false;
+  double clahe = 0.0;
+  int clahe_tiles = 8;
 };
 
 [[noreturn]] void usage_error(const std::string& msg) {
@@ -115,11 +138,32 @@ Args parse(int argc, char** argv) {
     else if (f == "--no-sweep") a.sweep = false;
     else if (f == "--threads") a.threads = to_int(f, need(i, f), 1, 64);
     else if (f == "--json") a.json = need(i, f);
+    else if (f == "--weight-exponent") a.weight_exponent = to_float(f, need(i, f), 0.0f, 16.0f);
+    else if (f == "--vertical-bin-px") a.vertical_bin_px = to_float(f, need(i, f), 0.0f, 1000.0f);
+    else if (f == "--separation-px") a.separation_px = to_float(f, need(i, f), 0.0f, 1000.0f);
+    else if (f == "--max-train-incorrect") a.max_train_incorrect_pct = to_float(f, need(i, f), 0.0f, 100.0f);
+    else if (f == "--confidence") a.confidence = need(i, f);
+    else if (f == "--with-brief") a.with_brief = true;
+    else if (f == "--config-grid") a.config_grid = true;
+    else if (f == "--clahe") a.clahe = to_float(f, need(i, f), 0.0f, 1000.0f);
+    else if (f == "--clahe-tiles") a.clahe_tiles = to_int(f, need(i, f), 1, 64);
     else usage_error("unknown argument '" + f + "'");
   }
   if (a.dataset.empty() == a.pairs_dataset.empty()) usage_error("give exactly one of --dataset DIR or --pairs-dataset DIR");
-  if (a.method != "histogram" && a.method != "epipolar") usage_error("--method '" + a.method + "': use histogram or epipolar");
-  if (a.cross_validate && a.descriptor != "grief") usage_error("--cross-validate needs --descriptor grief");
+  if (a.method != "histogram" && a.method != "epipolar" && a.method != "vote") {
+    usage_error("--method '" + a.method + "': use histogram, epipolar or vote");
+  }
+  if (a.cross_validate && a.descriptor != "grief" && !(a.method == "vote" && a.descriptor == "brief")) {
+    usage_error("--cross-validate needs --descriptor grief (or brief with --method vote)");
+  }
+  Confidence c;
+  if (a.confidence != "auto" && !parse_confidence(a.confidence, &c)) {
+    usage_error("--confidence '" + a.confidence + "': use share, wshare, margin, relmargin or auto");
+  }
+  if (a.config_grid && (a.method != "vote" || !a.cross_validate || a.descriptor != "brief" || a.clahe > 0.0)) {
+    usage_error("--config-grid needs --method vote --cross-validate --descriptor brief and no --clahe");
+  }
+  if (a.method == "vote" && !a.cross_validate && a.all) usage_error("--method vote does not combine with --all");
   if (a.cross_validate && !a.pairs_dataset.empty()) usage_error("--cross-validate needs a --dataset with several locations");
   return a;
 }
@@ -132,6 +176,7 @@ struct RunResult {
   double ms_per_image = 0;
   std::vector<std::pair<int, double>> by_features;  // features -> percent correct
   std::string note;
+  std::string extra_json;  // more JSON members (--method vote)
 };
 
 std::vector<FeatureSet> extract_all(const Dataset& ds, features::Detector& det, features::Extractor& ext, int n,
@@ -315,6 +360,276 @@ std::string tally_json(const Tally& t) {
   return o.str();
 }
 
+VotingOptions voting_options(const Args& a) {
+  VotingOptions vo;
+  vo.ratio = a.ratio;
+  vo.weight_exponent = a.weight_exponent;
+  vo.bin_width_px = static_cast<float>(a.bin_width);
+  vo.vertical_bin_width_px = a.vertical_bin_px;
+  vo.separation_px = a.separation_px;
+  return vo;
+}
+
+// Votes of comparison c: descriptors of each channel (one FeatureSet vector per descriptor), all
+// votes in one histogram.
+VoteResult vote_comparison(const Dataset& ds, const Comparison& c, const std::vector<const std::vector<FeatureSet>*>& channels,
+                           const VotingOptions& vo) {
+  std::vector<Vote> votes;
+  for (const auto* fs : channels) {
+    const auto v = collect_votes((*fs)[c.query].kps, (*fs)[c.query].descriptors, (*fs)[c.train].kps,
+                                 (*fs)[c.train].descriptors, vo);
+    votes.insert(votes.end(), v.begin(), v.end());
+  }
+  (void)ds;
+  return vote(votes, vo);
+}
+
+std::vector<FeatureSet> describe(const Dataset& ds, const std::vector<std::vector<cv::KeyPoint>>& kps,
+                                 features::Extractor& ext, double* ms) {
+  std::vector<FeatureSet> fs(ds.images.size());
+  for (std::size_t i = 0; i < ds.images.size(); ++i) {
+    fs[i].kps = kps[i];
+    const auto t0 = std::chrono::steady_clock::now();
+    ext.compute(ds.images[i].gray, fs[i].kps, fs[i].descriptors);
+    if (ms) *ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return fs;
+}
+
+// --config-grid (BRIEF): a predeclared grid of voting configurations, every one voted on all
+// comparisons; each fold then picks configuration, confidence kind and threshold on its
+// training locations only (nested: nothing about the held-out location enters the choice).
+std::vector<std::vector<VoteResult>> grid_votes(const Dataset& raw, const Args& a, std::vector<std::string>* names) {
+  std::vector<std::vector<VoteResult>> out;
+  const int n_cmp = static_cast<int>(raw.comparisons.size());
+  for (const double clahe : {0.0, 4.0}) {
+    Dataset ds = raw;
+    if (clahe > 0.0) {
+      auto c = cv::createCLAHE(clahe, cv::Size(8, 8));
+      for (auto& im : ds.images) {
+        cv::Mat o;
+        c->apply(im.gray, o);
+        im.gray = o;
+      }
+    }
+    for (const int n : {1000, 3000}) {
+      auto det = features::make_detector(a.detector);
+      auto ext = features::make_extractor("brief");
+      std::vector<std::vector<cv::KeyPoint>> kps(ds.images.size());
+      for (std::size_t i = 0; i < ds.images.size(); ++i) det->detect(ds.images[i].gray, kps[i], n);
+      const auto fs = describe(ds, kps, *ext, nullptr);
+      const std::vector<const std::vector<FeatureSet>*> channels = {&fs};
+      for (const float ratio : {0.8f, 1.0f}) {
+        for (const float vertical : {0.0f, 20.0f}) {
+          for (const float exponent : {0.0f, 0.5f}) {
+            VotingOptions vo = voting_options(a);
+            vo.ratio = ratio;
+            vo.vertical_bin_width_px = vertical;
+            vo.weight_exponent = exponent;
+            std::ostringstream name;
+            name << "clahe " << clahe << ", " << n << " features, ratio " << ratio << ", vertical " << vertical
+                 << " px, exponent " << exponent;
+            out.emplace_back(static_cast<std::size_t>(n_cmp));
+            auto& v = out.back();
+            parallel_for(n_cmp, a.threads, [&](int k) { v[k] = vote_comparison(ds, ds.comparisons[k], channels, vo); });
+            names->push_back(name.str());
+            std::cerr << "  grid " << out.size() << "/32: " << name.str() << "\n";
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+// Leave-one-location-out with the teach_replay voting: per fold (held-out location L) the pair
+// set (grief) is evolved without L, every comparison is voted, the confidence kind (auto) and
+// its failure threshold are chosen on the other locations' comparisons only, then L is scored.
+RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
+  RunResult r;
+  r.detector = a.detector;
+  r.descriptor = a.descriptor + (a.with_brief && a.descriptor == "grief" ? "+brief" : "") +
+                 (a.descriptor == "grief" ? " (leave-one-location-out)" : " (threshold leave-one-location-out)");
+  r.method = "vote";
+  r.features = a.features;
+  const VotingOptions vo = voting_options(a);
+  auto det = features::make_detector(a.detector);
+  std::vector<std::vector<cv::KeyPoint>> kps(ds.images.size());
+  double det_ms = 0, ext_ms = 0;
+  for (std::size_t i = 0; i < ds.images.size(); ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    det->detect(ds.images[i].gray, kps[i], a.features);
+    det_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+  std::vector<FeatureSet> brief_fs;
+  const bool need_brief = a.descriptor == "brief" || a.with_brief;
+  if (need_brief) {
+    auto ext = features::make_extractor("brief");
+    brief_fs = describe(ds, kps, *ext, &ext_ms);
+  }
+  std::vector<Confidence> kinds;
+  Confidence fixed;
+  if (a.confidence == "auto") kinds = all_confidences();
+  else if (parse_confidence(a.confidence, &fixed)) kinds = {fixed};
+  const int n_cmp = static_cast<int>(ds.comparisons.size());
+  std::vector<std::vector<VoteResult>> shared_votes;  // brief only: the same votes for every fold
+  std::vector<std::string> shared_names;
+  r.per_location.assign(ds.locations.size(), Tally{});
+  Tally no_threshold;
+  std::ostringstream folds;
+  folds << "[";
+  for (int held = 0; held < static_cast<int>(ds.locations.size()); ++held) {
+    std::vector<std::vector<VoteResult>> fold_votes;
+    std::vector<std::string> fold_names;
+    std::ostringstream fold_note;
+    if (a.descriptor == "grief") {
+      std::vector<int> train_locs;
+      for (int l = 0; l < static_cast<int>(ds.locations.size()); ++l) {
+        if (l != held) train_locs.push_back(l);
+      }
+      TrainOptions to;
+      to.generations = a.generations;
+      to.threads = a.threads;
+      to.seed = 1;
+      to.ratio = a.ratio;
+      TrainReport rep;
+      std::cerr << "[vote cross-validate] evolving without " << ds.locations[held] << "\n";
+      const auto set = evolve_pairs(ds, training_comparisons(ds, train_locs), kps, features::brief_pairs(32), to, &rep,
+                                    [&](int g, double f) {
+                                      if (g % 25 == 0) std::cerr << "  generation " << g << " fitness " << f << "\n";
+                                    });
+      fold_note << ", \"fitness\": [" << rep.start_fitness << ", " << rep.final_fitness << "]";
+      auto ext = features::make_pair_extractor(set, "grief");
+      const auto grief_fs = describe(ds, kps, *ext, &ext_ms);
+      std::vector<const std::vector<FeatureSet>*> channels = {&grief_fs};
+      if (a.with_brief) channels.push_back(&brief_fs);
+      fold_votes.assign(1, std::vector<VoteResult>(static_cast<std::size_t>(n_cmp)));
+      fold_names.assign(1, "as given");
+      parallel_for(n_cmp, a.threads,
+                   [&](int k) { fold_votes[0][k] = vote_comparison(ds, ds.comparisons[k], channels, vo); });
+    } else {
+      if (shared_votes.empty()) {
+        if (a.config_grid) {
+          shared_votes = grid_votes(ds, a, &shared_names);
+        } else {
+          std::vector<const std::vector<FeatureSet>*> channels = {&brief_fs};
+          shared_votes.emplace_back(static_cast<std::size_t>(n_cmp));
+          parallel_for(n_cmp, a.threads,
+                       [&](int k) { shared_votes[0][k] = vote_comparison(ds, ds.comparisons[k], channels, vo); });
+          shared_names.push_back("as given");
+        }
+      }
+    }
+    // Candidates: one vote set per voting configuration (several only with --config-grid).
+    const std::vector<std::vector<VoteResult>>& cands = a.descriptor == "grief" ? fold_votes : shared_votes;
+    const std::vector<std::string>& cand_names = a.descriptor == "grief" ? fold_names : shared_names;
+    auto correct_in = [&](const std::vector<VoteResult>& v, int k) {
+      return v[k].ok && std::fabs(v[k].estimate_px - ds.comparisons[k].truth_dx_px) <= a.tolerance_px;
+    };
+    // Training side: the other locations' ordered comparisons.
+    std::vector<int> train_cmps, test_cmps;
+    for (int k = 0; k < n_cmp; ++k) (ds.comparisons[k].location == held ? test_cmps : train_cmps).push_back(k);
+    Confidence best_kind = kinds.front();
+    Calibration best_cal;
+    std::size_t best_cand = 0;
+    bool have = false;
+    std::ostringstream per_kind;
+    for (std::size_t ci = 0; ci < cands.size(); ++ci) {
+      std::vector<char> train_correct;
+      for (int k : train_cmps) train_correct.push_back(correct_in(cands[ci], k) ? 1 : 0);
+      for (const Confidence kind : kinds) {
+        std::vector<double> scores;
+        for (int k : train_cmps) scores.push_back(confidence(cands[ci][k], kind));
+        const Calibration cal = calibrate_threshold(scores, train_correct, a.max_train_incorrect_pct / 100.0);
+        per_kind << (per_kind.tellp() > 0 ? ", " : "") << "{\"config\": \"" << cand_names[ci] << "\", \"confidence\": \""
+                 << confidence_name(kind) << "\", \"threshold\": " << cal.threshold
+                 << ", \"train_correct\": " << cal.accepted_correct << ", \"train_incorrect\": " << cal.accepted_incorrect
+                 << "}";
+        // Most training comparisons kept; ties: the earlier candidate.
+        if (!have || cal.accepted_correct > best_cal.accepted_correct) {
+          best_cal = cal;
+          best_kind = kind;
+          best_cand = ci;
+          have = true;
+        }
+      }
+    }
+    const std::vector<VoteResult>& votes = cands[best_cand];
+    auto is_correct = [&](int k) { return correct_in(votes, k); };
+    Tally t, raw;
+    for (int k : test_cmps) {
+      const bool ok = votes[k].ok;
+      const bool correct = is_correct(k);
+      raw.add(!ok ? Outcome::kFailure : correct ? Outcome::kCorrect : Outcome::kIncorrect);
+      const bool accepted = confidence(votes[k], best_kind) > best_cal.threshold;
+      t.add(!accepted ? Outcome::kFailure : correct ? Outcome::kCorrect : Outcome::kIncorrect);
+    }
+    r.total.correct += t.correct;
+    r.total.incorrect += t.incorrect;
+    r.total.failure += t.failure;
+    r.per_location[held] = t;
+    no_threshold.correct += raw.correct;
+    no_threshold.incorrect += raw.incorrect;
+    no_threshold.failure += raw.failure;
+    r.note += ds.locations[held] + ": " + (cands.size() > 1 ? cand_names[best_cand] + ", " : std::string()) +
+              confidence_name(best_kind) + " > " + std::to_string(best_cal.threshold) + "; ";
+    folds << (held ? ", " : "") << "{\"held_out\": \"" << ds.locations[held] << "\", \"config\": \""
+          << cand_names[best_cand] << "\", \"confidence\": \""
+          << confidence_name(best_kind) << "\", \"threshold\": " << best_cal.threshold
+          << ", \"train_comparisons\": " << best_cal.n << ", \"train_correct\": " << best_cal.accepted_correct
+          << ", \"train_incorrect\": " << best_cal.accepted_incorrect << ", \"held_out_no_threshold\": "
+          << tally_json(raw) << ", \"held_out\": " << tally_json(t) << fold_note.str() << ", \"candidates\": ["
+          << per_kind.str() << "]}";
+    std::cerr << "  " << ds.locations[held] << ": " << cand_names[best_cand] << ", " << confidence_name(best_kind) << " > " << best_cal.threshold
+              << " (train " << best_cal.accepted_correct << " correct, " << best_cal.accepted_incorrect << " incorrect of "
+              << best_cal.n << "); held out " << t.pct(t.correct) << " / " << t.pct(t.incorrect) << " / "
+              << t.pct(t.failure) << " %, without threshold " << raw.pct(raw.correct) << " % correct\n";
+  }
+  folds << "]";
+  std::ostringstream extra;
+  extra << "\"vote\": {\"ratio\": " << vo.ratio << ", \"weight_exponent\": " << vo.weight_exponent
+        << ", \"bin_width_px\": " << vo.bin_width_px << ", \"vertical_bin_width_px\": " << vo.vertical_bin_width_px
+        << ", \"separation_px\": " << vo.separation_px << ", \"clahe\": " << a.clahe << ", \"clahe_tiles\": "
+        << a.clahe_tiles << ", \"confidence\": \"" << a.confidence << "\", \"max_train_incorrect_pct\": "
+        << a.max_train_incorrect_pct << ", \"generations\": " << (a.descriptor == "grief" ? a.generations : 0)
+        << ", \"with_brief\": " << (a.with_brief ? "true" : "false") << ", \"config_grid\": "
+        << (a.config_grid ? "true" : "false") << "}, \"no_threshold\": " << tally_json(no_threshold)
+        << ", \"folds\": " << folds.str();
+  r.extra_json = extra.str();
+  r.ms_per_image = (det_ms + ext_ms) / std::max<std::size_t>(1, ds.images.size());
+  return r;
+}
+
+// --method vote without --cross-validate: every comparison voted, no confidence threshold (a
+// comparison fails only when there is no mode). In-sample by construction of nothing learnt.
+RunResult run_vote_plain(const Dataset& ds, const Args& a) {
+  RunResult r;
+  r.detector = a.detector;
+  r.descriptor = a.descriptor;
+  r.method = "vote";
+  r.features = a.features;
+  const VotingOptions vo = voting_options(a);
+  features::ExtractorConfig ec;
+  ec.grief_pairs_file = a.grief_pairs;
+  auto det = features::make_detector(a.detector);
+  auto ext = features::make_extractor(a.descriptor, ec);
+  const auto fs = extract_all(ds, *det, *ext, a.features, &r.ms_per_image, a.detector + "+" + a.descriptor);
+  const int n_cmp = static_cast<int>(ds.comparisons.size());
+  std::vector<VoteResult> votes(static_cast<std::size_t>(n_cmp));
+  const std::vector<const std::vector<FeatureSet>*> channels = {&fs};
+  parallel_for(n_cmp, a.threads, [&](int k) { votes[k] = vote_comparison(ds, ds.comparisons[k], channels, vo); });
+  r.per_location.assign(ds.locations.size(), Tally{});
+  for (int k = 0; k < n_cmp; ++k) {
+    const Comparison& c = ds.comparisons[k];
+    const Outcome o = !votes[k].ok ? Outcome::kFailure
+                      : std::fabs(votes[k].estimate_px - c.truth_dx_px) <= a.tolerance_px ? Outcome::kCorrect
+                                                                                           : Outcome::kIncorrect;
+    r.total.add(o);
+    r.per_location[c.location].add(o);
+  }
+  return r;
+}
+
 std::string result_json(const Dataset& ds, const RunResult& r, const Args& a) {
   std::ostringstream o;
   o << "{\"dataset\": \"" << ds.name << "\", \"detector\": \"" << r.detector << "\", \"descriptor\": \"" << r.descriptor
@@ -326,6 +641,7 @@ std::string result_json(const Dataset& ds, const RunResult& r, const Args& a) {
   }
   o << "], \"ms_per_image\": " << fmt(r.ms_per_image) << ", \"ratio\": " << a.ratio << ", \"e\": " << a.e;
   if (!r.note.empty()) o << ", \"note\": \"" << r.note << "\"";
+  if (!r.extra_json.empty()) o << ", " << r.extra_json;
   if (!r.by_features.empty()) {
     o << ", \"by_features\": [";
     for (std::size_t i = 0; i < r.by_features.size(); ++i) {
@@ -343,6 +659,11 @@ void print_table(const Dataset& ds, const std::vector<RunResult>& results, const
             << ", " << a.features << " features, tolerance " << a.tolerance_px << " px, ratio " << a.ratio
             << ", e " << a.e << "\n";
   if (!results.front().note.empty()) std::cout << "Calibrated per fold: " << results.front().note << "\n";
+  if (a.method == "vote") {
+    std::cout << "Vote: ratio " << a.ratio << ", weight exponent " << a.weight_exponent << ", vertical bin "
+              << a.vertical_bin_px << " px, CLAHE " << a.clahe << "/" << a.clahe_tiles << ", confidence "
+              << a.confidence << ", training incorrect <= " << a.max_train_incorrect_pct << " %\n";
+  }
   std::cout << "\n";
   std::cout << "| Detector | Descriptor | Correct % | Incorrect % | Failure % | Thesis (C/I/F %) | ms/image |\n";
   std::cout << "|---|---|---|---|---|---|---|\n";
@@ -375,9 +696,21 @@ void print_table(const Dataset& ds, const std::vector<RunResult>& results, const
 int main(int argc, char** argv) {
   const Args a = parse(argc, argv);
   try {
-    const Dataset ds = a.dataset.empty() ? load_pairs_dataset(a.pairs_dataset) : load_grid_dataset(a.dataset);
+    Dataset ds = a.dataset.empty() ? load_pairs_dataset(a.pairs_dataset) : load_grid_dataset(a.dataset);
+    if (a.clahe > 0.0) {
+      auto clahe = cv::createCLAHE(a.clahe, cv::Size(a.clahe_tiles, a.clahe_tiles));
+      for (auto& im : ds.images) {
+        cv::Mat out;
+        clahe->apply(im.gray, out);
+        im.gray = out;
+      }
+    }
     std::vector<RunResult> results;
-    if (a.cross_validate) {
+    if (a.cross_validate && a.method == "vote") {
+      results.push_back(run_vote_cross_validation(ds, a));
+    } else if (a.method == "vote") {
+      results.push_back(run_vote_plain(ds, a));
+    } else if (a.cross_validate) {
       results.push_back(run_cross_validation(ds, a));
     } else if (a.all) {
       const std::vector<std::pair<std::string, std::string>> pairs = {

@@ -17,11 +17,17 @@ namespace exabot {
 class FileWriteError : public std::runtime_error {
  public:
   FileWriteError(std::filesystem::path path, const std::string& reason)
-      : std::runtime_error("'" + path.string() + "': " + reason), path_(std::move(path)), reason_(reason) {}
+      : std::runtime_error(describe(path, reason)), path_(std::move(path)), reason_(reason) {}
   const std::filesystem::path& path() const { return path_; }
   const std::string& reason() const { return reason_; }
 
  private:
+  // Appended piecewise: GCC 12 warns (-Wrestrict, a false positive) on "'" + string + ...
+  static std::string describe(const std::filesystem::path& path, const std::string& reason) {
+    std::string s = "'";
+    s.append(path.string()).append("': ").append(reason);
+    return s;
+  }
   std::filesystem::path path_;
   std::string reason_;
 };

@@ -22,8 +22,12 @@ inline void put_u64(std::vector<uint8_t>& b, uint64_t v) {
   for (int i = 0; i < 8; ++i) b.push_back(static_cast<uint8_t>(v >> (8 * i)));
 }
 inline void put_bytes(std::vector<uint8_t>& b, const void* p, size_t n) {
-  const auto* c = static_cast<const uint8_t*>(p);
-  b.insert(b.end(), c, c + n);
+  if (n == 0) return;
+  // resize + memcpy rather than insert(): GCC 12 flags insert() of a small constant
+  // (-Wstringop-overflow, a false positive).
+  const size_t at = b.size();
+  b.resize(at + n);
+  std::memcpy(b.data() + at, p, n);
 }
 inline void put_string(std::vector<uint8_t>& b, const std::string& s) {
   put_u32(b, static_cast<uint32_t>(s.size()));
