@@ -270,7 +270,9 @@ YAML::Node run_phase(const Options& o, const Errors& e, const Phase& p, const fs
     << "\nthreads: 3\ntransport: default\nuse_sim_time: true\nannounce_ros_graph: false\ncomponents:\n";
   y << "  - name: simulator\n    plugin: {library: exabot_simulator_component, class: exabot::sim::Simulator}\n"
     << "    parameters:\n      world: \"" << p.world << "\"\n      fps: " << o.fps
-    << "\n      mode: lockstep\n      lockstep_timeout_ms: 200\n      lockstep_command_period_ms: " << 1000.0 / kCommandRateHz
+    // A generous gate: a loaded machine may take far longer than 200 ms to answer a frame, and a
+    // gate that opens without the answer changes the run (issue 6: same result under load).
+    << "\n      mode: lockstep\n      lockstep_timeout_ms: 3000\n      lockstep_command_period_ms: " << 1000.0 / kCommandRateHz
     << "\n      lockstep_wait_cmd_after_odom: " << (p.controller_answers_odom ? "true" : "false")
     << "\n      bind_address: 127.0.0.1\n      port: " << o.port
     << "\n      start_offset_right_m: " << p.offset_right_m << "\n      start_offset_yaw_deg: " << p.offset_yaw_deg

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "exabot/executor/component.hpp"
+#include "exabot/executor/newest_gate.hpp"
 #include "exabot/image_conversion/image_conversion.hpp"
 #include "exabot/features/features.hpp"
 #include "exabot/maps/map_storage.hpp"
@@ -62,6 +63,11 @@ class LandmarkMapper : public Component {
       throw ParameterError(ctx.name(), "extractor", "'" + extractor + "' is not a 32-byte binary descriptor");
     }
     status_pub_ = ctx.create_publisher<exabot_msgs::msg::LandmarkTeachStatus>("~/status");
+    // Before the subscriptions: their callbacks use it.
+    frames_gate_ = std::make_unique<NewestGate<sensor_msgs::msg::Image>>(
+        ctx, std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double, std::milli>(odom_wait_ms_)),
+        [this](const sensor_msgs::msg::Image& m) { return odometry_.covers(Time::from_msg(m.header().stamp()).ns); },
+        [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { process_frame(std::move(m)); });
     image_sub_ = ctx.create_subscription<sensor_msgs::msg::Image>(
         "image_raw", QoS::camera(), [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { on_image(std::move(m)); });
     odom_sub_ = ctx.create_subscription<nav_msgs::msg::Odometry>(
@@ -69,7 +75,6 @@ class LandmarkMapper : public Component {
     command_sub_ = ctx.create_subscription<exabot_msgs::msg::TeachCommand>(
         "/teach/command", QoS::default_profile(),
         [this](std::shared_ptr<const exabot_msgs::msg::TeachCommand> m) { on_command(*m); });
-    wait_timer_ = ctx.create_wall_timer(std::chrono::milliseconds(20), [this] { schedule_if_ready(); });
   }
 
   void start() override {
@@ -86,37 +91,13 @@ class LandmarkMapper : public Component {
   void on_odom(const nav_msgs::msg::Odometry& m) {
     const auto& p = m.pose().pose();
     odometry_.add(Time::from_msg(m.header().stamp()).ns, p.position().x(), p.position().y(), yaw_of(p.orientation()));
-    schedule_if_ready();
+    frames_gate_->poll();
   }
 
-  void on_image(std::shared_ptr<const sensor_msgs::msg::Image> m) {
-    if (pending_) ++skipped_;
-    pending_ = std::move(m);
-    pending_since_ = std::chrono::steady_clock::now();
-    schedule_if_ready();
-  }
+  void on_image(std::shared_ptr<const sensor_msgs::msg::Image> m) { frames_gate_->push(std::move(m)); }
 
-  // Posts the processing of the newest frame once odometry covers its stamp (or the wait is
-  // over). Posting (instead of processing here) lets every sample already taken from DDS
-  // replace the pending one first, so only the newest is processed.
-  void schedule_if_ready() {
-    if (!pending_ || process_posted_) return;
-    const bool covered = !odometry_.empty() &&
-                         odometry_.latest().stamp_ns >= Time::from_msg(pending_->header().stamp()).ns;
-    const bool waited = std::chrono::steady_clock::now() - pending_since_ >=
-                        std::chrono::duration<double, std::milli>(odom_wait_ms_);
-    if (!covered && !waited) return;
-    process_posted_ = true;
-    ctx_.post([this] {
-      process_posted_ = false;
-      process_pending();
-    });
-  }
-
-  void process_pending() {
-    std::shared_ptr<const sensor_msgs::msg::Image> msg = std::move(pending_);
-    pending_.reset();
-    if (!msg) return;
+  // The newest frame, once odometry covers its stamp (or odom_wait_ms passed).
+  void process_frame(std::shared_ptr<const sensor_msgs::msg::Image> msg) {
     if (odometry_.empty()) {
       if (!warned_no_odom_) ctx_.logger().warn("frames arrive but no odometry on " + odom_sub_->topic() + " yet: skipped");
       warned_no_odom_ = true;
@@ -221,7 +202,7 @@ class LandmarkMapper : public Component {
     out->finished(static_cast<uint32_t>(last_.finished));
     out->map_landmarks(static_cast<uint32_t>(last_.map_landmarks));
     out->frames_processed(frames_);
-    out->frames_skipped(skipped_);
+    out->frames_skipped(skipped_ + frames_gate_->replaced());
     out->saved_path(saved_path_);
     status_pub_->publish(std::shared_ptr<const exabot_msgs::msg::LandmarkTeachStatus>(std::move(out)));
   }
@@ -239,10 +220,7 @@ class LandmarkMapper : public Component {
   Subscription<sensor_msgs::msg::Image>::SharedPtr image_sub_;
   Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
   Subscription<exabot_msgs::msg::TeachCommand>::SharedPtr command_sub_;
-  Timer::SharedPtr wait_timer_;
-  std::shared_ptr<const sensor_msgs::msg::Image> pending_;
-  std::chrono::steady_clock::time_point pending_since_;
-  bool process_posted_ = false;
+  std::unique_ptr<NewestGate<sensor_msgs::msg::Image>> frames_gate_;
   cv::Mat gray_, descriptors_;
   std::vector<cv::KeyPoint> keypoints_;
   teach_replay::TeachFrameResult last_;

@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "exabot/executor/component.hpp"
+#include "exabot/executor/newest_gate.hpp"
 #include "exabot/image_conversion/image_conversion.hpp"
 #include "exabot/features/features.hpp"
 #include "exabot/maps/map_storage.hpp"
@@ -90,6 +91,11 @@ class LandmarkNavigator : public Component {
     cmd_pub_ = ctx.create_publisher<geometry_msgs::msg::Twist>("cmd_vel");
     status_pub_ = ctx.create_publisher<exabot_msgs::msg::LandmarkNavStatus>("~/status");
     debug_pub_ = ctx.create_publisher<sensor_msgs::msg::Image>("~/debug_image", QoS::camera());
+    // Before the subscriptions: their callbacks use it.
+    frames_gate_ = std::make_unique<NewestGate<sensor_msgs::msg::Image>>(
+        ctx, std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double, std::milli>(odom_wait_ms_)),
+        [this](const sensor_msgs::msg::Image& m) { return odometry_.covers(Time::from_msg(m.header().stamp()).ns); },
+        [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { process_frame(std::move(m)); });
     image_sub_ = ctx.create_subscription<sensor_msgs::msg::Image>(
         "image_raw", QoS::camera(), [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { on_image(std::move(m)); });
     odom_sub_ = ctx.create_subscription<nav_msgs::msg::Odometry>(
@@ -97,7 +103,6 @@ class LandmarkNavigator : public Component {
     command_sub_ = ctx.create_subscription<exabot_msgs::msg::TeachCommand>(
         "/teach/command", QoS::default_profile(),
         [this](std::shared_ptr<const exabot_msgs::msg::TeachCommand> m) { on_command(*m); });
-    wait_timer_ = ctx.create_wall_timer(std::chrono::milliseconds(20), [this] { schedule_if_ready(); });
   }
 
   void start() override {
@@ -155,36 +160,15 @@ class LandmarkNavigator : public Component {
     const NavigationPhase phase = navigator_->phase();
     if (phase == NavigationPhase::kTurning || phase == NavigationPhase::kFollowing) {
       const auto& s = odometry_.latest();
-      apply(navigator_->update(s.odometer_m, s.heading_rad), nullptr, 0.0);
+      apply(navigator_->update(s.odometer_m, s.heading_rad), nullptr, 0.0, &m.header().stamp());
     }
-    schedule_if_ready();
+    frames_gate_->poll();
   }
 
-  void on_image(std::shared_ptr<const sensor_msgs::msg::Image> m) {
-    if (pending_) ++skipped_;
-    pending_ = std::move(m);
-    pending_since_ = std::chrono::steady_clock::now();
-    schedule_if_ready();
-  }
+  void on_image(std::shared_ptr<const sensor_msgs::msg::Image> m) { frames_gate_->push(std::move(m)); }
 
-  void schedule_if_ready() {
-    if (!pending_ || process_posted_) return;
-    const bool covered = !odometry_.empty() &&
-                         odometry_.latest().stamp_ns >= Time::from_msg(pending_->header().stamp()).ns;
-    const bool waited = std::chrono::steady_clock::now() - pending_since_ >=
-                        std::chrono::duration<double, std::milli>(odom_wait_ms_);
-    if (!covered && !waited) return;
-    process_posted_ = true;
-    ctx_.post([this] {
-      process_posted_ = false;
-      process_pending();
-    });
-  }
-
-  void process_pending() {
-    std::shared_ptr<const sensor_msgs::msg::Image> msg = std::move(pending_);
-    pending_.reset();
-    if (!msg) return;
+  // The newest frame, once odometry covers its stamp (or odom_wait_ms passed).
+  void process_frame(std::shared_ptr<const sensor_msgs::msg::Image> msg) {
     const NavigationPhase phase = navigator_->phase();
     if (phase == NavigationPhase::kIdle || phase == NavigationPhase::kFinished || odometry_.empty()) return;
     const auto t0 = teach_replay::Clock::now();
@@ -214,7 +198,10 @@ class LandmarkNavigator : public Component {
   }
 
   // Publishes the command, and the status when a frame was processed or the phase changed.
-  void apply(const teach_replay::NavigationOutput& out, const sensor_msgs::msg::Image* frame, double elapsed_ms) {
+  // The status stamp is that of the data that caused it: the frame, else the odometry sample
+  // (`odom_stamp`), else now — so a replay on simulated time stamps its end deterministically.
+  void apply(const teach_replay::NavigationOutput& out, const sensor_msgs::msg::Image* frame, double elapsed_ms,
+             const builtin_interfaces::msg::Time* odom_stamp = nullptr) {
     publish_twist(out.linear_mps, out.angular_radps);
     const bool phase_changed = out.phase != last_phase_;
     if (phase_changed) {
@@ -223,7 +210,7 @@ class LandmarkNavigator : public Component {
     }
     if (frame == nullptr && !phase_changed) return;
     auto status = std::make_shared<exabot_msgs::msg::LandmarkNavStatus>();
-    status->header().stamp(frame != nullptr ? frame->header().stamp() : ctx_.now().to_msg());
+    status->header().stamp(frame != nullptr ? frame->header().stamp() : odom_stamp != nullptr ? *odom_stamp : ctx_.now().to_msg());
     status->header().frame_id(frame != nullptr ? frame->header().frame_id() : std::string());
     status->state(state_name(out.phase));
     status->segment_index(out.segment < 0 ? 0U : static_cast<uint32_t>(out.segment));
@@ -232,7 +219,7 @@ class LandmarkNavigator : public Component {
     status->segment_length_m(static_cast<float>(navigator_->replayer().has_segment() ? navigator_->replayer().length_m() : 0.0));
     status->angular_cmd(static_cast<float>(out.angular_radps));
     status->processing_ms(static_cast<float>(elapsed_ms));
-    status->frames_skipped(skipped_);
+    status->frames_skipped(skipped_ + frames_gate_->replaced());
     if (out.replay) {
       const auto& rr = *out.replay;
       status->landmarks_expected(static_cast<uint32_t>(rr.active_landmarks));
@@ -288,10 +275,8 @@ class LandmarkNavigator : public Component {
   Subscription<sensor_msgs::msg::Image>::SharedPtr image_sub_;
   Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
   Subscription<exabot_msgs::msg::TeachCommand>::SharedPtr command_sub_;
-  Timer::SharedPtr wait_timer_;
-  std::shared_ptr<const sensor_msgs::msg::Image> pending_;
-  std::chrono::steady_clock::time_point pending_since_;
-  bool process_posted_ = false, warned_encoding_ = false;
+  std::unique_ptr<NewestGate<sensor_msgs::msg::Image>> frames_gate_;
+  bool warned_encoding_ = false;
   cv::Mat gray_, descriptors_;
   std::vector<cv::KeyPoint> keypoints_;
   NavigationPhase last_phase_ = NavigationPhase::kIdle;

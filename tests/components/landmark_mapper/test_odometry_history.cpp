@@ -48,3 +48,13 @@ TEST(OdometryHistory, GivenAnOlderStamp_ThenItIsIgnored_AndTheRingKeepsTheNewest
   h.clear();
   EXPECT_TRUE(h.empty());
 }
+
+TEST(OdometryHistory, GivenSamples_ThenCoversOnlyStampsUpToTheLatest) {
+  OdometryHistory h(8);
+  EXPECT_FALSE(h.covers(0)) << "an empty history covers nothing";
+  h.add(1000, 0.0, 0.0, 0.0);
+  h.add(2000, 0.1, 0.0, 0.0);
+  EXPECT_TRUE(h.covers(1500));
+  EXPECT_TRUE(h.covers(2000));
+  EXPECT_FALSE(h.covers(2001)) << "a frame newer than the latest pose must wait for odometry";
+}

@@ -29,6 +29,8 @@ class OdometryHistory {
   bool empty() const { return size_ == 0; }
   std::size_t size() const { return size_; }
   const OdometrySample& latest() const;  // precondition: !empty()
+  // A sample at or after stamp_ns exists, so at(stamp_ns) interpolates instead of clamping.
+  bool covers(std::int64_t stamp_ns) const { return !empty() && latest().stamp_ns >= stamp_ns; }
   // Interpolated at stamp_ns (heading along the shorter arc); clamped to the first/latest
   // sample outside the kept range. Precondition: !empty().
   OdometrySample at(std::int64_t stamp_ns) const;
