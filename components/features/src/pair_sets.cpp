@@ -71,8 +71,9 @@ PairSet load_pair_set(const std::string& path) {
 void save_pair_set(const std::string& path, const PairSet& set) {
   std::string text = "// Evolved BRIEF pair set (GRIEF), written by exabot_train_grief. Data, not code.\n";
   for (const PairTest& t : set) {
-    text += "{" + std::to_string(t.x1) + ", " + std::to_string(t.y1) + ", " + std::to_string(t.x2) + ", " +
-            std::to_string(t.y2) + "},\n";
+    // Appended piecewise: GCC 12 flags "literal" + std::string temporaries (-Wrestrict, false positive).
+    text.append("{").append(std::to_string(t.x1)).append(", ").append(std::to_string(t.y1)).append(", ");
+    text.append(std::to_string(t.x2)).append(", ").append(std::to_string(t.y2)).append("},\n");
   }
   try {
     write_file_atomically(path, text);

@@ -170,7 +170,9 @@ class Parser {
       std::string suffix = type.suffix;
       while (peek() == "[") {
         ++pos_;
-        suffix = "[" + next() + "]" + suffix;
+        std::string dim = "[";  // appended piecewise: GCC 12 -Wrestrict false positive on "[" + x
+        dim.append(next()).append("]");
+        suffix.insert(0, dim);
         expect("]");
       }
       type.suffix = suffix;
@@ -227,7 +229,7 @@ class Parser {
         std::string dims;
         while (peek() == "[") {
           ++pos_;
-          dims += "[" + next() + "]";
+          dims.append("[").append(next()).append("]");
           expect("]");
         }
         if (!dims.empty()) {
