@@ -255,6 +255,26 @@ RunResult run_one(const Dataset& ds, const Args& a, const std::string& det_name,
 }
 
 // Leave-one-location-out for GRIEF: location L is scored with a pair set evolved on the others.
+// GRIEF pairs evolved on every location but `held` (leave-one-location-out), from BRIEF's
+// pairs, for the matching that is scored (a.ratio); progress on stderr.
+features::PairSet evolve_without_location(const Dataset& ds, int held, const std::vector<std::vector<cv::KeyPoint>>& kps,
+                                          const Args& a, TrainReport& rep) {
+  std::vector<int> train_locs;
+  for (int l = 0; l < static_cast<int>(ds.locations.size()); ++l) {
+    if (l != held) train_locs.push_back(l);
+  }
+  TrainOptions to;
+  to.generations = a.generations;
+  to.threads = a.threads;
+  to.seed = 1;
+  to.ratio = a.ratio;  // evolve for the matching that is scored
+  std::cerr << "[cross-validate] evolving without " << ds.locations[held] << "\n";
+  return evolve_pairs(ds, training_comparisons(ds, train_locs), kps, features::brief_pairs(32), to, &rep,
+                      [&](int g, double f) {
+                        if (g % 25 == 0) std::cerr << "  generation " << g << " fitness " << f << "\n";
+                      });
+}
+
 RunResult run_cross_validation(const Dataset& ds, const Args& a) {
   RunResult r;
   r.detector = a.detector;
@@ -280,21 +300,8 @@ RunResult run_cross_validation(const Dataset& ds, const Args& a) {
   r.per_location.assign(ds.locations.size(), Tally{});
   double ext_ms = 0;
   for (int held = 0; held < static_cast<int>(ds.locations.size()); ++held) {
-    std::vector<int> train_locs;
-    for (int l = 0; l < static_cast<int>(ds.locations.size()); ++l) {
-      if (l != held) train_locs.push_back(l);
-    }
-    TrainOptions to;
-    to.generations = a.generations;
-    to.threads = a.threads;
-    to.seed = 1;
-    to.ratio = a.ratio;  // evolve for the matching that is scored
     TrainReport rep;
-    std::cerr << "[cross-validate] evolving without " << ds.locations[held] << "\n";
-    const auto set = evolve_pairs(ds, training_comparisons(ds, train_locs), kps, features::brief_pairs(32), to, &rep,
-                                  [&](int g, double f) {
-                                    if (g % 25 == 0) std::cerr << "  generation " << g << " fitness " << f << "\n";
-                                  });
+    const auto set = evolve_without_location(ds, held, kps, a, rep);
     auto ext = features::make_pair_extractor(set, "grief");
     ScoreOptions fold = so;
     if (a.calibrate_pct >= 0.0f) {
@@ -483,21 +490,8 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
     std::vector<std::string> fold_names;
     std::ostringstream fold_note;
     if (a.descriptor == "grief") {
-      std::vector<int> train_locs;
-      for (int l = 0; l < static_cast<int>(ds.locations.size()); ++l) {
-        if (l != held) train_locs.push_back(l);
-      }
-      TrainOptions to;
-      to.generations = a.generations;
-      to.threads = a.threads;
-      to.seed = 1;
-      to.ratio = a.ratio;
       TrainReport rep;
-      std::cerr << "[vote cross-validate] evolving without " << ds.locations[held] << "\n";
-      const auto set = evolve_pairs(ds, training_comparisons(ds, train_locs), kps, features::brief_pairs(32), to, &rep,
-                                    [&](int g, double f) {
-                                      if (g % 25 == 0) std::cerr << "  generation " << g << " fitness " << f << "\n";
-                                    });
+      const auto set = evolve_without_location(ds, held, kps, a, rep);
       fold_note << ", \"fitness\": [" << rep.start_fitness << ", " << rep.final_fitness << "]";
       auto ext = features::make_pair_extractor(set, "grief");
       const auto grief_fs = describe(ds, kps, *ext, &ext_ms);
