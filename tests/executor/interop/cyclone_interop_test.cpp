@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ros2_types.h"
+#include "../../support/test_domain.hpp"
 #include "test_process.hpp"
 
 namespace {
@@ -63,9 +64,9 @@ std::unique_ptr<dds_qos_t, QosDeleter> reliable_qos(int32_t depth) {
   return q;
 }
 
-// A domain id of its own per test run (ROS_DOMAIN_ID), so that parallel runs do not meet.
+// A domain id no other test process holds (ROS_DOMAIN_ID; tests/support/test_domain.hpp).
 // base + 0..29: the interop tests use 150..179, disjoint from the bag (100..139) and netns (180..219) tests.
-int unique_domain(int base) { return base + static_cast<int>(::getpid() % 30); }
+int unique_domain(int base) { return static_cast<int>(exabot::testing::claim_test_domain(static_cast<uint32_t>(base), 30)); }
 
 struct ReceivedImage {
   uint32_t width = 0, height = 0, step = 0;

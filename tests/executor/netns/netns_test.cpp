@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "../../support/test_domain.hpp"
 #include "test_process.hpp"
 
 namespace {
@@ -159,7 +160,7 @@ TEST(TwoHosts, GivenExecutorsInTwoNetworkNamespaces_WhenCameraPublishes_ThenFram
   std::ofstream(camera_yaml) << image_source_yaml(frames);
   std::ofstream(probe_yaml_file) << probe_yaml(result);
   const long long rx_before = net.rx_bytes_b();
-  const std::string domain = std::to_string(180 + ::getpid() % 40);
+  const std::string domain = std::to_string(exabot::testing::claim_test_domain(180, 40));  // held, not pid % 40
   const std::string executor = (exabot::test::build_dir() / "bin/exabot_executor").string();
 
   // WHEN the camera runs in namespace a and the probe in namespace b (declared after `net`,
