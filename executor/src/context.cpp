@@ -71,6 +71,7 @@ std::string QoS::describe() const {
   os << (reliability == Reliability::Reliable ? "reliable" : "best_effort") << ", "
      << (durability == Durability::Volatile ? "volatile" : "transient_local") << ", keep_last " << depth;
   if (best_effort_readers) os << ", best_effort readers";
+  if (data_sharing) os << ", data sharing";
   return os.str();
 }
 

@@ -6,7 +6,9 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <cstring>
+
 #include "exabot/executor/messages.hpp"
+#include "frame_type_support.hpp"
 
 
 namespace exabot::detail {
@@ -35,8 +37,12 @@ void validate_topic_name(const std::string& name, const std::string& where) {
   if (name[0] == '~' && name.size() > 1 && name[1] != '/') fail("'~' must be followed by '/'");
 }
 
-dds::DataWriterQos to_writer_qos(const QoS& q) {
+dds::DataWriterQos to_writer_qos(const QoS& q, bool data_sharing) {
   dds::DataWriterQos w = dds::DATAWRITER_QOS_DEFAULT;
+  // Data sharing only where the runtime chose it (frames on a shared-memory participant); Fast
+  // DDS' AUTO would otherwise also use it for every bounded type.
+  if (data_sharing) w.data_sharing().automatic();
+  else w.data_sharing().off();
   w.reliability().kind = q.reliability == QoS::Reliability::Reliable ? dds::RELIABLE_RELIABILITY_QOS
                                                                      : dds::BEST_EFFORT_RELIABILITY_QOS;
   w.durability().kind = q.durability == QoS::Durability::TransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
@@ -57,8 +63,10 @@ dds::DataWriterQos to_writer_qos(const QoS& q) {
   return w;
 }
 
-dds::DataReaderQos to_reader_qos(const QoS& q) {
+dds::DataReaderQos to_reader_qos(const QoS& q, bool data_sharing) {
   dds::DataReaderQos r = dds::DATAREADER_QOS_DEFAULT;
+  if (data_sharing) r.data_sharing().automatic();
+  else r.data_sharing().off();
   bool reliable = q.reliability == QoS::Reliability::Reliable && !q.best_effort_readers;
   r.reliability().kind = reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
   r.durability().kind = q.durability == QoS::Durability::TransientLocal ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
@@ -102,8 +110,11 @@ Runtime::Runtime(const RuntimeOptions& options)
     pqos.transport().use_builtin_transports = false;
     if (t == "camera" || t == "shm") {
       auto shm = std::make_shared<SharedMemTransportDescriptor>();
-      // 16 MiB: room for many 640x480 rgb8 frames (900 KiB each) in one segment, so that a
-      // frame crosses processes as one message instead of 15 fragments.
+      // 16 MiB: room for the fragments of many 640x480 rgb8 frames (900 KiB each; the default
+      // 512 KiB segment is smaller than one frame). Fast DDS fragments at the smallest maximum
+      // message size of the participant's transports (64 KB with UDPv4), so frames to readers
+      // without data sharing still travel as ~15 fragments; same-host readers of the camera
+      // preset get them by data sharing instead (frame_type_support.hpp).
       shm->segment_size(16 * 1024 * 1024);
       shm->max_message_size(4 * 1024 * 1024);
       pqos.transport().user_transports.push_back(shm);
@@ -170,9 +181,13 @@ std::shared_ptr<TopicEntry> Runtime::topic(const std::string& ros_name, const Ty
     }
     return it->second;
   }
-  dds::TypeSupport type(ops.make_type_support());
+  eprosima::fastdds::dds::TopicDataType* support = ops.make_type_support();
+  const bool frames = frames_by_data_sharing() && ops.type_name == kImageTypeName;
+  if (frames) support = new BoundedFrameTypeSupport(support, kFrameMaxSerializedBytes);
+  dds::TypeSupport type(support);
   type.register_type(participant_);  // idempotent for the same type name
   auto entry = std::make_shared<TopicEntry>();
+  entry->data_sharing = frames;
   entry->ros_name = ros_name;
   entry->type_name = ops.type_name;
   entry->topic = participant_->create_topic(dds_topic_name(ros_name), ops.type_name, dds::TOPIC_QOS_DEFAULT);
@@ -275,7 +290,7 @@ PublisherImpl::PublisherImpl(Runtime& rt, std::string topic, TypeOps ops, QoS qo
     : topic_(std::move(topic)), ops_(std::move(ops)), qos_(qos), rt_(rt) {
   entry_ = rt_.topic(topic_, ops_);
   ++entry_->local_publishers;
-  writer_ = rt_.dds_publisher()->create_datawriter(entry_->topic, to_writer_qos(qos_), this,
+  writer_ = rt_.dds_publisher()->create_datawriter(entry_->topic, to_writer_qos(qos_, entry_->data_sharing && qos_.data_sharing), this,
                                                    dds::StatusMask::publication_matched());
   if (writer_ == nullptr) throw ComponentError("publisher '" + topic_ + "'", "could not create the DDS writer");
 }
@@ -304,7 +319,13 @@ void PublisherImpl::publish(std::shared_ptr<const void> msg) {
   // Serialize only for readers in other processes; a TRANSIENT_LOCAL writer always keeps its
   // history in DDS so that late joiners elsewhere get it.
   if (writer_ != nullptr && (matched_remote_.load() > 0 || qos_.durability == QoS::Durability::TransientLocal)) {
-    writer_->write(const_cast<void*>(msg.get()));
+    if (!writer_->write(const_cast<void*>(msg.get()))) {
+      logger_.once(LogLevel::Warn, "write",
+                   "publisher '" + topic_ + "': DDS write failed; readers in other processes miss this message" +
+                       (entry_->data_sharing ? " (a frame over the " + std::to_string(kFrameMaxSerializedBytes >> 20) +
+                                                   " MiB data-sharing bound is refused)"
+                                             : std::string()));
+    }
   }
 }
 
@@ -320,7 +341,7 @@ SubscriptionImpl::SubscriptionImpl(Runtime& rt, ComponentNode& node, std::string
     : topic_(std::move(topic)), ops_(std::move(ops)), qos_(qos), rt_(rt), node_(node), callback_(std::move(callback)) {
   entry_ = rt_.topic(topic_, ops_);
   reader_ = rt_.dds_subscriber()->create_datareader(
-      entry_->topic, to_reader_qos(qos_), this,
+      entry_->topic, to_reader_qos(qos_, entry_->data_sharing && qos_.data_sharing), this,
       dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
   if (reader_ == nullptr) throw ComponentError("subscription '" + topic_ + "'", "could not create the DDS reader");
   std::lock_guard<std::mutex> lock(entry_->mutex);

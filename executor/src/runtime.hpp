@@ -153,6 +153,7 @@ class PublisherImpl : public dds::DataWriterListener {
  private:
   Runtime& rt_;
   std::shared_ptr<TopicEntry> entry_;
+  Logger logger_{"exabot_executor"};  // a failed DDS write is logged once per publisher
 };
 
 // A topic of this process: the DDS topic and the local subscriptions of it.
@@ -163,6 +164,7 @@ struct TopicEntry {
   std::mutex mutex;
   std::vector<SubscriptionImpl*> local_subscriptions;
   std::atomic<int> local_publishers{0};
+  bool data_sharing = false;  // the type is registered bounded: QoS with data_sharing use it
 };
 
 // One component's share of the runtime.
@@ -203,6 +205,8 @@ class Runtime {
   TimerManager& timers() { return timers_; }
   Clock& clock() { return clock_; }
   const RuntimeOptions& options() const { return options_; }
+  // Transports camera and shm have shared memory: frames may then go by data sharing.
+  bool frames_by_data_sharing() const { return options_.transport == "camera" || options_.transport == "shm"; }
   dds::Publisher* dds_publisher() { return publisher_; }
   dds::Subscriber* dds_subscriber() { return subscriber_; }
 
@@ -236,10 +240,17 @@ class Runtime {
   int exit_code_ = 0;
 };
 
-dds::DataWriterQos to_writer_qos(const QoS& q);
-dds::DataReaderQos to_reader_qos(const QoS& q);
+// data_sharing: allow Fast DDS data sharing (only for a bounded frame type; see TopicEntry).
+dds::DataWriterQos to_writer_qos(const QoS& q, bool data_sharing = false);
+dds::DataReaderQos to_reader_qos(const QoS& q, bool data_sharing = false);
 // "/camera/image_raw" -> "rt/camera/image_raw"
 std::string dds_topic_name(const std::string& ros_name);
+
+// The frame type that goes by data sharing, and its bound: 8 MiB holds 1920x1080 rgba8
+// (8,294,400 bytes) plus header; larger frames are refused by the writer, not truncated.
+// Each data-sharing writer keeps depth + 1 such slots in /dev/shm (24 MiB for the camera preset).
+inline constexpr const char* kImageTypeName = "sensor_msgs::msg::dds_::Image_";
+inline constexpr uint32_t kFrameMaxSerializedBytes = 8u * 1024u * 1024u;
 // Throws TopicNameError when `name` is not a valid ROS 2 topic name.
 void validate_topic_name(const std::string& name, const std::string& where);
 

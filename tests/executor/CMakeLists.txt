@@ -19,6 +19,7 @@ foreach(t composition runtime executor_cli ros_graph)
 endforeach()
 
 exabot_add_gtest(test_atomic_file SOURCES test_atomic_file.cpp LIBS exabot_atomic_file TIMEOUT 30)
+exabot_add_gtest(test_frame_type_support SOURCES test_frame_type_support.cpp LIBS exabot_runtime TIMEOUT 30)
 
 # Every composition in params/ must validate (components are constructed, nothing is started).
 file(GLOB _compositions CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/params/*.yaml)

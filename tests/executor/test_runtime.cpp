@@ -2,6 +2,9 @@
 // simulated time, and two executor processes exchanging Images and Twists over DDS.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <set>
+
 #include "exabot/executor/executor.hpp"
 #include "test_components.hpp"
 #include "test_support.hpp"
@@ -99,6 +102,17 @@ TEST(Runtime, GivenUseSimTime_ThenTimersAndNowFollowClock) {
   timed.shutdown();
 }
 
+// Paths of Fast DDS data-sharing segments (/dev/shm/fast_datasharing_*) in a /proc/PID/maps file.
+std::set<std::string> datasharing_files(const std::string& maps_path) {
+  std::set<std::string> files;
+  std::ifstream maps(maps_path);
+  for (std::string line; std::getline(maps, line);) {
+    const auto at = line.find("/dev/shm/fast_datasharing_");
+    if (at != std::string::npos) files.insert(line.substr(at));
+  }
+  return files;
+}
+
 TEST(Runtime, GivenTwoExecutorProcesses_ThenImagesAndTwistsCrossOverDds) {
   setenv("ROS_DOMAIN_ID", "65", 1);
   std::string talker_file = exabot::testing::write_file(
@@ -124,6 +138,14 @@ TEST(Runtime, GivenTwoExecutorProcesses_ThenImagesAndTwistsCrossOverDds) {
     EXPECT_EQ(im.data()[1000], static_cast<uint8_t>((1000 + n) & 0xFF));
     EXPECT_DOUBLE_EQ(listener->twists.back().linear().x(), 0.25);
   }
+  // The frames went by data sharing: the talker maps its writer's pool file in /dev/shm, and
+  // this process (the reader) maps that same file to deserialize from it.
+  const std::set<std::string> talker_pools = datasharing_files("/proc/" + std::to_string(child.pid()) + "/maps");
+  const std::set<std::string> our_maps = datasharing_files("/proc/self/maps");
+  ASSERT_FALSE(talker_pools.empty()) << "the talker has no data-sharing pool mapped";
+  bool shared = false;
+  for (const auto& f : talker_pools) shared = shared || our_maps.count(f) > 0;
+  EXPECT_TRUE(shared) << "the listener does not map any of the talker's data-sharing pools";
   child.signal(SIGINT);
   EXPECT_EQ(child.wait(10000ms), 0) << "SIGINT gives a clean shutdown: " << child.err();
   ex.shutdown();

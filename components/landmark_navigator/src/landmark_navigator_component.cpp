@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "exabot/executor/component.hpp"
+#include "exabot/executor/planar_pose.hpp"
 #include "exabot/executor/newest_gate.hpp"
 #include "exabot/image_conversion/image_conversion.hpp"
 #include "exabot/features/features.hpp"
@@ -31,9 +32,7 @@ namespace {
 namespace TC = exabot_msgs::msg::TeachCommand_Constants;
 using teach_replay::NavigationPhase;
 
-double yaw_of(const geometry_msgs::msg::Quaternion& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
+using exabot::yaw_of;  // exabot/executor/planar_pose.hpp
 
 const char* state_name(NavigationPhase p) {
   switch (p) {

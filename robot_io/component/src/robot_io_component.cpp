@@ -29,6 +29,7 @@
 #include "exabot/robot_io/host_link.hpp"
 #include "exabot/robot_io/robot_driver.hpp"
 #include "exabot/executor/message_pool.hpp"
+#include "exabot/executor/planar_pose.hpp"
 
 namespace exabot::robot_io {
 
@@ -323,14 +324,7 @@ class RobotIo : public Component {
     m->header().stamp(stamp);
     m->header().frame_id(odom_frame_);
     m->child_frame_id(base_frame_);
-    auto& pose = m->pose().pose();
-    pose.position().x(o.x_m);
-    pose.position().y(o.y_m);
-    pose.position().z(0.0);
-    pose.orientation().x(0.0);
-    pose.orientation().y(0.0);
-    pose.orientation().z(std::sin(o.theta_rad / 2));
-    pose.orientation().w(std::cos(o.theta_rad / 2));
+    set_planar_pose(m->pose().pose(), o.x_m, o.y_m, o.theta_rad);
     // 6x6 over (x, y, z, roll, pitch, yaw); planar motion: only x, y, yaw are uncertain.
     auto& c = m->pose().covariance();
     c.fill(0.0);

@@ -22,6 +22,7 @@
 #include "exabot/executor/component.hpp"
 #include "exabot/robot_io/firmware_ports.hpp"
 #include "exabot/executor/message_pool.hpp"
+#include "exabot/executor/planar_pose.hpp"
 
 namespace exabot::robot_io {
 
@@ -185,13 +186,7 @@ class SimExaBot : public Component {
     auto m = truth_pool_.take();
     m->header().stamp(ctx_.now().to_msg());
     m->header().frame_id(frame_id_);
-    m->pose().position().x(p.x_m);
-    m->pose().position().y(p.y_m);
-    m->pose().position().z(0.0);
-    m->pose().orientation().x(0.0);
-    m->pose().orientation().y(0.0);
-    m->pose().orientation().z(std::sin(p.theta_rad / 2));
-    m->pose().orientation().w(std::cos(p.theta_rad / 2));
+    set_planar_pose(m->pose(), p.x_m, p.y_m, p.theta_rad);
     truth_pub_->publish(std::shared_ptr<const geometry_msgs::msg::PoseStamped>(m));
   }
 

@@ -50,6 +50,7 @@
 
 #include "exabot/executor/component.hpp"
 #include "exabot/executor/message_pool.hpp"
+#include "exabot/executor/planar_pose.hpp"
 #include "exabot/robot_io/firmware_ports.hpp"
 #include "exabot/sim/renderer.hpp"
 #include "step_schedule.hpp"
@@ -382,13 +383,7 @@ class Simulator : public Component {
       auto m = truth_pool_.take();
       m->header().stamp(stamp);
       m->header().frame_id(world_frame_id_);
-      m->pose().position().x(p.x_m);
-      m->pose().position().y(p.y_m);
-      m->pose().position().z(0.0);
-      m->pose().orientation().x(0.0);
-      m->pose().orientation().y(0.0);
-      m->pose().orientation().z(std::sin(p.theta_rad / 2));
-      m->pose().orientation().w(std::cos(p.theta_rad / 2));
+      set_planar_pose(m->pose(), p.x_m, p.y_m, p.theta_rad);
       truth_pub_->publish(std::shared_ptr<const geometry_msgs::msg::PoseStamped>(m));
     }
     const bool want_mask = mask_pub_->subscription_count() > 0;

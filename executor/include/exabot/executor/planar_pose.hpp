@@ -1,0 +1,28 @@
+#pragma once
+// Planar poses in ROS messages: the robot moves on the ground plane, so a pose is x, y and a
+// yaw about +z (REP 103: x forward, y left, yaw counter-clockwise, radians).
+#include <cmath>
+
+#include "geometry_msgs/msg/Pose.h"
+#include "geometry_msgs/msg/Quaternion.h"
+
+namespace exabot {
+
+// Yaw of a quaternion about +z, in (-pi, pi]; exact for planar rotations, the z-axis
+// (heading) part of any other rotation.
+inline double yaw_of(const geometry_msgs::msg::Quaternion& q) {
+  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+}
+
+// Writes x, y (m) and yaw (rad) into `pose`: z = 0 and the quaternion (0, 0, sin(yaw/2), cos(yaw/2)).
+inline void set_planar_pose(geometry_msgs::msg::Pose& pose, double x_m, double y_m, double yaw_rad) {
+  pose.position().x(x_m);
+  pose.position().y(y_m);
+  pose.position().z(0.0);
+  pose.orientation().x(0.0);
+  pose.orientation().y(0.0);
+  pose.orientation().z(std::sin(yaw_rad / 2));
+  pose.orientation().w(std::cos(yaw_rad / 2));
+}
+
+}  // namespace exabot
