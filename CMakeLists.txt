@@ -40,6 +40,7 @@ set(EXABOT_FOLDERS
   components/path_follower
   maps
   components/teach_replay
+  components/landmark_shell
   components/landmark_mapper
   components/landmark_navigator
   robot_io

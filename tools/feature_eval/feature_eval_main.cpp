@@ -61,6 +61,11 @@ Scores heading estimation from matched features (thesis Ch. 6).
   --no-sweep             skip by_features (success rate for 100..1600 features)
   --threads N            worker threads for matching (default 2)
   --json FILE            write the results as JSON (atomically)
+  --nested-threshold     --descriptor grief --method vote --cross-validate: calibrate each fold's
+                         threshold on votes of pair sets evolved without that training location
+                         too (inner leave-one-out; 4 more evolutions per fold)
+  --dump FILE            --method vote --cross-validate: one line per held-out comparison
+                         (query, train, truth, estimate, confidence, accepted), atomically
   --help                 this text
 )";
 
@@ -81,6 +86,8 @@ struct Args {
   // --method vote
   float weight_exponent = 0.5f, vertical_bin_px = 20.0f, separation_px = 60.0f, max_train_incorrect_pct = 0.5f;
   std::string confidence = "auto";
+  std::string dump;  // per held-out comparison lines (vote cross-validation)
+  bool nested_threshold = false;  // grief vote CV: calibrate on inner-fold votes
   bool with_brief = false, config_grid = false;
   double clahe = 0.0;
   int clahe_tiles = 8;
@@ -138,6 +145,8 @@ Args parse(int argc, char** argv) {
     else if (f == "--no-sweep") a.sweep = false;
     else if (f == "--threads") a.threads = to_int(f, need(i, f), 1, 64);
     else if (f == "--json") a.json = need(i, f);
+    else if (f == "--dump") a.dump = need(i, f);
+    else if (f == "--nested-threshold") a.nested_threshold = true;
     else if (f == "--weight-exponent") a.weight_exponent = to_float(f, need(i, f), 0.0f, 16.0f);
     else if (f == "--vertical-bin-px") a.vertical_bin_px = to_float(f, need(i, f), 0.0f, 1000.0f);
     else if (f == "--separation-px") a.separation_px = to_float(f, need(i, f), 0.0f, 1000.0f);
@@ -163,6 +172,10 @@ Args parse(int argc, char** argv) {
   if (a.config_grid && (a.method != "vote" || !a.cross_validate || a.descriptor != "brief" || a.clahe > 0.0)) {
     usage_error("--config-grid needs --method vote --cross-validate --descriptor brief and no --clahe");
   }
+  if (a.nested_threshold && (a.method != "vote" || !a.cross_validate || a.descriptor != "grief")) {
+    usage_error("--nested-threshold needs --method vote --cross-validate --descriptor grief");
+  }
+  if (!a.dump.empty() && (a.method != "vote" || !a.cross_validate)) usage_error("--dump needs --method vote --cross-validate");
   if (a.method == "vote" && !a.cross_validate && a.all) usage_error("--method vote does not combine with --all");
   if (a.cross_validate && !a.pairs_dataset.empty()) usage_error("--cross-validate needs a --dataset with several locations");
   return a;
@@ -257,18 +270,21 @@ RunResult run_one(const Dataset& ds, const Args& a, const std::string& det_name,
 // Leave-one-location-out for GRIEF: location L is scored with a pair set evolved on the others.
 // GRIEF pairs evolved on every location but `held` (leave-one-location-out), from BRIEF's
 // pairs, for the matching that is scored (a.ratio); progress on stderr.
+// Evolves a pair set on every location but `held` and, when >= 0, `also_held` (the inner fold
+// of --nested-threshold).
 features::PairSet evolve_without_location(const Dataset& ds, int held, const std::vector<std::vector<cv::KeyPoint>>& kps,
-                                          const Args& a, TrainReport& rep) {
+                                          const Args& a, TrainReport& rep, int also_held = -1) {
   std::vector<int> train_locs;
   for (int l = 0; l < static_cast<int>(ds.locations.size()); ++l) {
-    if (l != held) train_locs.push_back(l);
+    if (l != held && l != also_held) train_locs.push_back(l);
   }
   TrainOptions to;
   to.generations = a.generations;
   to.threads = a.threads;
   to.seed = 1;
   to.ratio = a.ratio;  // evolve for the matching that is scored
-  std::cerr << "[cross-validate] evolving without " << ds.locations[held] << "\n";
+  std::cerr << "[cross-validate] evolving without " << ds.locations[held]
+            << (also_held >= 0 ? " and " + ds.locations[also_held] + " (inner fold)" : std::string()) << "\n";
   return evolve_pairs(ds, training_comparisons(ds, train_locs), kps, features::brief_pairs(32), to, &rep,
                       [&](int g, double f) {
                         if (g % 25 == 0) std::cerr << "  generation " << g << " fitness " << f << "\n";
@@ -483,10 +499,11 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
   std::vector<std::string> shared_names;
   r.per_location.assign(ds.locations.size(), Tally{});
   Tally no_threshold;
-  std::ostringstream folds;
+  std::ostringstream folds, dump;
   folds << "[";
   for (int held = 0; held < static_cast<int>(ds.locations.size()); ++held) {
     std::vector<std::vector<VoteResult>> fold_votes;
+    std::vector<VoteResult> inner_votes;  // --nested-threshold: training comparisons, inner-fold votes
     std::vector<std::string> fold_names;
     std::ostringstream fold_note;
     if (a.descriptor == "grief") {
@@ -501,6 +518,25 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
       fold_names.assign(1, "as given");
       parallel_for(n_cmp, a.threads,
                    [&](int k) { fold_votes[0][k] = vote_comparison(ds, ds.comparisons[k], channels, vo); });
+      if (a.nested_threshold) {
+        // The threshold must be calibrated on scores of comparisons the pair set has not been
+        // evolved on, as the held-out location's will be: scored on its own training locations
+        // an evolved set is optimistic. So each training location j is voted with a set evolved
+        // without L and without j, and those votes calibrate the threshold.
+        inner_votes.assign(static_cast<std::size_t>(n_cmp), VoteResult{});
+        for (int j = 0; j < static_cast<int>(ds.locations.size()); ++j) {
+          if (j == held) continue;
+          TrainReport inner_rep;
+          const auto inner_set = evolve_without_location(ds, held, kps, a, inner_rep, j);
+          auto inner_ext = features::make_pair_extractor(inner_set, "grief");
+          const auto inner_fs = describe(ds, kps, *inner_ext, nullptr);
+          std::vector<const std::vector<FeatureSet>*> inner_channels = {&inner_fs};
+          if (a.with_brief) inner_channels.push_back(&brief_fs);
+          parallel_for(n_cmp, a.threads, [&](int k) {
+            if (ds.comparisons[k].location == j) inner_votes[k] = vote_comparison(ds, ds.comparisons[k], inner_channels, vo);
+          });
+        }
+      }
     } else {
       if (shared_votes.empty()) {
         if (a.config_grid) {
@@ -529,11 +565,12 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
     bool have = false;
     std::ostringstream per_kind;
     for (std::size_t ci = 0; ci < cands.size(); ++ci) {
+      const std::vector<VoteResult>& calib = inner_votes.empty() ? cands[ci] : inner_votes;
       std::vector<char> train_correct;
-      for (int k : train_cmps) train_correct.push_back(correct_in(cands[ci], k) ? 1 : 0);
+      for (int k : train_cmps) train_correct.push_back(correct_in(calib, k) ? 1 : 0);
       for (const Confidence kind : kinds) {
         std::vector<double> scores;
-        for (int k : train_cmps) scores.push_back(confidence(cands[ci][k], kind));
+        for (int k : train_cmps) scores.push_back(confidence(calib[k], kind));
         const Calibration cal = calibrate_threshold(scores, train_correct, a.max_train_incorrect_pct / 100.0);
         per_kind << (per_kind.tellp() > 0 ? ", " : "") << "{\"config\": \"" << cand_names[ci] << "\", \"confidence\": \""
                  << confidence_name(kind) << "\", \"threshold\": " << cal.threshold
@@ -554,6 +591,14 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
     for (int k : test_cmps) {
       const bool ok = votes[k].ok;
       const bool correct = is_correct(k);
+      if (!a.dump.empty()) {
+        const Comparison& c = ds.comparisons[k];
+        dump << ds.images[c.query].path << ' ' << ds.images[c.train].path << " truth " << c.truth_dx_px
+             << " estimate " << (ok ? std::to_string(votes[k].estimate_px) : std::string("none")) << ' '
+             << confidence_name(best_kind) << ' ' << confidence(votes[k], best_kind) << " threshold "
+             << best_cal.threshold << ' ' << (confidence(votes[k], best_kind) > best_cal.threshold ? "accepted" : "failure")
+             << ' ' << (correct ? "correct" : "wrong") << '\n';
+      }
       raw.add(!ok ? Outcome::kFailure : correct ? Outcome::kCorrect : Outcome::kIncorrect);
       const bool accepted = confidence(votes[k], best_kind) > best_cal.threshold;
       t.add(!accepted ? Outcome::kFailure : correct ? Outcome::kCorrect : Outcome::kIncorrect);
@@ -586,11 +631,13 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
         << ", \"separation_px\": " << vo.separation_px << ", \"clahe\": " << a.clahe << ", \"clahe_tiles\": "
         << a.clahe_tiles << ", \"confidence\": \"" << a.confidence << "\", \"max_train_incorrect_pct\": "
         << a.max_train_incorrect_pct << ", \"generations\": " << (a.descriptor == "grief" ? a.generations : 0)
-        << ", \"with_brief\": " << (a.with_brief ? "true" : "false") << ", \"config_grid\": "
+        << ", \"with_brief\": " << (a.with_brief ? "true" : "false") << ", \"nested_threshold\": "
+        << (a.nested_threshold ? "true" : "false") << ", \"config_grid\": "
         << (a.config_grid ? "true" : "false") << "}, \"no_threshold\": " << tally_json(no_threshold)
         << ", \"folds\": " << folds.str();
   r.extra_json = extra.str();
   r.ms_per_image = (det_ms + ext_ms) / std::max<std::size_t>(1, ds.images.size());
+  if (!a.dump.empty()) exabot::write_file_atomically(a.dump, dump.str());
   return r;
 }
 
@@ -656,7 +703,8 @@ void print_table(const Dataset& ds, const std::vector<RunResult>& results, const
   if (a.method == "vote") {
     std::cout << "Vote: ratio " << a.ratio << ", weight exponent " << a.weight_exponent << ", vertical bin "
               << a.vertical_bin_px << " px, CLAHE " << a.clahe << "/" << a.clahe_tiles << ", confidence "
-              << a.confidence << ", training incorrect <= " << a.max_train_incorrect_pct << " %\n";
+              << a.confidence << ", training incorrect <= " << a.max_train_incorrect_pct << " %"
+              << (a.nested_threshold ? ", threshold on inner-fold votes" : "") << "\n";
   }
   std::cout << "\n";
   std::cout << "| Detector | Descriptor | Correct % | Incorrect % | Failure % | Thesis (C/I/F %) | ms/image |\n";

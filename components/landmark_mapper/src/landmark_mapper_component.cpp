@@ -17,12 +17,8 @@
 #include <sstream>
 
 #include "exabot/executor/component.hpp"
-#include "exabot/executor/planar_pose.hpp"
-#include "exabot/executor/newest_gate.hpp"
-#include "exabot/image_conversion/image_conversion.hpp"
-#include "exabot/features/features.hpp"
+#include "exabot/landmark_shell/frame_input.hpp"
 #include "exabot/maps/map_storage.hpp"
-#include "exabot/teach_replay/odometry_history.hpp"
 #include "exabot/teach_replay/teacher.hpp"
 
 namespace exabot::landmark_mapper {
@@ -30,7 +26,6 @@ namespace exabot::landmark_mapper {
 namespace {
 namespace TC = exabot_msgs::msg::TeachCommand_Constants;
 
-using exabot::yaw_of;  // exabot/executor/planar_pose.hpp
 }  // namespace
 
 class LandmarkMapper : public Component {
@@ -39,45 +34,26 @@ class LandmarkMapper : public Component {
     map_path_ = ctx.declare<std::string>("map_path", "",
         {"", "map directory written on SAVE_MAP without argument and at shutdown (empty: only SAVE_MAP with argument)"});
     save_on_stop_ = ctx.declare<bool>("save_on_stop", true, {"", "write the map to map_path at shutdown if it changed"});
-    const std::string detector = ctx.declare<std::string>("detector", "star",
-        ParamInfo("", "keypoint detector (thesis: STAR)").one_of(features::detector_names()));
-    const std::string extractor = ctx.declare<std::string>("extractor", "brief",
-        ParamInfo("", "32-byte binary descriptor (thesis: BRIEF)").one_of({"brief", "grief", "orb"}));
-    max_features_ = static_cast<int>(ctx.declare<int64_t>("max_features", 1000,
-        {"", "strongest keypoints kept per frame", 1, 100000}));
     teach_replay::TeachConfig teach;
     teach.ratio = static_cast<float>(ctx.declare<double>("ratio", 0.8, {"", "ratio test: best < ratio x second (thesis 5.3.3)", 0.01, 1.0}));
     teach.min_count_to_keep = static_cast<unsigned>(ctx.declare<int64_t>("min_count_to_keep", 1,
         {"frames", "landmarks seen in fewer frames are not stored", 1, 1000}));
-    odom_wait_ms_ = ctx.declare<double>("odom_wait_ms", 100.0,
-        {"ms", "how long a frame newer than the latest odometry waits for it", 0.0, 2000.0});
+    input_ = std::make_unique<landmark_shell::FrameInput>(
+        ctx, landmark_shell::FrameInput::Texts{"keypoint detector (thesis: STAR)", "32-byte binary descriptor (thesis: BRIEF)"});
     try {
-      detector_ = features::make_detector(detector);
-      extractor_ = features::make_extractor(extractor);
-      mapper_ = std::make_unique<teach_replay::Mapper>(teach, detector + "_" + extractor + "32");
+      mapper_ = std::make_unique<teach_replay::Mapper>(teach, input_->detector_name() + "_" + input_->extractor_name() + "32");
     } catch (const std::exception& e) {
       throw ComponentError("component '" + ctx.name() + "'", e.what());
     }
-    if (extractor_->descriptor_bytes() != 32 || extractor_->norm_type() != cv::NORM_HAMMING) {
-      throw ParameterError(ctx.name(), "extractor", "'" + extractor + "' is not a 32-byte binary descriptor");
-    }
     status_pub_ = ctx.create_publisher<exabot_msgs::msg::LandmarkTeachStatus>("~/status");
-    // Before the subscriptions: their callbacks use it.
-    frames_gate_ = std::make_unique<NewestGate<sensor_msgs::msg::Image>>(
-        ctx, std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double, std::milli>(odom_wait_ms_)),
-        [this](const sensor_msgs::msg::Image& m) { return odometry_.covers(Time::from_msg(m.header().stamp()).ns); },
-        [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { process_frame(std::move(m)); });
-    image_sub_ = ctx.create_subscription<sensor_msgs::msg::Image>(
-        "image_raw", QoS::camera(), [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { on_image(std::move(m)); });
-    odom_sub_ = ctx.create_subscription<nav_msgs::msg::Odometry>(
-        "odom", QoS::default_profile(), [this](std::shared_ptr<const nav_msgs::msg::Odometry> m) { on_odom(*m); });
+    input_->subscribe(nullptr, [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { process_frame(std::move(m)); });
     command_sub_ = ctx.create_subscription<exabot_msgs::msg::TeachCommand>(
         "/teach/command", QoS::default_profile(),
         [this](std::shared_ptr<const exabot_msgs::msg::TeachCommand> m) { on_command(*m); });
   }
 
   void start() override {
-    EXABOT_INFO(ctx_.logger(), "teaching from " << image_sub_->topic() << " and " << odom_sub_->topic()
+    EXABOT_INFO(ctx_.logger(), "teaching from " << input_->image_topic() << " and " << input_->odom_topic()
                                                 << "; map_path '" << map_path_ << "'");
   }
 
@@ -87,29 +63,19 @@ class LandmarkMapper : public Component {
   }
 
  private:
-  void on_odom(const nav_msgs::msg::Odometry& m) {
-    const auto& p = m.pose().pose();
-    odometry_.add(Time::from_msg(m.header().stamp()).ns, p.position().x(), p.position().y(), yaw_of(p.orientation()));
-    frames_gate_->poll();
-  }
-
-  void on_image(std::shared_ptr<const sensor_msgs::msg::Image> m) { frames_gate_->push(std::move(m)); }
-
   // The newest frame, once odometry covers its stamp (or odom_wait_ms passed).
   void process_frame(std::shared_ptr<const sensor_msgs::msg::Image> msg) {
-    if (odometry_.empty()) {
-      if (!warned_no_odom_) ctx_.logger().warn("frames arrive but no odometry on " + odom_sub_->topic() + " yet: skipped");
+    if (input_->odometry().empty()) {
+      if (!warned_no_odom_) ctx_.logger().warn("frames arrive but no odometry on " + input_->odom_topic() + " yet: skipped");
       warned_no_odom_ = true;
       ++skipped_;
       return;
     }
-    if (const std::string why = image_conversion::to_mat(*msg, image_conversion::Target::Gray, gray_); !why.empty()) {
-      if (!warned_encoding_) ctx_.logger().warn("frame skipped: " + why);
-      warned_encoding_ = true;
+    if (!input_->to_gray(*msg)) {
       ++skipped_;
       return;
     }
-    const teach_replay::OdometrySample pose = odometry_.at(Time::from_msg(msg->header().stamp()).ns);
+    const teach_replay::OdometrySample pose = input_->odometry().at(Time::from_msg(msg->header().stamp()).ns);
     if (!mapper_->learning()) {
       ++frames_;
       publish_status("idle", &msg->header().stamp());  // nothing to learn: extraction skipped
@@ -122,16 +88,16 @@ class LandmarkMapper : public Component {
       publish_status("before_segment", &msg->header().stamp());
       return;
     }
-    detector_->detect(gray_, keypoints_, max_features_);
-    extractor_->compute(gray_, keypoints_, descriptors_);
-    last_ = mapper_->process(keypoints_, descriptors_, pose.odometer_m);
+    input_->extract();
+    last_ = mapper_->process(input_->keypoints(), input_->descriptors(), pose.odometer_m);
     last_distance_m_ = pose.odometer_m - segment_start_m_;
     ++frames_;
     publish_status("frame", &msg->header().stamp());
   }
 
   void on_command(const exabot_msgs::msg::TeachCommand& c) {
-    const teach_replay::OdometrySample pose = odometry_.empty() ? teach_replay::OdometrySample{} : odometry_.latest();
+    const auto& odometry = input_->odometry();
+    const teach_replay::OdometrySample pose = odometry.empty() ? teach_replay::OdometrySample{} : odometry.latest();
     switch (c.command()) {
       case TC::START_SEGMENT:
         if (mapper_->learning()) end_segment();
@@ -162,7 +128,8 @@ class LandmarkMapper : public Component {
   }
 
   void end_segment() {
-    const teach_replay::OdometrySample pose = odometry_.empty() ? teach_replay::OdometrySample{} : odometry_.latest();
+    const auto& odometry = input_->odometry();
+    const teach_replay::OdometrySample pose = odometry.empty() ? teach_replay::OdometrySample{} : odometry.latest();
     mapper_->command(teach_replay::TeachCommand::kEndSegment, pose.odometer_m, pose.heading_rad);
     dirty_ = true;
     last_distance_m_ = pose.odometer_m - segment_start_m_;
@@ -201,7 +168,7 @@ class LandmarkMapper : public Component {
     out->finished(static_cast<uint32_t>(last_.finished));
     out->map_landmarks(static_cast<uint32_t>(last_.map_landmarks));
     out->frames_processed(frames_);
-    out->frames_skipped(skipped_ + frames_gate_->replaced());
+    out->frames_skipped(skipped_ + input_->replaced());
     out->saved_path(saved_path_);
     status_pub_->publish(std::shared_ptr<const exabot_msgs::msg::LandmarkTeachStatus>(std::move(out)));
   }
@@ -209,23 +176,14 @@ class LandmarkMapper : public Component {
   Context& ctx_;
   std::string map_path_;
   bool save_on_stop_ = true;
-  int max_features_ = 1000;
-  double odom_wait_ms_ = 100.0;
-  std::unique_ptr<features::Detector> detector_;
-  std::unique_ptr<features::Extractor> extractor_;
   std::unique_ptr<teach_replay::Mapper> mapper_;
-  teach_replay::OdometryHistory odometry_;
   Publisher<exabot_msgs::msg::LandmarkTeachStatus>::SharedPtr status_pub_;
-  Subscription<sensor_msgs::msg::Image>::SharedPtr image_sub_;
-  Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
   Subscription<exabot_msgs::msg::TeachCommand>::SharedPtr command_sub_;
-  std::unique_ptr<NewestGate<sensor_msgs::msg::Image>> frames_gate_;
-  cv::Mat gray_, descriptors_;
-  std::vector<cv::KeyPoint> keypoints_;
+  std::unique_ptr<landmark_shell::FrameInput> input_;
   teach_replay::TeachFrameResult last_;
   double segment_start_m_ = 0.0, last_distance_m_ = 0.0;
   std::uint64_t frames_ = 0, skipped_ = 0;
-  bool dirty_ = false, warned_no_odom_ = false, warned_encoding_ = false;
+  bool dirty_ = false, warned_no_odom_ = false;
   std::string saved_path_;
 };
 

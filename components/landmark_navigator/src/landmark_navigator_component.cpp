@@ -17,14 +17,10 @@
 #include <cmath>
 
 #include "exabot/executor/component.hpp"
-#include "exabot/executor/planar_pose.hpp"
-#include "exabot/executor/newest_gate.hpp"
-#include "exabot/image_conversion/image_conversion.hpp"
-#include "exabot/features/features.hpp"
+#include "exabot/landmark_shell/frame_input.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/teach_replay/debug_view.hpp"
 #include "exabot/teach_replay/navigator.hpp"
-#include "exabot/teach_replay/odometry_history.hpp"
 
 namespace exabot::landmark_navigator {
 
@@ -32,7 +28,6 @@ namespace {
 namespace TC = exabot_msgs::msg::TeachCommand_Constants;
 using teach_replay::NavigationPhase;
 
-using exabot::yaw_of;  // exabot/executor/planar_pose.hpp
 
 const char* state_name(NavigationPhase p) {
   switch (p) {
@@ -50,14 +45,11 @@ class LandmarkNavigator : public Component {
   explicit LandmarkNavigator(Context& ctx) : ctx_(ctx) {
     map_path_ = ctx.declare<std::string>("map_path", "", {"", "map directory loaded at start (autostart) or on START_REPLAY without argument"});
     autostart_ = ctx.declare<bool>("autostart", true, {"", "load map_path and start replaying at start()"});
-    const std::string detector = ctx.declare<std::string>("detector", "star",
-        ParamInfo("", "keypoint detector; must match the map's").one_of(features::detector_names()));
-    const std::string extractor = ctx.declare<std::string>("extractor", "brief",
-        ParamInfo("", "32-byte binary descriptor; must match the map's").one_of({"brief", "grief", "orb"}));
-    max_features_ = static_cast<int>(ctx.declare<int64_t>("max_features", 1000, {"", "strongest keypoints kept per frame", 1, 100000}));
+    input_ = std::make_unique<landmark_shell::FrameInput>(
+        ctx, landmark_shell::FrameInput::Texts{"keypoint detector; must match the map's",
+                                               "32-byte binary descriptor; must match the map's"});
     frame_deadline_ms_ = ctx.declare<double>("frame_deadline_ms", 0.0,
         {"ms", "per-frame budget from the start of processing (extraction + matching); 0 = unlimited", 0.0, 10000.0});
-    odom_wait_ms_ = ctx.declare<double>("odom_wait_ms", 100.0, {"ms", "how long a frame newer than the latest odometry waits for it", 0.0, 2000.0});
     debug_height_px_ = static_cast<int>(ctx.declare<int64_t>("debug_histogram_height_px", 120, {"px", "height of the histogram strip of the debug image", 20, 1000}));
 
     teach_replay::NavigatorConfig nc;
@@ -79,26 +71,14 @@ class LandmarkNavigator : public Component {
     nc.turn_tolerance_rad = ctx.declare<double>("turn_tolerance_rad", 0.03, {"rad", "the turn is done below this heading error", 0.001, 0.5});
     try {
       navigator_ = std::make_unique<teach_replay::Navigator>(nc);
-      detector_ = features::make_detector(detector);
-      extractor_ = features::make_extractor(extractor);
     } catch (const std::exception& e) {
       throw ComponentError("component '" + ctx.name() + "'", e.what());
-    }
-    if (extractor_->descriptor_bytes() != 32 || extractor_->norm_type() != cv::NORM_HAMMING) {
-      throw ParameterError(ctx.name(), "extractor", "'" + extractor + "' is not a 32-byte binary descriptor");
     }
     cmd_pub_ = ctx.create_publisher<geometry_msgs::msg::Twist>("cmd_vel");
     status_pub_ = ctx.create_publisher<exabot_msgs::msg::LandmarkNavStatus>("~/status");
     debug_pub_ = ctx.create_publisher<sensor_msgs::msg::Image>("~/debug_image", QoS::camera());
-    // Before the subscriptions: their callbacks use it.
-    frames_gate_ = std::make_unique<NewestGate<sensor_msgs::msg::Image>>(
-        ctx, std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double, std::milli>(odom_wait_ms_)),
-        [this](const sensor_msgs::msg::Image& m) { return odometry_.covers(Time::from_msg(m.header().stamp()).ns); },
-        [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { process_frame(std::move(m)); });
-    image_sub_ = ctx.create_subscription<sensor_msgs::msg::Image>(
-        "image_raw", QoS::camera(), [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { on_image(std::move(m)); });
-    odom_sub_ = ctx.create_subscription<nav_msgs::msg::Odometry>(
-        "odom", QoS::default_profile(), [this](std::shared_ptr<const nav_msgs::msg::Odometry> m) { on_odom(*m); });
+    input_->subscribe([this](const nav_msgs::msg::Odometry& m) { on_odom(m); },
+                      [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { process_frame(std::move(m)); });
     command_sub_ = ctx.create_subscription<exabot_msgs::msg::TeachCommand>(
         "/teach/command", QoS::default_profile(),
         [this](std::shared_ptr<const exabot_msgs::msg::TeachCommand> m) { on_command(*m); });
@@ -153,31 +133,25 @@ class LandmarkNavigator : public Component {
     }
   }
 
+  // After FrameInput added the sample to its odometry history (and before it polls the frame gate).
   void on_odom(const nav_msgs::msg::Odometry& m) {
-    const auto& p = m.pose().pose();
-    odometry_.add(Time::from_msg(m.header().stamp()).ns, p.position().x(), p.position().y(), yaw_of(p.orientation()));
     const NavigationPhase phase = navigator_->phase();
     if (phase == NavigationPhase::kTurning || phase == NavigationPhase::kFollowing) {
-      const auto& s = odometry_.latest();
+      const auto& s = input_->odometry().latest();
       apply(navigator_->update(s.odometer_m, s.heading_rad), nullptr, 0.0, &m.header().stamp());
     }
-    frames_gate_->poll();
   }
-
-  void on_image(std::shared_ptr<const sensor_msgs::msg::Image> m) { frames_gate_->push(std::move(m)); }
 
   // The newest frame, once odometry covers its stamp (or odom_wait_ms passed).
   void process_frame(std::shared_ptr<const sensor_msgs::msg::Image> msg) {
     const NavigationPhase phase = navigator_->phase();
-    if (phase == NavigationPhase::kIdle || phase == NavigationPhase::kFinished || odometry_.empty()) return;
+    if (phase == NavigationPhase::kIdle || phase == NavigationPhase::kFinished || input_->odometry().empty()) return;
     const auto t0 = teach_replay::Clock::now();
-    if (const std::string why = image_conversion::to_mat(*msg, image_conversion::Target::Gray, gray_); !why.empty()) {
-      if (!warned_encoding_) ctx_.logger().warn("frame skipped: " + why);
-      warned_encoding_ = true;
+    if (!input_->to_gray(*msg)) {
       ++skipped_;
       return;
     }
-    const teach_replay::OdometrySample pose = odometry_.at(Time::from_msg(msg->header().stamp()).ns);
+    const teach_replay::OdometrySample pose = input_->odometry().at(Time::from_msg(msg->header().stamp()).ns);
     teach_replay::NavigationOutput out;
     if (phase == NavigationPhase::kFollowing) {
       std::optional<teach_replay::Clock::time_point> deadline;
@@ -185,11 +159,10 @@ class LandmarkNavigator : public Component {
         deadline = t0 + std::chrono::duration_cast<teach_replay::Clock::duration>(
                             std::chrono::duration<double, std::milli>(frame_deadline_ms_));
       }
-      detector_->detect(gray_, keypoints_, max_features_);
-      extractor_->compute(gray_, keypoints_, descriptors_);
-      out = navigator_->update(keypoints_, descriptors_, pose.odometer_m, pose.heading_rad, deadline);
+      input_->extract();
+      out = navigator_->update(input_->keypoints(), input_->descriptors(), pose.odometer_m, pose.heading_rad, deadline);
     } else {
-      keypoints_.clear();
+      input_->keypoints().clear();
       out = navigator_->update(pose.odometer_m, pose.heading_rad);
     }
     const double elapsed_ms = std::chrono::duration<double, std::milli>(teach_replay::Clock::now() - t0).count();
@@ -218,7 +191,7 @@ class LandmarkNavigator : public Component {
     status->segment_length_m(static_cast<float>(navigator_->replayer().has_segment() ? navigator_->replayer().length_m() : 0.0));
     status->angular_cmd(static_cast<float>(out.angular_radps));
     status->processing_ms(static_cast<float>(elapsed_ms));
-    status->frames_skipped(skipped_ + frames_gate_->replaced());
+    status->frames_skipped(skipped_ + input_->replaced());
     if (out.replay) {
       const auto& rr = *out.replay;
       status->landmarks_expected(static_cast<uint32_t>(rr.active_landmarks));
@@ -236,7 +209,7 @@ class LandmarkNavigator : public Component {
   void publish_debug(const sensor_msgs::msg::Image& frame, const teach_replay::ReplayResult& rr) {
     cv::Mat bgr;
     image_conversion::to_mat(frame, image_conversion::Target::Bgr, bgr);  // already validated
-    const cv::Mat overlay = teach_replay::draw_debug(bgr, keypoints_, navigator_->replayer(), rr, debug_height_px_);
+    const cv::Mat overlay = teach_replay::draw_debug(bgr, input_->keypoints(), navigator_->replayer(), rr, debug_height_px_);
     auto img = std::make_shared<sensor_msgs::msg::Image>();
     img->header(frame.header());
     image_conversion::from_mat(overlay, "bgr8", *img);
@@ -261,23 +234,14 @@ class LandmarkNavigator : public Component {
   Context& ctx_;
   std::string map_path_;
   bool autostart_ = true;
-  int max_features_ = 1000;
-  double frame_deadline_ms_ = 0.0, odom_wait_ms_ = 100.0;
+  double frame_deadline_ms_ = 0.0;
   int debug_height_px_ = 120;
   std::unique_ptr<teach_replay::Navigator> navigator_;
-  std::unique_ptr<features::Detector> detector_;
-  std::unique_ptr<features::Extractor> extractor_;
-  teach_replay::OdometryHistory odometry_;
   Publisher<geometry_msgs::msg::Twist>::SharedPtr cmd_pub_;
   Publisher<exabot_msgs::msg::LandmarkNavStatus>::SharedPtr status_pub_;
   Publisher<sensor_msgs::msg::Image>::SharedPtr debug_pub_;
-  Subscription<sensor_msgs::msg::Image>::SharedPtr image_sub_;
-  Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
   Subscription<exabot_msgs::msg::TeachCommand>::SharedPtr command_sub_;
-  std::unique_ptr<NewestGate<sensor_msgs::msg::Image>> frames_gate_;
-  bool warned_encoding_ = false;
-  cv::Mat gray_, descriptors_;
-  std::vector<cv::KeyPoint> keypoints_;
+  std::unique_ptr<landmark_shell::FrameInput> input_;
   NavigationPhase last_phase_ = NavigationPhase::kIdle;
   uint32_t segment_count_ = 0;
   std::uint64_t skipped_ = 0;

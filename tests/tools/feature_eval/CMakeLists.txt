@@ -1,2 +1,10 @@
 # Tests of tools/feature_eval's voting, confidence scores and per-fold threshold calibration.
 exabot_add_gtest(test_feature_eval_voting SOURCES test_voting.cpp LIBS exabot_feature_eval_voting TIMEOUT 60)
+
+# Options that only make sense in one protocol are refused with a message naming them.
+add_test(NAME feature_eval_nested_threshold_usage
+         COMMAND exabot_feature_eval --dataset ${PROJECT_SOURCE_DIR}/../shared/data/stromovka --method vote
+                 --cross-validate --descriptor brief --nested-threshold)
+set_tests_properties(feature_eval_nested_threshold_usage PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--nested-threshold needs --method vote --cross-validate --descriptor grief"
+                     TIMEOUT 30)

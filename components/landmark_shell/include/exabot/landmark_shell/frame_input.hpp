@@ -1,0 +1,120 @@
+#pragma once
+// The input side both landmark shells share (landmark_mapper teaches, landmark_navigator
+// replays): a 32-byte binary feature pipeline chosen by parameters, /odom kept in an
+// OdometryHistory, and the newest camera frame handed on once odometry covers its stamp.
+//
+// The constructor declares the parameters `detector`, `extractor` (brief | grief | orb),
+// `max_features` and `odom_wait_ms` and makes the feature pipeline; subscribe() (call it last
+// in the component's constructor: its callbacks may use everything built before) subscribes
+// `image_raw` (camera QoS) and `odom`. Everything runs on the component's strand: `on_odom`
+// after each odometry sample is added, `on_frame` for the newest frame (replaced ones are
+// counted in replaced()).
+#include <opencv2/core.hpp>
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "exabot/executor/component.hpp"
+#include "exabot/executor/newest_gate.hpp"
+#include "exabot/executor/planar_pose.hpp"
+#include "exabot/features/features.hpp"
+#include "exabot/image_conversion/image_conversion.hpp"
+#include "exabot/teach_replay/odometry_history.hpp"
+
+namespace exabot::landmark_shell {
+
+class FrameInput {
+ public:
+  struct Texts {
+    std::string detector;   // description of the `detector` parameter
+    std::string extractor;  // description of the `extractor` parameter
+  };
+  using OnOdom = std::function<void(const nav_msgs::msg::Odometry&)>;
+  using OnFrame = std::function<void(std::shared_ptr<const sensor_msgs::msg::Image>)>;
+
+  // Throws ParameterError naming `extractor` for a descriptor that is not 32-byte binary, and
+  // ComponentError when the detector or extractor cannot be made.
+  FrameInput(Context& ctx, const Texts& texts) : ctx_(ctx) {
+    detector_name_ = ctx.declare<std::string>("detector", "star",
+                                              ParamInfo("", texts.detector).one_of(features::detector_names()));
+    extractor_name_ = ctx.declare<std::string>("extractor", "brief",
+                                               ParamInfo("", texts.extractor).one_of({"brief", "grief", "orb"}));
+    max_features_ = static_cast<int>(
+        ctx.declare<int64_t>("max_features", 1000, {"", "strongest keypoints kept per frame", 1, 100000}));
+    odom_wait_ms_ = ctx.declare<double>(
+        "odom_wait_ms", 100.0, {"ms", "how long a frame newer than the latest odometry waits for it", 0.0, 2000.0});
+    try {
+      detector_ = features::make_detector(detector_name_);
+      extractor_ = features::make_extractor(extractor_name_);
+    } catch (const std::exception& e) {
+      throw ComponentError("component '" + ctx.name() + "'", e.what());
+    }
+    if (extractor_->descriptor_bytes() != 32 || extractor_->norm_type() != cv::NORM_HAMMING) {
+      throw ParameterError(ctx.name(), "extractor", "'" + extractor_name_ + "' is not a 32-byte binary descriptor");
+    }
+  }
+
+  void subscribe(OnOdom on_odom, OnFrame on_frame) {
+    Context& ctx = ctx_;
+    // Before the subscriptions: their callbacks use it.
+    gate_ = std::make_unique<NewestGate<sensor_msgs::msg::Image>>(
+        ctx, std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double, std::milli>(odom_wait_ms_)),
+        [this](const sensor_msgs::msg::Image& m) { return odometry_.covers(Time::from_msg(m.header().stamp()).ns); },
+        std::move(on_frame));
+    image_sub_ = ctx.create_subscription<sensor_msgs::msg::Image>(
+        "image_raw", QoS::camera(), [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { gate_->push(std::move(m)); });
+    odom_sub_ = ctx.create_subscription<nav_msgs::msg::Odometry>(
+        "odom", QoS::default_profile(), [this, on_odom = std::move(on_odom)](std::shared_ptr<const nav_msgs::msg::Odometry> m) {
+          const auto& p = m->pose().pose();
+          odometry_.add(Time::from_msg(m->header().stamp()).ns, p.position().x(), p.position().y(), yaw_of(p.orientation()));
+          if (on_odom) on_odom(*m);
+          gate_->poll();
+        });
+  }
+
+  // The frame as 8-bit gray in gray(); false (warned once) when its encoding cannot be read.
+  bool to_gray(const sensor_msgs::msg::Image& msg) {
+    if (const std::string why = image_conversion::to_mat(msg, image_conversion::Target::Gray, gray_); !why.empty()) {
+      if (!warned_encoding_) ctx_.logger().warn("frame skipped: " + why);
+      warned_encoding_ = true;
+      return false;
+    }
+    return true;
+  }
+  // Keypoints and descriptors of gray() into keypoints() / descriptors().
+  void extract() {
+    detector_->detect(gray_, keypoints_, max_features_);
+    extractor_->compute(gray_, keypoints_, descriptors_);
+  }
+
+  const teach_replay::OdometryHistory& odometry() const { return odometry_; }
+  const std::vector<cv::KeyPoint>& keypoints() const { return keypoints_; }
+  std::vector<cv::KeyPoint>& keypoints() { return keypoints_; }
+  const cv::Mat& descriptors() const { return descriptors_; }
+  const std::string& detector_name() const { return detector_name_; }
+  const std::string& extractor_name() const { return extractor_name_; }
+  const std::string& image_topic() const { return image_sub_->topic(); }
+  const std::string& odom_topic() const { return odom_sub_->topic(); }
+  std::uint64_t replaced() const { return gate_ ? gate_->replaced() : 0; }  // frames replaced before processing
+
+ private:
+  Context& ctx_;
+  std::string detector_name_, extractor_name_;
+  int max_features_ = 1000;
+  double odom_wait_ms_ = 100.0;
+  std::unique_ptr<features::Detector> detector_;
+  std::unique_ptr<features::Extractor> extractor_;
+  teach_replay::OdometryHistory odometry_;
+  std::unique_ptr<NewestGate<sensor_msgs::msg::Image>> gate_;
+  Subscription<sensor_msgs::msg::Image>::SharedPtr image_sub_;
+  Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
+  cv::Mat gray_, descriptors_;
+  std::vector<cv::KeyPoint> keypoints_;
+  bool warned_encoding_ = false;
+};
+
+}  // namespace exabot::landmark_shell
