@@ -14,8 +14,11 @@ configure: deps
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
+# Tests that SIGKILL Fast DDS processes leave their shared-memory segments in /dev/shm;
+# `fastdds shm clean` removes those no live process holds (pass or fail, ctest's status is kept).
 test: build
-	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS)
+	cd $(BUILD_DIR) && { ctest --output-on-failure -j $(JOBS) $(CTEST_ARGS); rc=$$?; \
+	  fastdds shm clean > /dev/null 2>&1 || true; exit $$rc; }
 
 demo: build
 	bash tools/demo.sh $(BUILD_DIR)
