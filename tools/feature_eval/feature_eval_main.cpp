@@ -52,9 +52,10 @@ Scores heading estimation from matched features (thesis Ch. 6).
                          (default auto: per fold, the score keeping most training comparisons),
                          --max-train-incorrect PCT (default 0.5: training incorrect <= PCT %),
                          --with-brief (grief: also BRIEF votes in the same histogram);
-                         --config-grid (brief): each fold also picks the voting configuration
-                         from a fixed grid (CLAHE 0/4, 1000/3000 features, ratio 0.8/1.0,
-                         1-D/2-D, exponent 0/0.5) on its training locations;
+                         --config-grid: each fold also picks the voting configuration from a
+                         fixed grid (CLAHE 0/4, 1000/3000 features, ratio 0.8/1.0, 1-D/2-D,
+                         exponent 0/0.5) on its training locations (grief: chosen with BRIEF
+                         votes, then the pairs are evolved and voted in that configuration);
                          --cross-validate also works with --descriptor brief (nothing evolved)
   --clahe CLIP           OpenCV CLAHE on every grey image first (0 = off, default); --clahe-tiles N (8)
   --all                  every detector/descriptor pair of the thesis' table
@@ -64,6 +65,9 @@ Scores heading estimation from matched features (thesis Ch. 6).
   --nested-threshold     --descriptor grief --method vote --cross-validate: calibrate each fold's
                          threshold on votes of pair sets evolved without that training location
                          too (inner leave-one-out; 4 more evolutions per fold)
+  --two-way PX           --method vote: accept a comparison only when the reverse comparison
+                         (same two images, swapped) estimates the opposite shift within PX
+                         (e.g. the tolerance, 35); with --cross-validate also in training
   --dump FILE            --method vote --cross-validate: one line per held-out comparison
                          (query, train, truth, estimate, confidence, accepted), atomically
   --help                 this text
@@ -88,6 +92,7 @@ struct Args {
   std::string confidence = "auto";
   std::string dump;  // per held-out comparison lines (vote cross-validation)
   bool nested_threshold = false;  // grief vote CV: calibrate on inner-fold votes
+  float two_way_px = -1.0f;       // vote CV: >= 0: A->B and B->A must agree within this
   bool with_brief = false, config_grid = false;
   double clahe = 0.0;
   int clahe_tiles = 8;
@@ -147,6 +152,7 @@ Args parse(int argc, char** argv) {
     else if (f == "--json") a.json = need(i, f);
     else if (f == "--dump") a.dump = need(i, f);
     else if (f == "--nested-threshold") a.nested_threshold = true;
+    else if (f == "--two-way") a.two_way_px = to_float(f, need(i, f), 0.0f, 10000.0f);
     else if (f == "--weight-exponent") a.weight_exponent = to_float(f, need(i, f), 0.0f, 16.0f);
     else if (f == "--vertical-bin-px") a.vertical_bin_px = to_float(f, need(i, f), 0.0f, 1000.0f);
     else if (f == "--separation-px") a.separation_px = to_float(f, need(i, f), 0.0f, 1000.0f);
@@ -169,13 +175,14 @@ Args parse(int argc, char** argv) {
   if (a.confidence != "auto" && !parse_confidence(a.confidence, &c)) {
     usage_error("--confidence '" + a.confidence + "': use share, wshare, margin, relmargin or auto");
   }
-  if (a.config_grid && (a.method != "vote" || !a.cross_validate || a.descriptor != "brief" || a.clahe > 0.0)) {
-    usage_error("--config-grid needs --method vote --cross-validate --descriptor brief and no --clahe");
+  if (a.config_grid && (a.method != "vote" || !a.cross_validate || a.clahe > 0.0 || a.with_brief || a.nested_threshold)) {
+    usage_error("--config-grid needs --method vote --cross-validate and no --clahe, --with-brief or --nested-threshold");
   }
   if (a.nested_threshold && (a.method != "vote" || !a.cross_validate || a.descriptor != "grief")) {
     usage_error("--nested-threshold needs --method vote --cross-validate --descriptor grief");
   }
   if (!a.dump.empty() && (a.method != "vote" || !a.cross_validate)) usage_error("--dump needs --method vote --cross-validate");
+  if (a.two_way_px >= 0.0f && a.method != "vote") usage_error("--two-way needs --method vote");
   if (a.method == "vote" && !a.cross_validate && a.all) usage_error("--method vote does not combine with --all");
   if (a.cross_validate && !a.pairs_dataset.empty()) usage_error("--cross-validate needs a --dataset with several locations");
   return a;
@@ -419,22 +426,35 @@ std::vector<FeatureSet> describe(const Dataset& ds, const std::vector<std::vecto
   return fs;
 }
 
-// --config-grid (BRIEF): a predeclared grid of voting configurations, every one voted on all
+// --config-grid: a predeclared grid (voted with BRIEF) of voting configurations, every one voted on all
 // comparisons; each fold then picks configuration, confidence kind and threshold on its
 // training locations only (nested: nothing about the held-out location enters the choice).
-std::vector<std::vector<VoteResult>> grid_votes(const Dataset& raw, const Args& a, std::vector<std::string>* names) {
+struct GridConfig {
+  double clahe = 0.0;
+  int features = 1000;
+  float ratio = 0.8f, vertical_px = 0.0f, exponent = 0.0f;
+};
+
+// The images of `raw` after CLAHE with clip `clahe` (8x8 tiles); unchanged for 0.
+Dataset with_clahe(const Dataset& raw, double clahe) {
+  Dataset ds = raw;
+  if (clahe > 0.0) {
+    auto c = cv::createCLAHE(clahe, cv::Size(8, 8));
+    for (auto& im : ds.images) {
+      cv::Mat o;
+      c->apply(im.gray, o);
+      im.gray = o;
+    }
+  }
+  return ds;
+}
+
+std::vector<std::vector<VoteResult>> grid_votes(const Dataset& raw, const Args& a, std::vector<std::string>* names,
+                                                std::vector<GridConfig>* configs) {
   std::vector<std::vector<VoteResult>> out;
   const int n_cmp = static_cast<int>(raw.comparisons.size());
   for (const double clahe : {0.0, 4.0}) {
-    Dataset ds = raw;
-    if (clahe > 0.0) {
-      auto c = cv::createCLAHE(clahe, cv::Size(8, 8));
-      for (auto& im : ds.images) {
-        cv::Mat o;
-        c->apply(im.gray, o);
-        im.gray = o;
-      }
-    }
+    const Dataset ds = with_clahe(raw, clahe);
     for (const int n : {1000, 3000}) {
       auto det = features::make_detector(a.detector);
       auto ext = features::make_extractor("brief");
@@ -456,6 +476,7 @@ std::vector<std::vector<VoteResult>> grid_votes(const Dataset& raw, const Args& 
             auto& v = out.back();
             parallel_for(n_cmp, a.threads, [&](int k) { v[k] = vote_comparison(ds, ds.comparisons[k], channels, vo); });
             names->push_back(name.str());
+            configs->push_back(GridConfig{clahe, n, ratio, vertical, exponent});
             std::cerr << "  grid " << out.size() << "/32: " << name.str() << "\n";
           }
         }
@@ -495,8 +516,71 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
   if (a.confidence == "auto") kinds = all_confidences();
   else if (parse_confidence(a.confidence, &fixed)) kinds = {fixed};
   const int n_cmp = static_cast<int>(ds.comparisons.size());
+  // --two-way: the reverse of each comparison (query and train swapped; -1 when absent).
+  std::vector<int> reverse(static_cast<std::size_t>(n_cmp), -1);
+  {
+    std::map<std::pair<int, int>, int> by_pair;
+    for (int k = 0; k < n_cmp; ++k) by_pair[{ds.comparisons[k].query, ds.comparisons[k].train}] = k;
+    for (int k = 0; k < n_cmp; ++k) {
+      auto it = by_pair.find({ds.comparisons[k].train, ds.comparisons[k].query});
+      if (it != by_pair.end()) reverse[k] = it->second;
+    }
+  }
+  // The confidence of comparison k, or -2 (below every threshold: failure) when --two-way is on
+  // and the reverse comparison does not estimate the opposite shift.
+  auto score_of = [&](const std::vector<VoteResult>& v, int k, Confidence kind) {
+    if (a.two_way_px >= 0.0f) {
+      const int rev = reverse[k];
+      if (rev < 0 || !v[k].ok || !v[rev].ok || std::fabs(v[k].estimate_px + v[rev].estimate_px) > a.two_way_px) return -2.0;
+    }
+    return confidence(v[k], kind);
+  };
+  auto correct_in = [&](const std::vector<VoteResult>& v, int k) {
+    return v[k].ok && std::fabs(v[k].estimate_px - ds.comparisons[k].truth_dx_px) <= a.tolerance_px;
+  };
+  // The candidate vote set, confidence kind and threshold that keep the most training
+  // comparisons correct with at most max_train_incorrect_pct incorrect (ties: the earlier).
+  struct Selection {
+    std::size_t cand = 0;
+    Confidence kind = Confidence::kShare;
+    Calibration cal;
+  };
+  auto select_on_training = [&](const std::vector<std::vector<VoteResult>>& cands, const std::vector<std::string>& names,
+                                const std::vector<int>& train_cmps, const std::vector<VoteResult>* calib_override,
+                                std::ostringstream* per_kind) {
+    Selection best;
+    best.kind = kinds.front();
+    bool have = false;
+    for (std::size_t ci = 0; ci < cands.size(); ++ci) {
+      const std::vector<VoteResult>& calib = calib_override != nullptr ? *calib_override : cands[ci];
+      std::vector<char> train_correct;
+      for (int k : train_cmps) train_correct.push_back(correct_in(calib, k) ? 1 : 0);
+      for (const Confidence kind : kinds) {
+        std::vector<double> scores;
+        for (int k : train_cmps) scores.push_back(score_of(calib, k, kind));
+        const Calibration cal = calibrate_threshold(scores, train_correct, a.max_train_incorrect_pct / 100.0);
+        if (per_kind != nullptr) {
+          *per_kind << (per_kind->tellp() > 0 ? ", " : "") << "{\"config\": \"" << names[ci] << "\", \"confidence\": \""
+                    << confidence_name(kind) << "\", \"threshold\": " << cal.threshold << ", \"train_correct\": "
+                    << cal.accepted_correct << ", \"train_incorrect\": " << cal.accepted_incorrect << "}";
+        }
+        if (!have || cal.accepted_correct > best.cal.accepted_correct) {
+          best = Selection{ci, kind, cal};
+          have = true;
+        }
+      }
+    }
+    return best;
+  };
+  // --config-grid with grief: each fold picks its voting configuration with BRIEF votes on its
+  // training locations (cheap, nothing evolved), then evolves and votes GRIEF in it.
+  std::vector<std::vector<VoteResult>> grid_brief;
+  std::vector<std::string> grid_names;
+  std::vector<GridConfig> grid_configs;
+  if (a.descriptor == "grief" && a.config_grid) grid_brief = grid_votes(ds, a, &grid_names, &grid_configs);
   std::vector<std::vector<VoteResult>> shared_votes;  // brief only: the same votes for every fold
   std::vector<std::string> shared_names;
+  std::vector<GridConfig> shared_configs;
   r.per_location.assign(ds.locations.size(), Tally{});
   Tally no_threshold;
   std::ostringstream folds, dump;
@@ -506,18 +590,46 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
     std::vector<VoteResult> inner_votes;  // --nested-threshold: training comparisons, inner-fold votes
     std::vector<std::string> fold_names;
     std::ostringstream fold_note;
+    std::vector<int> train_cmps, test_cmps;  // training side: the other locations' comparisons
+    for (int k = 0; k < n_cmp; ++k) (ds.comparisons[k].location == held ? test_cmps : train_cmps).push_back(k);
     if (a.descriptor == "grief") {
+      // The fold's voting configuration: as given, or chosen on the training side (grid).
+      Dataset fold_ds_storage;
+      const Dataset* fold_ds = &ds;
+      std::vector<std::vector<cv::KeyPoint>> fold_kps_storage;
+      const std::vector<std::vector<cv::KeyPoint>>* fold_kps = &kps;
+      Args fold_args = a;
+      VotingOptions fold_vo = vo;
+      std::string fold_name = "as given";
+      if (a.config_grid) {
+        const Selection pick = select_on_training(grid_brief, grid_names, train_cmps, nullptr, nullptr);
+        const GridConfig& g = grid_configs[pick.cand];
+        fold_ds_storage = with_clahe(ds, g.clahe);
+        fold_ds = &fold_ds_storage;
+        auto fold_det = features::make_detector(a.detector);
+        fold_kps_storage.resize(ds.images.size());
+        for (std::size_t i = 0; i < ds.images.size(); ++i) fold_det->detect(fold_ds->images[i].gray, fold_kps_storage[i], g.features);
+        fold_kps = &fold_kps_storage;
+        fold_args.ratio = g.ratio;
+        fold_args.features = g.features;
+        fold_vo.ratio = g.ratio;
+        fold_vo.vertical_bin_width_px = g.vertical_px;
+        fold_vo.weight_exponent = g.exponent;
+        fold_name = grid_names[pick.cand] + " (chosen with BRIEF on the training locations)";
+        std::cerr << "  " << ds.locations[held] << ": " << fold_name << "\n";
+      }
       TrainReport rep;
-      const auto set = evolve_without_location(ds, held, kps, a, rep);
+      const auto set = evolve_without_location(*fold_ds, held, *fold_kps, fold_args, rep);
       fold_note << ", \"fitness\": [" << rep.start_fitness << ", " << rep.final_fitness << "]";
       auto ext = features::make_pair_extractor(set, "grief");
-      const auto grief_fs = describe(ds, kps, *ext, &ext_ms);
+      const auto grief_fs = describe(*fold_ds, *fold_kps, *ext, &ext_ms);
       std::vector<const std::vector<FeatureSet>*> channels = {&grief_fs};
       if (a.with_brief) channels.push_back(&brief_fs);
       fold_votes.assign(1, std::vector<VoteResult>(static_cast<std::size_t>(n_cmp)));
-      fold_names.assign(1, "as given");
-      parallel_for(n_cmp, a.threads,
-                   [&](int k) { fold_votes[0][k] = vote_comparison(ds, ds.comparisons[k], channels, vo); });
+      fold_names.assign(1, fold_name);
+      parallel_for(n_cmp, a.threads, [&](int k) {
+        fold_votes[0][k] = vote_comparison(*fold_ds, fold_ds->comparisons[k], channels, fold_vo);
+      });
       if (a.nested_threshold) {
         // The threshold must be calibrated on scores of comparisons the pair set has not been
         // evolved on, as the held-out location's will be: scored on its own training locations
@@ -540,7 +652,7 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
     } else {
       if (shared_votes.empty()) {
         if (a.config_grid) {
-          shared_votes = grid_votes(ds, a, &shared_names);
+          shared_votes = grid_votes(ds, a, &shared_names, &shared_configs);
         } else {
           std::vector<const std::vector<FeatureSet>*> channels = {&brief_fs};
           shared_votes.emplace_back(static_cast<std::size_t>(n_cmp));
@@ -553,38 +665,12 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
     // Candidates: one vote set per voting configuration (several only with --config-grid).
     const std::vector<std::vector<VoteResult>>& cands = a.descriptor == "grief" ? fold_votes : shared_votes;
     const std::vector<std::string>& cand_names = a.descriptor == "grief" ? fold_names : shared_names;
-    auto correct_in = [&](const std::vector<VoteResult>& v, int k) {
-      return v[k].ok && std::fabs(v[k].estimate_px - ds.comparisons[k].truth_dx_px) <= a.tolerance_px;
-    };
-    // Training side: the other locations' ordered comparisons.
-    std::vector<int> train_cmps, test_cmps;
-    for (int k = 0; k < n_cmp; ++k) (ds.comparisons[k].location == held ? test_cmps : train_cmps).push_back(k);
-    Confidence best_kind = kinds.front();
-    Calibration best_cal;
-    std::size_t best_cand = 0;
-    bool have = false;
     std::ostringstream per_kind;
-    for (std::size_t ci = 0; ci < cands.size(); ++ci) {
-      const std::vector<VoteResult>& calib = inner_votes.empty() ? cands[ci] : inner_votes;
-      std::vector<char> train_correct;
-      for (int k : train_cmps) train_correct.push_back(correct_in(calib, k) ? 1 : 0);
-      for (const Confidence kind : kinds) {
-        std::vector<double> scores;
-        for (int k : train_cmps) scores.push_back(confidence(calib[k], kind));
-        const Calibration cal = calibrate_threshold(scores, train_correct, a.max_train_incorrect_pct / 100.0);
-        per_kind << (per_kind.tellp() > 0 ? ", " : "") << "{\"config\": \"" << cand_names[ci] << "\", \"confidence\": \""
-                 << confidence_name(kind) << "\", \"threshold\": " << cal.threshold
-                 << ", \"train_correct\": " << cal.accepted_correct << ", \"train_incorrect\": " << cal.accepted_incorrect
-                 << "}";
-        // Most training comparisons kept; ties: the earlier candidate.
-        if (!have || cal.accepted_correct > best_cal.accepted_correct) {
-          best_cal = cal;
-          best_kind = kind;
-          best_cand = ci;
-          have = true;
-        }
-      }
-    }
+    const Selection sel = select_on_training(cands, cand_names, train_cmps, inner_votes.empty() ? nullptr : &inner_votes,
+                                             &per_kind);
+    const std::size_t best_cand = sel.cand;
+    const Confidence best_kind = sel.kind;
+    const Calibration best_cal = sel.cal;
     const std::vector<VoteResult>& votes = cands[best_cand];
     auto is_correct = [&](int k) { return correct_in(votes, k); };
     Tally t, raw;
@@ -595,12 +681,12 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
         const Comparison& c = ds.comparisons[k];
         dump << ds.images[c.query].path << ' ' << ds.images[c.train].path << " truth " << c.truth_dx_px
              << " estimate " << (ok ? std::to_string(votes[k].estimate_px) : std::string("none")) << ' '
-             << confidence_name(best_kind) << ' ' << confidence(votes[k], best_kind) << " threshold "
-             << best_cal.threshold << ' ' << (confidence(votes[k], best_kind) > best_cal.threshold ? "accepted" : "failure")
+             << confidence_name(best_kind) << ' ' << score_of(votes, k, best_kind) << " threshold "
+             << best_cal.threshold << ' ' << (score_of(votes, k, best_kind) > best_cal.threshold ? "accepted" : "failure")
              << ' ' << (correct ? "correct" : "wrong") << '\n';
       }
       raw.add(!ok ? Outcome::kFailure : correct ? Outcome::kCorrect : Outcome::kIncorrect);
-      const bool accepted = confidence(votes[k], best_kind) > best_cal.threshold;
+      const bool accepted = score_of(votes, k, best_kind) > best_cal.threshold;
       t.add(!accepted ? Outcome::kFailure : correct ? Outcome::kCorrect : Outcome::kIncorrect);
     }
     r.total.correct += t.correct;
@@ -631,7 +717,7 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
         << ", \"separation_px\": " << vo.separation_px << ", \"clahe\": " << a.clahe << ", \"clahe_tiles\": "
         << a.clahe_tiles << ", \"confidence\": \"" << a.confidence << "\", \"max_train_incorrect_pct\": "
         << a.max_train_incorrect_pct << ", \"generations\": " << (a.descriptor == "grief" ? a.generations : 0)
-        << ", \"with_brief\": " << (a.with_brief ? "true" : "false") << ", \"nested_threshold\": "
+        << ", \"with_brief\": " << (a.with_brief ? "true" : "false") << ", \"two_way_px\": " << a.two_way_px << ", \"nested_threshold\": "
         << (a.nested_threshold ? "true" : "false") << ", \"config_grid\": "
         << (a.config_grid ? "true" : "false") << "}, \"no_threshold\": " << tally_json(no_threshold)
         << ", \"folds\": " << folds.str();
@@ -659,10 +745,20 @@ RunResult run_vote_plain(const Dataset& ds, const Args& a) {
   std::vector<VoteResult> votes(static_cast<std::size_t>(n_cmp));
   const std::vector<const std::vector<FeatureSet>*> channels = {&fs};
   parallel_for(n_cmp, a.threads, [&](int k) { votes[k] = vote_comparison(ds, ds.comparisons[k], channels, vo); });
+  // --two-way: each comparison is also voted the other way round (train as query); it counts
+  // only when that estimate is the opposite shift within two_way_px, else it is a failure.
+  std::vector<char> consistent(static_cast<std::size_t>(n_cmp), 1);
+  if (a.two_way_px >= 0.0f) {
+    parallel_for(n_cmp, a.threads, [&](int k) {
+      const Comparison& c = ds.comparisons[k];
+      const VoteResult back = vote_comparison(ds, Comparison{c.train, c.query, c.location, -c.truth_dx_px}, channels, vo);
+      consistent[k] = back.ok && votes[k].ok && std::fabs(votes[k].estimate_px + back.estimate_px) <= a.two_way_px;
+    });
+  }
   r.per_location.assign(ds.locations.size(), Tally{});
   for (int k = 0; k < n_cmp; ++k) {
     const Comparison& c = ds.comparisons[k];
-    const Outcome o = !votes[k].ok ? Outcome::kFailure
+    const Outcome o = !votes[k].ok || !consistent[k] ? Outcome::kFailure
                       : std::fabs(votes[k].estimate_px - c.truth_dx_px) <= a.tolerance_px ? Outcome::kCorrect
                                                                                            : Outcome::kIncorrect;
     r.total.add(o);
@@ -704,7 +800,8 @@ void print_table(const Dataset& ds, const std::vector<RunResult>& results, const
     std::cout << "Vote: ratio " << a.ratio << ", weight exponent " << a.weight_exponent << ", vertical bin "
               << a.vertical_bin_px << " px, CLAHE " << a.clahe << "/" << a.clahe_tiles << ", confidence "
               << a.confidence << ", training incorrect <= " << a.max_train_incorrect_pct << " %"
-              << (a.nested_threshold ? ", threshold on inner-fold votes" : "") << "\n";
+              << (a.nested_threshold ? ", threshold on inner-fold votes" : "")
+              << (a.two_way_px >= 0.0f ? ", two-way within " + std::to_string(a.two_way_px) + " px" : std::string()) << "\n";
   }
   std::cout << "\n";
   std::cout << "| Detector | Descriptor | Correct % | Incorrect % | Failure % | Thesis (C/I/F %) | ms/image |\n";

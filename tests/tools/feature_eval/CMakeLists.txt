@@ -8,3 +8,8 @@ add_test(NAME feature_eval_nested_threshold_usage
 set_tests_properties(feature_eval_nested_threshold_usage PROPERTIES
                      PASS_REGULAR_EXPRESSION "--nested-threshold needs --method vote --cross-validate --descriptor grief"
                      TIMEOUT 30)
+add_test(NAME feature_eval_two_way_usage
+         COMMAND exabot_feature_eval --dataset ${PROJECT_SOURCE_DIR}/../shared/data/stromovka
+                 --method histogram --descriptor brief --two-way 35)
+set_tests_properties(feature_eval_two_way_usage PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--two-way needs --method vote" TIMEOUT 30)
