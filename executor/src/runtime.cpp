@@ -182,7 +182,8 @@ std::shared_ptr<TopicEntry> Runtime::topic(const std::string& ros_name, const Ty
     return it->second;
   }
   eprosima::fastdds::dds::TopicDataType* support = ops.make_type_support();
-  const bool frames = frames_by_data_sharing() && ops.type_name == kImageTypeName;
+  static const std::string image_type_name = type_ops<sensor_msgs::msg::Image>().type_name;
+  const bool frames = frames_by_data_sharing() && ops.type_name == image_type_name;
   if (frames) support = new BoundedFrameTypeSupport(support, kFrameMaxSerializedBytes);
   dds::TypeSupport type(support);
   type.register_type(participant_);  // idempotent for the same type name

@@ -246,10 +246,10 @@ dds::DataReaderQos to_reader_qos(const QoS& q, bool data_sharing = false);
 // "/camera/image_raw" -> "rt/camera/image_raw"
 std::string dds_topic_name(const std::string& ros_name);
 
-// The frame type that goes by data sharing, and its bound: 8 MiB holds 1920x1080 rgba8
-// (8,294,400 bytes) plus header; larger frames are refused by the writer, not truncated.
-// Each data-sharing writer keeps depth + 1 such slots in /dev/shm (24 MiB for the camera preset).
-inline constexpr const char* kImageTypeName = "sensor_msgs::msg::dds_::Image_";
+// The bound of the frame type (sensor_msgs/Image) that goes by data sharing: 8 MiB holds
+// 1920x1080 rgba8 (8,294,400 bytes) plus header; larger frames are refused by the writer, not
+// truncated. Each data-sharing writer keeps depth + 1 such slots in /dev/shm (24 MiB for the
+// camera preset).
 inline constexpr uint32_t kFrameMaxSerializedBytes = 8u * 1024u * 1024u;
 // Throws TopicNameError when `name` is not a valid ROS 2 topic name.
 void validate_topic_name(const std::string& name, const std::string& where);

@@ -435,11 +435,17 @@ struct GridConfig {
   float ratio = 0.8f, vertical_px = 0.0f, exponent = 0.0f;
 };
 
-// The images of `raw` after CLAHE with clip `clahe` (8x8 tiles); unchanged for 0.
-Dataset with_clahe(const Dataset& raw, double clahe) {
+// --two-way: a comparison and its reverse (same images swapped) agree when both have a mode
+// and their estimates are opposite within max_px.
+bool two_way_consistent(const VoteResult& forward, const VoteResult& backward, float max_px) {
+  return forward.ok && backward.ok && std::fabs(forward.estimate_px + backward.estimate_px) <= max_px;
+}
+
+// The images of `raw` after CLAHE with clip `clahe` on tiles x tiles; unchanged for 0.
+Dataset with_clahe(const Dataset& raw, double clahe, int tiles = 8) {
   Dataset ds = raw;
   if (clahe > 0.0) {
-    auto c = cv::createCLAHE(clahe, cv::Size(8, 8));
+    auto c = cv::createCLAHE(clahe, cv::Size(tiles, tiles));
     for (auto& im : ds.images) {
       cv::Mat o;
       c->apply(im.gray, o);
@@ -531,7 +537,7 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
   auto score_of = [&](const std::vector<VoteResult>& v, int k, Confidence kind) {
     if (a.two_way_px >= 0.0f) {
       const int rev = reverse[k];
-      if (rev < 0 || !v[k].ok || !v[rev].ok || std::fabs(v[k].estimate_px + v[rev].estimate_px) > a.two_way_px) return -2.0;
+      if (rev < 0 || !two_way_consistent(v[k], v[rev], a.two_way_px)) return -2.0;
     }
     return confidence(v[k], kind);
   };
@@ -752,7 +758,7 @@ RunResult run_vote_plain(const Dataset& ds, const Args& a) {
     parallel_for(n_cmp, a.threads, [&](int k) {
       const Comparison& c = ds.comparisons[k];
       const VoteResult back = vote_comparison(ds, Comparison{c.train, c.query, c.location, -c.truth_dx_px}, channels, vo);
-      consistent[k] = back.ok && votes[k].ok && std::fabs(votes[k].estimate_px + back.estimate_px) <= a.two_way_px;
+      consistent[k] = two_way_consistent(votes[k], back, a.two_way_px);
     });
   }
   r.per_location.assign(ds.locations.size(), Tally{});
@@ -835,15 +841,8 @@ void print_table(const Dataset& ds, const std::vector<RunResult>& results, const
 int main(int argc, char** argv) {
   const Args a = parse(argc, argv);
   try {
-    Dataset ds = a.dataset.empty() ? load_pairs_dataset(a.pairs_dataset) : load_grid_dataset(a.dataset);
-    if (a.clahe > 0.0) {
-      auto clahe = cv::createCLAHE(a.clahe, cv::Size(a.clahe_tiles, a.clahe_tiles));
-      for (auto& im : ds.images) {
-        cv::Mat out;
-        clahe->apply(im.gray, out);
-        im.gray = out;
-      }
-    }
+    const Dataset ds = with_clahe(a.dataset.empty() ? load_pairs_dataset(a.pairs_dataset) : load_grid_dataset(a.dataset),
+                                  a.clahe, a.clahe_tiles);
     std::vector<RunResult> results;
     if (a.cross_validate && a.method == "vote") {
       results.push_back(run_vote_cross_validation(ds, a));
