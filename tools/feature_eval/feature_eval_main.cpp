@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -52,6 +53,8 @@ Scores heading estimation from matched features (thesis Ch. 6).
                          (default auto: per fold, the score keeping most training comparisons),
                          --max-train-incorrect PCT (default 0.5: training incorrect <= PCT %),
                          --with-brief (grief: also BRIEF votes in the same histogram);
+                         --chance-votes: peaks scored by votes minus the votes expected from
+                         wrong matches (teach_replay ChanceVotes; default off);
                          --config-grid: each fold also picks the voting configuration from a
                          fixed grid (CLAHE 0/4, 1000/3000 features, ratio 0.8/1.0, 1-D/2-D,
                          exponent 0/0.5) on its training locations (grief: chosen with BRIEF
@@ -92,6 +95,7 @@ struct Args {
   std::string confidence = "auto";
   std::string dump;  // per held-out comparison lines (vote cross-validation)
   bool nested_threshold = false;  // grief vote CV: calibrate on inner-fold votes
+  bool chance_votes = false;      // vote method: peaks by votes minus expected chance votes
   float two_way_px = -1.0f;       // vote CV: >= 0: A->B and B->A must agree within this
   bool with_brief = false, config_grid = false;
   double clahe = 0.0;
@@ -152,6 +156,7 @@ Args parse(int argc, char** argv) {
     else if (f == "--json") a.json = need(i, f);
     else if (f == "--dump") a.dump = need(i, f);
     else if (f == "--nested-threshold") a.nested_threshold = true;
+    else if (f == "--chance-votes") a.chance_votes = true;
     else if (f == "--two-way") a.two_way_px = to_float(f, need(i, f), 0.0f, 10000.0f);
     else if (f == "--weight-exponent") a.weight_exponent = to_float(f, need(i, f), 0.0f, 16.0f);
     else if (f == "--vertical-bin-px") a.vertical_bin_px = to_float(f, need(i, f), 0.0f, 1000.0f);
@@ -397,6 +402,7 @@ VotingOptions voting_options(const Args& a) {
   vo.bin_width_px = static_cast<float>(a.bin_width);
   vo.vertical_bin_width_px = a.vertical_bin_px;
   vo.separation_px = a.separation_px;
+  vo.subtract_chance_votes = a.chance_votes;
   return vo;
 }
 
@@ -405,13 +411,16 @@ VotingOptions voting_options(const Args& a) {
 VoteResult vote_comparison(const Dataset& ds, const Comparison& c, const std::vector<const std::vector<FeatureSet>*>& channels,
                            const VotingOptions& vo) {
   std::vector<Vote> votes;
+  std::optional<teach_replay::ChanceVotes> chance;
+  if (vo.subtract_chance_votes) chance.emplace(vo.replay_config());
   for (const auto* fs : channels) {
     const auto v = collect_votes((*fs)[c.query].kps, (*fs)[c.query].descriptors, (*fs)[c.train].kps,
                                  (*fs)[c.train].descriptors, vo);
+    if (chance) add_chance(*chance, v, (*fs)[c.train].kps);
     votes.insert(votes.end(), v.begin(), v.end());
   }
   (void)ds;
-  return vote(votes, vo);
+  return vote(votes, vo, chance ? &chance->expected() : nullptr);
 }
 
 std::vector<FeatureSet> describe(const Dataset& ds, const std::vector<std::vector<cv::KeyPoint>>& kps,
@@ -725,7 +734,8 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
         << a.max_train_incorrect_pct << ", \"generations\": " << (a.descriptor == "grief" ? a.generations : 0)
         << ", \"with_brief\": " << (a.with_brief ? "true" : "false") << ", \"two_way_px\": " << a.two_way_px << ", \"nested_threshold\": "
         << (a.nested_threshold ? "true" : "false") << ", \"config_grid\": "
-        << (a.config_grid ? "true" : "false") << "}, \"no_threshold\": " << tally_json(no_threshold)
+        << (a.config_grid ? "true" : "false") << ", \"chance_votes\": " << (a.chance_votes ? "true" : "false")
+        << "}, \"no_threshold\": " << tally_json(no_threshold)
         << ", \"folds\": " << folds.str();
   r.extra_json = extra.str();
   r.ms_per_image = (det_ms + ext_ms) / std::max<std::size_t>(1, ds.images.size());
@@ -770,6 +780,8 @@ RunResult run_vote_plain(const Dataset& ds, const Args& a) {
     r.total.add(o);
     r.per_location[c.location].add(o);
   }
+  r.extra_json = "\"vote\": {\"two_way_px\": " + std::to_string(a.two_way_px) +
+                 ", \"chance_votes\": " + (a.chance_votes ? "true" : "false") + "}";
   return r;
 }
 

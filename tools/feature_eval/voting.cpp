@@ -19,6 +19,7 @@ teach_replay::ReplayConfig VotingOptions::replay_config() const {
   c.vertical_bin_width_px = vertical_bin_width_px;
   c.vertical_bins = vertical_bins;
   c.peak_by_window = peak_by_window;
+  c.subtract_chance_votes = subtract_chance_votes;
   return c;
 }
 
@@ -43,6 +44,8 @@ std::vector<Vote> collect_votes(const std::vector<cv::KeyPoint>& q_kps, const cv
     Vote v;
     v.dx_px = t_kps[static_cast<std::size_t>(m.best_index)].pt.x - q_kps[static_cast<std::size_t>(i)].pt.x;
     v.dy_px = t_kps[static_cast<std::size_t>(m.best_index)].pt.y - q_kps[static_cast<std::size_t>(i)].pt.y;
+    v.anchor_x_px = q_kps[static_cast<std::size_t>(i)].pt.x;
+    v.anchor_y_px = q_kps[static_cast<std::size_t>(i)].pt.y;
     if (options.weight_exponent > 0.0f) {
       const float base = m.second_distance > 0
                              ? 1.0f - static_cast<float>(m.best_distance) / static_cast<float>(m.second_distance)
@@ -54,11 +57,22 @@ std::vector<Vote> collect_votes(const std::vector<cv::KeyPoint>& q_kps, const cv
   return votes;
 }
 
-VoteResult vote(const std::vector<Vote>& votes, const VotingOptions& options) {
+void add_chance(teach_replay::ChanceVotes& chance, const std::vector<Vote>& votes,
+                const std::vector<cv::KeyPoint>& train_kps) {
+  chance.set_candidates(train_kps, +1);  // dx = x_train - x_query: a wrong match picks some train x
+  for (const Vote& v : votes) chance.add(v.anchor_x_px, v.anchor_y_px, v.dx_px, v.dy_px, v.weight);
+}
+
+VoteResult vote(const std::vector<Vote>& votes, const VotingOptions& options, const std::vector<float>* chance) {
   const teach_replay::ReplayConfig config = options.replay_config();
+  if (options.subtract_chance_votes && chance == nullptr) {
+    throw std::invalid_argument("vote: subtract_chance_votes needs the chance votes (add_chance)");
+  }
+  const bool use_chance = options.subtract_chance_votes;
   teach_replay::DisplacementHistogram h(config);
   h.reserve(votes.size());
   for (const Vote& v : votes) h.add(v.dx_px, v.dy_px, v.weight);
+  if (use_chance) h.set_chance(*chance);
   const teach_replay::ModeEstimate m = h.estimate();
   VoteResult r;
   r.ok = m.valid;
@@ -67,6 +81,7 @@ VoteResult vote(const std::vector<Vote>& votes, const VotingOptions& options) {
   r.window_votes = m.window_votes;
   r.total_weight = m.total_weight;
   r.window_weight = m.window_weight;
+  r.chance_weight = m.chance_weight;
   if (m.peak_bin < 0) return r;
   // Second peak: the same box score as the windowed peak (cells within the mode window), over
   // cells whose dx centre is farther than separation_px from the peak's.
@@ -90,7 +105,11 @@ VoteResult vote(const std::vector<Vote>& votes, const VotingOptions& options) {
   const int rx = std::max(0, static_cast<int>(config.mode_window_px / config.bin_width_px));
   const int ry = two_d ? std::max(0, static_cast<int>(config.mode_window_px / config.vertical_bin_width_px)) : 0;
   const float peak_centre = h.bin_centre_px(m.peak_bin);
+  if (use_chance) {
+    for (std::size_t i = 0; i < grid.size(); ++i) grid[i] -= (*chance)[i];
+  }
   float second = 0.0f;
+  bool any = false;
   for (int vb = 0; vb < nv; ++vb) {
     for (int b = 0; b < nb; ++b) {
       if (std::abs(h.bin_centre_px(b) - peak_centre) <= options.separation_px) continue;
@@ -100,7 +119,9 @@ VoteResult vote(const std::vector<Vote>& votes, const VotingOptions& options) {
           s += grid[static_cast<std::size_t>(y * nb + x)];
         }
       }
-      second = std::max(second, s);
+      // Without chance the scores are >= 0 and 0 stands for "no second peak", as before.
+      second = any ? std::max(second, s) : (use_chance ? s : std::max(0.0f, s));
+      any = true;
     }
   }
   r.second_weight = second;
@@ -141,9 +162,11 @@ double confidence(const VoteResult& r, Confidence c) {
     case Confidence::kWeightShare:
       return r.total_weight > 0.0f ? static_cast<double>(r.window_weight) / r.total_weight : 0.0;
     case Confidence::kMargin:
-      return static_cast<double>(r.window_weight) - static_cast<double>(r.second_weight);
-    case Confidence::kRelMargin:
-      return r.window_weight > 0.0f ? 1.0 - static_cast<double>(r.second_weight) / r.window_weight : 0.0;
+      return static_cast<double>(r.window_weight - r.chance_weight) - static_cast<double>(r.second_weight);
+    case Confidence::kRelMargin: {
+      const double peak = static_cast<double>(r.window_weight - r.chance_weight);
+      return peak > 0.0 ? 1.0 - static_cast<double>(r.second_weight) / peak : 0.0;
+    }
   }
   return -1.0;
 }

@@ -148,12 +148,19 @@ teach_replay::ModeEstimate combined_mode(const std::vector<teach_replay::Segment
                                          teach_replay::DisplacementHistogram& scratch) {
   if (replayers.size() == 1) return replayers.front().histogram().estimate();
   scratch.reset();
+  const teach_replay::ReplayConfig& config = replayers.front().config();
+  const bool chance = config.subtract_chance_votes;
+  teach_replay::ChanceVotes chance_votes(config);
   for (std::size_t c = 0; c < replayers.size() && c < frame.size(); ++c) {
+    if (chance) chance_votes.set_candidates(frame[c]->keypoints, -1);  // as SegmentReplayer
     for (const auto& corr : replayers[c].correspondences()) {
       const float dy = corr.predicted_px.y - frame[c]->keypoints[corr.feature].pt.y;
-      scratch.add(corr.difference_px, dy, corr.weight);
+      if (scratch.add(corr.difference_px, dy, corr.weight) && chance) {
+        chance_votes.add(corr.predicted_px.x, corr.predicted_px.y, corr.difference_px, dy, corr.weight);
+      }
     }
   }
+  if (chance) scratch.set_chance(chance_votes.expected());
   return scratch.estimate();
 }
 

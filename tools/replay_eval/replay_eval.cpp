@@ -58,6 +58,8 @@ options:
   --vertical-bin-px PX      2-D (dx, dy) voting with this vertical cell size (default 0 =
                             off, thesis 1-D); --vertical-bins N cells (default 15)
   --peak-by-window          choose the histogram peak by its +-window votes (default off)
+  --chance-votes            choose the peak by votes minus the votes expected from wrong
+                            matches (teach_replay ChanceVotes; default off)
   --vote-weight W           none (default, thesis) | ratio (w = 1 - best/second Hamming
                             distance, a soft ratio test) | distance (w = 1 - best/S)
   --weight-scale-bits S     distance weighting: S bits give weight 0 (default 128)
@@ -89,6 +91,7 @@ struct Options {
   float max_vertical_px = -1.0F;
   bool mutual_check = false;
   bool peak_by_window = false;
+  bool chance_votes = false;
   float vertical_bin_px = 0.0F;
   int vertical_bins = 15;
   double visibility_margin_m = 0.0;
@@ -121,6 +124,10 @@ Options parse(int argc, char** argv) {
     }
     if (a == "--peak-by-window") {
       o.peak_by_window = true;
+      continue;
+    }
+    if (a == "--chance-votes") {
+      o.chance_votes = true;
       continue;
     }
     if (a == "--mutual-check") {
@@ -197,6 +204,7 @@ teach_replay::ReplayConfig replay_config_of(const Options& o) {
   c.vertical_bin_width_px = o.vertical_bin_px;
   c.vertical_bins = o.vertical_bins;
   c.peak_by_window = o.peak_by_window;
+  c.subtract_chance_votes = o.chance_votes;
   c.vote_weight = o.vote_weight == "ratio"      ? teach_replay::VoteWeight::kRatio
                   : o.vote_weight == "distance" ? teach_replay::VoteWeight::kDistance
                                                 : teach_replay::VoteWeight::kNone;
@@ -463,6 +471,7 @@ int run(const Options& o) {
        << ",\n  \"vertical_bin_px\": " << json_number(o.vertical_bin_px)
        << ",\n  \"vertical_bins\": " << o.vertical_bins
        << ",\n  \"peak_by_window\": " << (o.peak_by_window ? "true" : "false")
+       << ",\n  \"chance_votes\": " << (o.chance_votes ? "true" : "false")
        << ",\n  \"vote_weight\": \"" << o.vote_weight << "\""
        << ",\n  \"weight_scale_bits\": " << json_number(o.weight_scale_bits)
        << ",\n  \"weight_exponent\": " << json_number(o.weight_exponent)

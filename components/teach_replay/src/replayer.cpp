@@ -21,7 +21,7 @@ const char* to_string(ReplayStatus status) {
   return "unknown";
 }
 
-SegmentReplayer::SegmentReplayer(const ReplayConfig& config) : config_(config), histogram_(config) {}
+SegmentReplayer::SegmentReplayer(const ReplayConfig& config) : config_(config), histogram_(config), chance_(config) {}
 
 float vote_weight(const ReplayConfig& config, int best_distance, int second_distance) {
   float w = 1.0F;
@@ -129,11 +129,17 @@ ReplayResult SegmentReplayer::process(const std::vector<cv::KeyPoint>& keypoints
     feature_best_landmark_.assign(n_features, 0);
     candidates_.clear();
   }
+  const bool chance = config_.subtract_chance_votes;
+  if (chance) {
+    chance_.reset();
+    chance_.set_candidates(keypoints, -1);  // difference = p - u: a wrong match picks some u
+  }
   auto vote = [&](std::uint32_t landmark, std::uint32_t feature, const cv::Point2f& p, float weight) {
     const float difference = p.x - keypoints[feature].pt.x;
     ++result.matched_landmarks;
     if (lower_rows && keypoints[feature].pt.y >= config_.lower_rows_from_px) weight *= config_.lower_rows_weight;
-    histogram_.add(difference, p.y - keypoints[feature].pt.y, weight);
+    const float dy = p.y - keypoints[feature].pt.y;
+    if (histogram_.add(difference, dy, weight) && chance) chance_.add(p.x, p.y, difference, dy, weight);
     correspondences_.push_back(Correspondence{original_index_[landmark], feature, p, difference, weight});
   };
   for (std::size_t i = 0; i < n; ++i) {
@@ -176,6 +182,7 @@ ReplayResult SegmentReplayer::process(const std::vector<cv::KeyPoint>& keypoints
       if (feature_best_landmark_[cand.feature] == cand.landmark) vote(cand.landmark, cand.feature, cand.predicted, weights[c]);
     }
   }
+  if (chance) histogram_.set_chance(chance_.expected());
   result.mode = histogram_.estimate();
   if (result.active_landmarks == 0) return finish(ReplayStatus::kNoActiveLandmarks);
   return finish(result.mode.valid ? ReplayStatus::kOk : ReplayStatus::kNoMode);

@@ -156,6 +156,25 @@ TEST_F(ReplayOnRealImage, GivenSoftRatioWeightsWithoutAHardTestThenTheShiftIsSti
   }
 }
 
+TEST_F(ReplayOnRealImage, GivenChanceVotesThenTheShiftIsRecoveredAndTheExpectedChanceIsAccounted) {
+  ReplayConfig c;
+  c.ratio = 1.0F;  // every landmark votes: most votes are then chance votes
+  c.vote_weight = VoteWeight::kRatio;
+  c.vertical_bin_width_px = 20.0F;
+  c.peak_by_window = true;
+  c.subtract_chance_votes = true;
+  SegmentReplayer replayer(c);
+  replayer.set_segment(segment_);
+  for (double dx : {-120.0, 200.0}) {
+    const auto f = extract(shifted(gray_, dx, -5.0));
+    const ReplayResult r = replayer.process(f.keypoints, f.descriptors, 0.5);
+    ASSERT_EQ(r.status, ReplayStatus::kOk) << "dx " << dx;
+    EXPECT_NEAR(-r.mode.mode_px, dx, 3.0) << "dx " << dx;
+    EXPECT_GT(r.mode.chance_weight, 0.0F) << "dx " << dx;
+    EXPECT_LT(r.mode.chance_weight, 0.5F * r.mode.window_weight) << "dx " << dx;
+  }
+}
+
 TEST_F(ReplayOnRealImage, GivenAPastDeadlineThenOneBlockOfTheStrongestLandmarksStillGivesAMode) {
   // Give half of the landmarks k = 5 so that the order by k is visible.
   for (std::size_t i = 0; i < segment_.landmarks.size(); i += 2) segment_.landmarks[i].count = 5;

@@ -122,6 +122,36 @@ TEST(Vote, WeightsDecideThePeak) {
   EXPECT_NEAR(r.second_weight, 1.0f, 1e-5);
 }
 
+TEST(Vote, ChanceVotesMovePeakAndMarginAndAreRequiredWhenSwitchedOn) {
+  // 12 votes at dx 0 and 10 at dx +200, all anchored at x 500; the train image's features lie
+  // at x 480..520 (so a chance vote falls at dx -20..+20) plus 10 near x 700.
+  auto v = votes_at(0.f, 0.f, 12);
+  const auto far = votes_at(200.f, 0.f, 10);
+  v.insert(v.end(), far.begin(), far.end());
+  for (auto& x : v) {
+    x.anchor_x_px = 500.f;
+    x.anchor_y_px = 100.f;
+  }
+  std::vector<cv::KeyPoint> train;
+  for (int x = 480; x < 520; ++x) train.emplace_back(static_cast<float>(x), 100.f, 7.f);
+  for (int x = 695; x < 705; ++x) train.emplace_back(static_cast<float>(x), 100.f, 7.f);
+  fe::VotingOptions o;
+  EXPECT_NEAR(fe::vote(v, o).estimate_px, 0.f, 3.f);  // raw votes: 12 > 10
+  o.subtract_chance_votes = true;
+  EXPECT_THROW(fe::vote(v, o), std::invalid_argument);
+  exabot::teach_replay::ChanceVotes chance(o.replay_config());
+  fe::add_chance(chance, v, train);
+  const fe::VoteResult r = fe::vote(v, o, &chance.expected());
+  ASSERT_TRUE(r.ok);
+  // 80 % of each vote's chance weight lies within +-20 px of 0, 20 % near +200.
+  EXPECT_NEAR(r.estimate_px, 200.f, 3.f);
+  EXPECT_NEAR(r.chance_weight, 0.2f * 22.f, 1e-3f);
+  // The window at 0 now scores 12 - 17.6 < 0; an empty window far away scores 0, the best
+  // separated score, so the margin is the peak's excess 10 - 4.4.
+  EXPECT_NEAR(r.second_weight, 0.f, 1e-3f);
+  EXPECT_NEAR(fe::confidence(r, fe::Confidence::kMargin), 10.f - 4.4f, 1e-3);
+}
+
 TEST(Vote, NoVotesNoMode) {
   const fe::VoteResult r = fe::vote({}, fe::VotingOptions{});
   EXPECT_FALSE(r.ok);

@@ -44,6 +44,9 @@ struct ReplayConfig {
   bool peak_by_window = false;         // pick the peak by the votes within mode_window_px of a
                                        // cell centre instead of the cell's own votes (our
                                        // extension; false = thesis "highest bin")
+  bool subtract_chance_votes = false;  // choose the peak by votes minus the votes expected from
+                                       // wrong matches (histogram.hpp, ChanceVotes; our
+                                       // extension; false = thesis raw votes)
   int min_votes = 1;                   // fewer votes in the window -> no mode; [1, 100000]
   unsigned min_landmark_count = 1;     // landmarks with k below are ignored; [1, 1000]; 1 = thesis
   float max_vertical_difference_px = -1.0F;  // reject pairs whose predicted and current y differ

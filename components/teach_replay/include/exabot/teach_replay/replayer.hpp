@@ -83,6 +83,7 @@ class SegmentReplayer {
  private:
   ReplayConfig config_;
   DisplacementHistogram histogram_;
+  ChanceVotes chance_;  // used when config_.subtract_chance_votes
   bool has_segment_ = false;
   double length_m_ = 0.0;
   double azimuth_rad_ = 0.0;
