@@ -14,4 +14,5 @@ exabot_add_library(exabot_features STATIC
 # The pair sets are data files compiled in (src/pair_sets.cpp #includes them).
 target_include_directories(exabot_features PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/data ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set_property(SOURCE src/pair_sets.cpp APPEND PROPERTY OBJECT_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/data/brief_pairs.inc ${CMAKE_CURRENT_SOURCE_DIR}/data/grief_pairs.inc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/data/brief_pairs.inc ${CMAKE_CURRENT_SOURCE_DIR}/data/grief_pairs.inc
+  ${CMAKE_CURRENT_SOURCE_DIR}/data/grief_vote_pairs.inc)

@@ -1,6 +1,7 @@
 #include "dataset.hpp"
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -189,5 +190,18 @@ void parallel_for(int n, int threads, const std::function<void(int)>& fn) {
   for (auto& th : pool) th.join();
 }
 
+
+Dataset with_clahe(const Dataset& raw, double clahe, int tiles) {
+  Dataset ds = raw;
+  if (clahe > 0.0) {
+    auto c = cv::createCLAHE(clahe, cv::Size(tiles, tiles));
+    for (auto& im : ds.images) {
+      cv::Mat o;
+      c->apply(im.gray, o);
+      im.gray = o;
+    }
+  }
+  return ds;
+}
 
 }  // namespace exabot::feature_eval

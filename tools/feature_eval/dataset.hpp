@@ -47,6 +47,8 @@ Dataset load_grid_dataset(const std::string& dir);
 // A folder laid out like shared/data/season_pair: season_00/*.jpg|png (reference) and season_01/
 // with displacements.txt ("dx dy" per frame); frame i of season_00 against frame i of season_01.
 Dataset load_pairs_dataset(const std::string& dir);
+// The images of `raw` after OpenCV CLAHE with clip `clahe` on tiles x tiles; unchanged for 0.
+Dataset with_clahe(const Dataset& raw, double clahe, int tiles = 8);
 
 struct FeatureSet {
   std::vector<cv::KeyPoint> kps;  // in detection order (decreasing response)

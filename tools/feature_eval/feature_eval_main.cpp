@@ -450,20 +450,6 @@ bool two_way_consistent(const VoteResult& forward, const VoteResult& backward, f
   return forward.ok && backward.ok && std::fabs(forward.estimate_px + backward.estimate_px) <= max_px;
 }
 
-// The images of `raw` after CLAHE with clip `clahe` on tiles x tiles; unchanged for 0.
-Dataset with_clahe(const Dataset& raw, double clahe, int tiles = 8) {
-  Dataset ds = raw;
-  if (clahe > 0.0) {
-    auto c = cv::createCLAHE(clahe, cv::Size(tiles, tiles));
-    for (auto& im : ds.images) {
-      cv::Mat o;
-      c->apply(im.gray, o);
-      im.gray = o;
-    }
-  }
-  return ds;
-}
-
 std::vector<std::vector<VoteResult>> grid_votes(const Dataset& raw, const Args& a, std::vector<std::string>* names,
                                                 std::vector<GridConfig>* configs) {
   std::vector<std::vector<VoteResult>> out;

@@ -21,6 +21,8 @@ Evolves the 256 BRIEF comparison pairs on all ordered month pairs of the data se
   --ratio R            ratio test of the matching to evolve for (default 0.8; 1.0: nearest
                        neighbours without the ratio test)
   --threads N          worker threads (default 2)
+  --clahe CLIP         OpenCV CLAHE with this clip limit on every image first, as the vote
+                       configuration uses (default 0 = off); --clahe-tiles N grid (default 8)
   --calibrate-e PCT    also print the histogram margin e that keeps the training comparisons'
                        incorrect rate at most PCT/2 % with the evolved set (default 1)
   --help               this text
@@ -43,6 +45,8 @@ int main(int argc, char** argv) {
   std::string dataset, out;
   int exclude = 0, features_n = 500;
   float calibrate_pct = 1.0f;
+  double clahe = 0.0;
+  int clahe_tiles = 8;
   TrainOptions to;
   for (int i = 1; i < argc; ++i) {
     const std::string f = argv[i];
@@ -62,6 +66,13 @@ int main(int argc, char** argv) {
     else if (f == "--threads") to.threads = to_int(f, need());
     else if (f == "--calibrate-e") calibrate_pct = std::strtof(need().c_str(), nullptr);
     else if (f == "--ratio") to.ratio = std::strtof(need().c_str(), nullptr);
+    else if (f == "--clahe") {
+      const std::string v = need();
+      char* end = nullptr;
+      clahe = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end || !(clahe >= 0.0 && clahe <= 100.0)) usage_error("--clahe '" + v + "': expected a clip limit in [0, 100]");
+    }
+    else if (f == "--clahe-tiles") clahe_tiles = std::max(1, to_int(f, need()));
     else usage_error("unknown argument '" + f + "'");
   }
   if (dataset.empty()) usage_error("--dataset DIR is required");
@@ -69,7 +80,7 @@ int main(int argc, char** argv) {
   to.features_per_image = features_n;
   try {
     to.validate();
-    const Dataset ds = load_grid_dataset(dataset);
+    const Dataset ds = with_clahe(load_grid_dataset(dataset), clahe, clahe_tiles);
     std::vector<int> locs;
     for (int l = 0; l < static_cast<int>(ds.locations.size()); ++l) {
       if (ds.locations[l] != "location " + std::to_string(exclude)) locs.push_back(l);

@@ -92,7 +92,9 @@ FeatureExtractor::FeatureExtractor(const std::string& detector, const std::strin
       dc.star_line_threshold_binarized = static_cast<float>(options.star_line_threshold_binarized);
     }
     impl_->detector = features::make_detector(detector, dc);
-    impl_->extractor = features::make_extractor(extractor);
+    features::ExtractorConfig ec;
+    ec.grief_pairs_file = options.grief_pairs_file;
+    impl_->extractor = features::make_extractor(extractor, ec);
   } catch (const std::exception& e) {
     throw UsageError(std::string("features: ") + e.what());
   }

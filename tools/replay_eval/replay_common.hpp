@@ -42,6 +42,7 @@ struct ExtractOptions {
   int star_max_size_px = -1;
   double star_line_threshold_projected = -1.0;
   double star_line_threshold_binarized = -1.0;
+  std::string grief_pairs_file;  // non-empty: the pair set of extractor "grief" (exabot_features)
 };
 
 class FeatureExtractor {

@@ -58,6 +58,10 @@ options:
   --vertical-bin-px PX      2-D (dx, dy) voting with this vertical cell size (default 0 =
                             off, thesis 1-D); --vertical-bins N cells (default 15)
   --peak-by-window          choose the histogram peak by its +-window votes (default off)
+  --no-tracking             teach a keyframe map: every feature of every teach frame its own
+                            landmark (TeachConfig::track_landmarks false; default: thesis
+                            tracking). Frames are replayed at their teach distances, so no
+                            visibility margin is needed here
   --chance-votes            choose the peak by votes minus the votes expected from wrong
                             matches (teach_replay ChanceVotes; default off)
   --vote-weight W           none (default, thesis) | ratio (w = 1 - best/second Hamming
@@ -68,6 +72,7 @@ options:
   --lower-rows-weight W     W in [0, 1] (default off / 1)
   --extractor2 NAME         a second extractor (e.g. grief with brief): its own map and
                             matching, all votes in one histogram (default none)
+  --grief-pairs FILE        pair set for the grief extractor (default: the shipped set)
   --clahe CLIP              CLAHE with this clip limit before detection (default 0 = off);
                             --clahe-tiles N grid (default 8)
   --describe-blur SIGMA     Gaussian blur of the image the descriptor sees (default 0 = off)
@@ -92,6 +97,7 @@ struct Options {
   bool mutual_check = false;
   bool peak_by_window = false;
   bool chance_votes = false;
+  bool no_tracking = false;
   float vertical_bin_px = 0.0F;
   int vertical_bins = 15;
   double visibility_margin_m = 0.0;
@@ -124,6 +130,10 @@ Options parse(int argc, char** argv) {
     }
     if (a == "--peak-by-window") {
       o.peak_by_window = true;
+      continue;
+    }
+    if (a == "--no-tracking") {
+      o.no_tracking = true;
       continue;
     }
     if (a == "--chance-votes") {
@@ -160,6 +170,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--lower-rows-from") o.lower_rows_from_px = static_cast<float>(parse_number(a, v));
     else if (a == "--lower-rows-weight") o.lower_rows_weight = static_cast<float>(parse_number(a, v));
     else if (a == "--extractor2") o.extractor2 = v;
+    else if (a == "--grief-pairs") o.extract.grief_pairs_file = v;
     else if (a == "--clahe") o.extract.clahe_clip = parse_number(a, v);
     else if (a == "--clahe-tiles") o.extract.clahe_tiles = static_cast<int>(parse_number(a, v));
     else if (a == "--describe-blur") o.extract.describe_blur_sigma = parse_number(a, v);
@@ -249,6 +260,7 @@ int run_stromovka(const Options& o) {
   teach_replay::DisplacementHistogram combined(replay_config);
   teach_replay::TeachConfig teach_config;
   teach_config.ratio = o.ratio;
+  teach_config.track_landmarks = !o.no_tracking;
   int within = 0, failures = 0, total = 0;
   std::vector<double> abs_errors;
   std::string per_location;
@@ -343,6 +355,7 @@ int run(const Options& o) {
 
   teach_replay::TeachConfig teach_config;
   teach_config.ratio = o.ratio;
+  teach_config.track_landmarks = !o.no_tracking;
   teach_config.validate();
   const teach_replay::ReplayConfig replay_config = replay_config_of(o);
 
@@ -472,6 +485,8 @@ int run(const Options& o) {
        << ",\n  \"vertical_bins\": " << o.vertical_bins
        << ",\n  \"peak_by_window\": " << (o.peak_by_window ? "true" : "false")
        << ",\n  \"chance_votes\": " << (o.chance_votes ? "true" : "false")
+       << ",\n  \"track_landmarks\": " << (o.no_tracking ? "false" : "true")
+       << ",\n  \"grief_pairs\": \"" << (o.extract.grief_pairs_file.empty() ? "shipped" : o.extract.grief_pairs_file) << "\""
        << ",\n  \"vote_weight\": \"" << o.vote_weight << "\""
        << ",\n  \"weight_scale_bits\": " << json_number(o.weight_scale_bits)
        << ",\n  \"weight_exponent\": " << json_number(o.weight_exponent)

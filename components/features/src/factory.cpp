@@ -25,7 +25,7 @@ void ExtractorConfig::validate() const {}
 
 std::vector<std::string> detector_names() { return {"star", "usurf", "sift", "orb", "brisk", "fast"}; }
 std::vector<std::string> extractor_names() {
-  return {"brief", "brief16", "brief64", "grief", "usurf", "sift", "orb", "brisk"};
+  return {"brief", "brief16", "brief64", "grief", "grief_vote", "usurf", "sift", "orb", "brisk"};
 }
 
 std::unique_ptr<Detector> make_detector(const std::string& name, const DetectorConfig& config) {
@@ -48,9 +48,10 @@ std::unique_ptr<Extractor> make_extractor(const std::string& name, const Extract
                                                                : load_pair_set(config.grief_pairs_file),
                                name);
   }
+  if (name == "grief_vote") return make_pair_extractor(grief_vote_pairs_builtin(), name);
   if (name == "usurf" || name == "surf") return std::make_unique<detail::UsurfExtractor>();
   if (name == "sift" || name == "orb" || name == "brisk") return std::make_unique<detail::OpenCvExtractor>(name);
-  throw ConfigError("extractor name '" + name + "': unknown (brief, brief16, brief64, grief, usurf, sift, orb, brisk)");
+  throw ConfigError("extractor name '" + name + "': unknown (brief, brief16, brief64, grief, grief_vote, usurf, sift, orb, brisk)");
 }
 
 namespace detail {

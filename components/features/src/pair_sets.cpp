@@ -1,6 +1,6 @@
 // Pair sets as data: BRIEF's fixed-seed tests (data/brief_pairs.inc, generated once by
-// data/generate_brief_pairs.py) and the shipped GRIEF set (data/grief_pairs.inc, written by
-// exabot_train_grief). Both are compiled in so descriptors never depend on files at run time.
+// data/generate_brief_pairs.py) and the shipped GRIEF sets (data/grief_pairs.inc and
+// data/grief_vote_pairs.inc, written by exabot_train_grief). Both are compiled in so descriptors never depend on files at run time.
 #include "detectors.hpp"
 
 #include <cstdio>
@@ -19,8 +19,12 @@ constexpr PairTest kBriefPairs[] = {
 constexpr PairTest kGriefPairs[] = {
 #include "grief_pairs.inc"
 };
+constexpr PairTest kGriefVotePairs[] = {
+#include "grief_vote_pairs.inc"
+};
 static_assert(sizeof(kBriefPairs) / sizeof(kBriefPairs[0]) == 512, "brief_pairs.inc must hold 512 tests");
 static_assert(sizeof(kGriefPairs) / sizeof(kGriefPairs[0]) == 256, "grief_pairs.inc must hold 256 tests");
+static_assert(sizeof(kGriefVotePairs) / sizeof(kGriefVotePairs[0]) == 256, "grief_vote_pairs.inc must hold 256 tests");
 
 }  // namespace
 
@@ -32,6 +36,7 @@ PairSet brief_pairs(int bytes) {
 }
 
 PairSet grief_pairs_builtin() { return PairSet(std::begin(kGriefPairs), std::end(kGriefPairs)); }
+PairSet grief_vote_pairs_builtin() { return PairSet(std::begin(kGriefVotePairs), std::end(kGriefVotePairs)); }
 
 PairSet load_pair_set(const std::string& path) {
   std::ifstream in(path);

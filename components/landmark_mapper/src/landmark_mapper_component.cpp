@@ -38,6 +38,10 @@ class LandmarkMapper : public Component {
     teach.ratio = static_cast<float>(ctx.declare<double>("ratio", 0.8, {"", "ratio test: best < ratio x second (thesis 5.3.3)", 0.01, 1.0}));
     teach.min_count_to_keep = static_cast<unsigned>(ctx.declare<int64_t>("min_count_to_keep", 1,
         {"frames", "landmarks seen in fewer frames are not stored", 1, 1000}));
+    teach.track_landmarks = ctx.declare<bool>("track_landmarks", true,
+        {"", "track landmarks across frames (thesis); false: keyframe map, every feature its own landmark"});
+    teach.keyframe_spacing_m = ctx.declare<double>("keyframe_spacing_m", 0.0,
+        {"m", "frames nearer than this to the last processed one are skipped (0: every frame)", 0.0, 100.0});
     input_ = std::make_unique<landmark_shell::FrameInput>(
         ctx, landmark_shell::FrameInput::Texts{"keypoint detector (thesis: STAR)", "32-byte binary descriptor (thesis: BRIEF)"});
     try {
@@ -86,6 +90,11 @@ class LandmarkMapper : public Component {
       // it would get a negative distance f, which no landmark may have.
       ++skipped_;
       publish_status("before_segment", &msg->header().stamp());
+      return;
+    }
+    if (!mapper_->keyframe_due(pose.odometer_m)) {
+      ++frames_;
+      publish_status("keyframe_skipped", &msg->header().stamp());  // nearer than keyframe_spacing_m
       return;
     }
     input_->extract();

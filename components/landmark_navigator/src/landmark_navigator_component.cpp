@@ -63,6 +63,8 @@ class LandmarkNavigator : public Component {
     r.vertical_bin_width_px = static_cast<float>(ctx.declare<double>("vertical_bin_width_px", 0.0, {"px", "2-D voting cell height (extension; 0 = thesis 1-D)", 0.0, 1000.0}));
     r.peak_by_window = ctx.declare<bool>("peak_by_window", false, {"", "peak by votes within mode_window_px (extension; false = thesis)"});
     r.mutual_check = ctx.declare<bool>("mutual_check", false, {"", "cross-check matches (extension; false = thesis)"});
+    r.visibility_margin_m = ctx.declare<double>("visibility_margin_m", 0.0,
+        {"m", "landmarks active within this of their [f, g] (keyframe maps: >= half the keyframe spacing)", 0.0, 100.0});
     nc.forward_speed_mps = ctx.declare<double>("forward_speed_mps", 0.2, {"m/s", "speed while following a segment", 0.01, 1.3});
     nc.steering_gain_radps_per_px = ctx.declare<double>("steering_gain_radps_per_px", 0.002, {"rad/s/px", "c of omega = c * mode", 0.0, 1.0});
     nc.max_angular_speed_radps = ctx.declare<double>("max_angular_speed_radps", 0.6, {"rad/s", "|omega| limit while following", 0.01, 5.0});

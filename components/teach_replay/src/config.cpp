@@ -16,6 +16,7 @@ bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && 
 void TeachConfig::validate() const {
   require(in(ratio, 0.0, 1.0) && ratio > 0.0F, "teach.ratio", "must be in (0, 1]");
   require(min_count_to_keep >= 1 && min_count_to_keep <= 1000, "teach.min_count_to_keep", "must be in [1, 1000]");
+  require(in(keyframe_spacing_m, 0.0, 100.0), "teach.keyframe_spacing_m", "must be in [0, 100] m");
 }
 
 void ReplayConfig::validate() const {

@@ -15,6 +15,7 @@ const char* to_string(TeachStatus status) {
     case TeachStatus::kNotLearning: return "not_learning";
     case TeachStatus::kBadFeatures: return "bad_features";
     case TeachStatus::kDistanceBackwards: return "distance_backwards";
+    case TeachStatus::kSkipped: return "skipped";
   }
   return "unknown";
 }
@@ -31,6 +32,8 @@ void SegmentTeacher::start(double azimuth_rad) {
   learning_ = true;
   azimuth_rad_ = wrap_angle_rad(azimuth_rad);
   last_distance_m_ = 0.0;
+  has_keyframe_ = false;
+  keyframe_distance_m_ = 0.0;
   tracks_.clear();
   track_descriptors_.clear();
   finished_.clear();
@@ -55,6 +58,9 @@ TeachFrameResult SegmentTeacher::process(const std::vector<cv::KeyPoint>& keypoi
   if (!std::isfinite(distance_m) || distance_m < last_distance_m_ - 1e-3) return fill(TeachStatus::kDistanceBackwards);
   const double d = std::max(distance_m, last_distance_m_);
   last_distance_m_ = d;
+  if (!keyframe_due(d)) return fill(TeachStatus::kSkipped);
+  has_keyframe_ = true;
+  keyframe_distance_m_ = d;
   const std::uint8_t* rows = n > 0 ? descriptors.ptr<std::uint8_t>(0) : nullptr;
   taken_.assign(n, 0);
   next_tracks_.clear();
@@ -62,8 +68,9 @@ TeachFrameResult SegmentTeacher::process(const std::vector<cv::KeyPoint>& keypoi
   for (std::size_t t = 0; t < tracks_.size(); ++t) {
     maps::Landmark& track = tracks_[t];
     const std::uint8_t* e = track_descriptors_.data() + t * kDescriptorBytes;
-    const BestTwo m = best_two(e, rows, n, taken_.data());
-    if (passes_ratio(m, config_.ratio)) {
+    // Without tracking every track ends after its one frame.
+    const BestTwo m = config_.track_landmarks ? best_two(e, rows, n, taken_.data()) : BestTwo{};
+    if (config_.track_landmarks && passes_ratio(m, config_.ratio)) {
       const cv::Point2f& pt = keypoints[static_cast<std::size_t>(m.best_index)].pt;
       track.count += 1;
       track.last_position = {pt.x, pt.y};

@@ -17,6 +17,12 @@ using testing::shifted;
 
 const char* kTeachFrame = "season_pair/season_00/000000010.jpg";
 
+SegmentTeacher started_teacher(const TeachConfig& config) {
+  SegmentTeacher teacher(config);
+  teacher.start(0.0);
+  return teacher;
+}
+
 TEST(SegmentTeacher, GivenTheSameFrameTwiceThenMostLandmarksAreTrackedWithKTwo) {
   const auto f = extract(load_gray(kTeachFrame));
   ASSERT_GT(f.keypoints.size(), 500U);
@@ -61,8 +67,7 @@ TEST(SegmentTeacher, GivenMinCountThenSingleSightingsAreDroppedAtTheEnd) {
   const auto f = extract(load_gray(kTeachFrame));
   TeachConfig c;
   c.min_count_to_keep = 2;
-  SegmentTeacher teacher(c);
-  teacher.start(0.0);
+  SegmentTeacher teacher = started_teacher(c);
   teacher.process(f.keypoints, f.descriptors, 0.0);
   const auto g = extract(load_gray("season_pair/season_00/000000050.jpg"));  // unrelated view
   teacher.process(g.keypoints, g.descriptors, 0.1);
@@ -70,6 +75,47 @@ TEST(SegmentTeacher, GivenMinCountThenSingleSightingsAreDroppedAtTheEnd) {
   const auto s = teacher.finish(0.2);
   EXPECT_FALSE(s.landmarks.empty());
   for (const auto& l : s.landmarks) EXPECT_GE(l.count, 2U);
+}
+
+TEST(SegmentTeacher, GivenNoTrackingThenEveryFeatureOfEveryFrameIsItsOwnLandmark) {
+  const auto f = extract(load_gray(kTeachFrame));
+  TeachConfig c;
+  c.track_landmarks = false;
+  SegmentTeacher teacher = started_teacher(c);
+  const TeachFrameResult first = teacher.process(f.keypoints, f.descriptors, 0.0);
+  const TeachFrameResult second = teacher.process(f.keypoints, f.descriptors, 0.2);
+  EXPECT_EQ(first.continued, 0);
+  EXPECT_EQ(second.continued, 0);  // the same frame again: tracking would continue nearly all
+  EXPECT_EQ(second.finished, static_cast<int>(f.keypoints.size()));
+  const auto s = teacher.finish(0.2);
+  ASSERT_EQ(s.landmarks.size(), 2 * f.keypoints.size());
+  for (const auto& l : s.landmarks) {
+    EXPECT_EQ(l.count, 1U);
+    EXPECT_EQ(l.first_distance_m, l.last_distance_m);
+    EXPECT_EQ(l.first_position.x_px, l.last_position.x_px);
+  }
+}
+
+TEST(SegmentTeacher, GivenKeyframeSpacingThenNearerFramesAreSkipped) {
+  const auto f = extract(load_gray(kTeachFrame));
+  TeachConfig c;
+  c.keyframe_spacing_m = 0.5;
+  SegmentTeacher teacher = started_teacher(c);
+  EXPECT_TRUE(teacher.keyframe_due(0.0));
+  EXPECT_EQ(teacher.process(f.keypoints, f.descriptors, 0.0).status, TeachStatus::kOk);
+  EXPECT_FALSE(teacher.keyframe_due(0.2));
+  EXPECT_EQ(teacher.process(f.keypoints, f.descriptors, 0.2).status, TeachStatus::kSkipped);
+  EXPECT_EQ(teacher.process(f.keypoints, f.descriptors, 0.5).status, TeachStatus::kOk);
+  EXPECT_EQ(teacher.process(f.keypoints, f.descriptors, 0.9).status, TeachStatus::kSkipped);
+  EXPECT_EQ(teacher.process(f.keypoints, f.descriptors, 1.0).status, TeachStatus::kOk);
+  const auto s = teacher.finish(1.0);
+  // Three processed frames of the same view: tracked landmarks reach k = 3, none more.
+  unsigned k_max = 0;
+  for (const auto& l : s.landmarks) k_max = std::max(k_max, l.count);
+  EXPECT_EQ(k_max, 3U);
+  EXPECT_STREQ(to_string(TeachStatus::kSkipped), "skipped");
+  c.keyframe_spacing_m = -0.1;
+  EXPECT_THROW(SegmentTeacher{c}, ConfigError);
 }
 
 TEST(SegmentTeacher, GivenBadInputThenStatusValuesAndLogicErrorForFinish) {
@@ -173,6 +219,31 @@ TEST_F(ReplayOnRealImage, GivenChanceVotesThenTheShiftIsRecoveredAndTheExpectedC
     EXPECT_GT(r.mode.chance_weight, 0.0F) << "dx " << dx;
     EXPECT_LT(r.mode.chance_weight, 0.5F * r.mode.window_weight) << "dx " << dx;
   }
+}
+
+TEST(ReplayKeyframeMap, GivenAVisibilityMarginThenBetweenKeyframesTheNearestOneIsReplayed) {
+  const cv::Mat gray = load_gray(kTeachFrame);
+  const auto near_view = extract(gray);
+  const auto far_view = extract(load_gray("season_pair/season_00/000000050.jpg"));
+  TeachConfig tc;
+  tc.track_landmarks = false;
+  SegmentTeacher teacher(tc);
+  teacher.start(0.0);
+  teacher.process(near_view.keypoints, near_view.descriptors, 0.0);
+  teacher.process(far_view.keypoints, far_view.descriptors, 1.0);
+  const auto segment = teacher.finish(1.0);
+  const auto repeat = extract(shifted(gray, 60.0, 4.0));
+  ReplayConfig rc;
+  SegmentReplayer without_margin(rc);
+  without_margin.set_segment(segment);
+  EXPECT_EQ(without_margin.process(repeat.keypoints, repeat.descriptors, 0.4).status, ReplayStatus::kNoActiveLandmarks);
+  rc.visibility_margin_m = 0.5;  // half the keyframe spacing
+  SegmentReplayer replayer(rc);
+  replayer.set_segment(segment);
+  const ReplayResult r = replayer.process(repeat.keypoints, repeat.descriptors, 0.4);
+  ASSERT_EQ(r.status, ReplayStatus::kOk);
+  EXPECT_EQ(r.active_landmarks, static_cast<int>(near_view.keypoints.size()));  // only the keyframe at 0 m
+  EXPECT_NEAR(-r.mode.mode_px, 60.0, 3.0);
 }
 
 TEST_F(ReplayOnRealImage, GivenAPastDeadlineThenOneBlockOfTheStrongestLandmarksStillGivesAMode) {

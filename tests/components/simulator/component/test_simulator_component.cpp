@@ -217,17 +217,27 @@ TEST(SimulatorComponent, GivenMaskSubscriber_WhenRendering_ThenPathMaskPublished
   auto* probe = dynamic_cast<SimProbe*>(ex.component("probe"));
   ASSERT_NE(probe, nullptr);
   ex.start();
+  // A mask and its frame are separate best-effort samples, so wait until some mask's frame has
+  // arrived too (the last mask's frame may still be in flight when the masks are counted).
+  auto some_mask_has_its_frame = [&] {
+    for (const auto& mask : probe->masks) {
+      for (const auto& f : probe->frames) {
+        if (f.stamp_ns == mask.stamp_ns) return true;
+      }
+    }
+    return false;
+  };
   ASSERT_TRUE(eventually(
       [&] {
         std::lock_guard<std::mutex> lock(probe->mutex);
-        return probe->masks.size() >= 5;
+        return probe->masks.size() >= 5 && some_mask_has_its_frame();
       },
-      30s));
-  std::vector<sim::testing::FrameRecord> frames, masks;
+      30s))
+      << "five masks, one of them carrying the stamp of a rendered frame";
+  std::vector<sim::testing::FrameRecord> masks;
   std::size_t path_pixels = 0;
   {
     std::lock_guard<std::mutex> lock(probe->mutex);
-    frames = probe->frames;
     masks = probe->masks;
     path_pixels = probe->mask_path_pixels;
   }
@@ -236,9 +246,6 @@ TEST(SimulatorComponent, GivenMaskSubscriber_WhenRendering_ThenPathMaskPublished
   EXPECT_EQ(m.encoding, "mono8");
   EXPECT_EQ(m.width, 320u);
   EXPECT_EQ(m.height, 240u);
-  bool stamp_matches = false;
-  for (const auto& f : frames) stamp_matches |= f.stamp_ns == m.stamp_ns;
-  EXPECT_TRUE(stamp_matches);
   EXPECT_GT(path_pixels, 320u * 240u / 20) << "standing on the path loop, looking along it";
   EXPECT_LT(path_pixels, 320u * 240u * 3 / 4);
 }

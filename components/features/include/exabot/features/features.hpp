@@ -99,6 +99,7 @@ constexpr int kBriefBorder = kBriefPatchSize / 2 + kBriefKernelSize / 2;  // 28 
 
 PairSet brief_pairs(int bytes);   // the fixed-seed set: 16, 32 or 64 bytes (128/256/512 tests)
 PairSet grief_pairs_builtin();    // the shipped evolved set (256 tests)
+PairSet grief_vote_pairs_builtin();  // evolved for the voting configuration (ratio 1.0, CLAHE)
 PairSet load_pair_set(const std::string& path);                  // throws PairSetError
 void save_pair_set(const std::string& path, const PairSet& set); // atomic; throws PairSetError
 // A BRIEF-style extractor over any pair set (size a multiple of 8). Name given for reports.

@@ -42,7 +42,7 @@ class FrameInput {
     detector_name_ = ctx.declare<std::string>("detector", "star",
                                               ParamInfo("", texts.detector).one_of(features::detector_names()));
     extractor_name_ = ctx.declare<std::string>("extractor", "brief",
-                                               ParamInfo("", texts.extractor).one_of({"brief", "grief", "orb"}));
+                                               ParamInfo("", texts.extractor).one_of({"brief", "grief", "grief_vote", "orb"}));
     max_features_ = static_cast<int>(
         ctx.declare<int64_t>("max_features", 1000, {"", "strongest keypoints kept per frame", 1, 100000}));
     odom_wait_ms_ = ctx.declare<double>(

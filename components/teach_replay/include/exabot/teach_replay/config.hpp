@@ -17,6 +17,13 @@ struct TeachConfig {
   float ratio = 0.8F;              // ratio test best < ratio * second; (0, 1]; thesis 5.3.3
   unsigned min_count_to_keep = 1;  // landmarks seen in fewer images are not stored; [1, 1000];
                                    // 1 = keep all, as the thesis
+  // Keyframe map (our extension; true / 0 = thesis). Without tracking every feature of every
+  // processed frame is its own landmark (k = 1, u = v, f = g), so replay compares the current
+  // frame with a taught frame's own descriptors and observed positions; replay such a map with
+  // ReplayConfig::visibility_margin_m of at least half the keyframe spacing.
+  bool track_landmarks = true;
+  double keyframe_spacing_m = 0.0;  // frames nearer than this (odometry) to the last processed
+                                    // frame are skipped (status kSkipped); [0, 100]; 0 = all
   void validate() const;
 };
 

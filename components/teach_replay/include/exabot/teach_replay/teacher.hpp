@@ -20,7 +20,8 @@ enum class TeachStatus {
   kOk,
   kNotLearning,      // no segment started
   kBadFeatures,      // descriptors not CV_8U x 32 with one row per keypoint
-  kDistanceBackwards // distance decreased more than 1 mm: frame ignored
+  kDistanceBackwards, // distance decreased more than 1 mm: frame ignored
+  kSkipped           // nearer than TeachConfig::keyframe_spacing_m to the last processed frame
 };
 const char* to_string(TeachStatus status);
 
@@ -46,6 +47,11 @@ class SegmentTeacher {
   // Ends the segment: s = max(distance_m, last frame's distance), L = L u T, landmarks with
   // k < min_count_to_keep dropped. Throws std::logic_error if no segment was started.
   maps::LandmarkSegment finish(double distance_m);
+  // Whether a frame at distance_m would be processed (not kSkipped by keyframe_spacing_m), so a
+  // caller can skip extracting features for it.
+  bool keyframe_due(double distance_m) const {
+    return !has_keyframe_ || distance_m - keyframe_distance_m_ >= config_.keyframe_spacing_m;
+  }
 
   std::size_t tracked() const { return tracks_.size(); }
   std::size_t finished_landmarks() const { return finished_.size(); }
@@ -55,6 +61,8 @@ class SegmentTeacher {
   bool learning_ = false;
   double azimuth_rad_ = 0.0;
   double last_distance_m_ = 0.0;
+  bool has_keyframe_ = false;         // a frame has been processed in this segment
+  double keyframe_distance_m_ = 0.0;  // distance of the last processed frame
   std::vector<maps::Landmark> tracks_;            // T, oldest first
   std::vector<std::uint8_t> track_descriptors_;   // T's descriptors, contiguous copy of e
   std::vector<maps::Landmark> finished_;          // L
@@ -79,6 +87,7 @@ class Mapper {
   TeachFrameResult process(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& descriptors,
                            double odometer_m);
   bool learning() const { return teacher_.learning(); }
+  bool keyframe_due(double odometer_m) const { return teacher_.keyframe_due(odometer_m - segment_start_odometer_m_); }
   std::size_t tracked() const { return teacher_.tracked(); }
   const maps::TopologicalMap& map() const { return map_; }
 
