@@ -63,6 +63,13 @@ class LandmarkNavigator : public Component {
     r.vertical_bin_width_px = static_cast<float>(ctx.declare<double>("vertical_bin_width_px", 0.0, {"px", "2-D voting cell height (extension; 0 = thesis 1-D)", 0.0, 1000.0}));
     r.peak_by_window = ctx.declare<bool>("peak_by_window", false, {"", "peak by votes within mode_window_px (extension; false = thesis)"});
     r.mutual_check = ctx.declare<bool>("mutual_check", false, {"", "cross-check matches (extension; false = thesis)"});
+    const std::string weight = ctx.declare<std::string>("vote_weight", "none",
+        ParamInfo("", "histogram weight of a pair: none (thesis), ratio (1 - best/second), distance").one_of({"none", "ratio", "distance"}));
+    r.vote_weight = weight == "ratio" ? teach_replay::VoteWeight::kRatio
+                    : weight == "distance" ? teach_replay::VoteWeight::kDistance
+                                           : teach_replay::VoteWeight::kNone;
+    r.weight_exponent = static_cast<float>(ctx.declare<double>("weight_exponent", 1.0,
+        {"", "vote weight w^exponent (replay_eval's best: ratio weights ^0.5)", 0.01, 16.0}));
     r.visibility_margin_m = ctx.declare<double>("visibility_margin_m", 0.0,
         {"m", "landmarks active within this of their [f, g] (keyframe maps: >= half the keyframe spacing)", 0.0, 100.0});
     nc.forward_speed_mps = ctx.declare<double>("forward_speed_mps", 0.2, {"m/s", "speed while following a segment", 0.01, 1.3});

@@ -3,7 +3,9 @@
 // frames and distances; the azimuth of the second segment measured by odometry.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 #include "dds_probe.hpp"
@@ -241,9 +243,62 @@ TEST(LandmarkMapperComponent, GivenFramesOdometryAndCommands_WhenSaved_ThenTheMa
   EXPECT_LE(processed + skipped, kBurst);
 }
 
+TEST(LandmarkMapperComponent, GivenAKeyframeMapWithClahe_ThenNearFramesAreSkippedAndEveryLandmarkIsOneSighting) {
+  setenv("ROS_DOMAIN_ID", "87", 1);
+  const std::string map_dir = exabot::testing::temp_dir() + "/mapper_keyframe_map";
+  std::filesystem::remove_all(map_dir);
+  Rig rig("{map_path: " + map_dir + ", max_features: " + std::to_string(kMaxFeatures) +
+          ", odom_wait_ms: 2000, track_landmarks: false, keyframe_spacing_m: 0.3, clahe_clip: 4}");
+  ASSERT_TRUE(rig.matched());
+  auto& probe = *rig.probe;
+  auto stamp = [](int step) { return int64_t{1000000000} + int64_t{100000000} * step; };
+  int step = 0;
+  probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step++), 0.0, 0.0, 0.0));
+  probe.teach_pub["/teach/command"]->publish(exabot::testing::teach_message(TC::START_SEGMENT));
+  ASSERT_FALSE(rig.wait_status("event", "started").empty());
+  // Frames every 0.2 m with keyframes at least 0.3 m apart: 0, 0.4, 0.8 are kept; 0.2, 0.6 skipped.
+  for (int i = 0; i < 5; ++i) {
+    probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step), kStepM * i, 0.0, 0.0));
+    probe.image_pub["/camera/image_raw"]->publish(
+        exabot::testing::image_message(exabot::testing::season_frame("season_00", i, kScale), stamp(step)));
+    ++step;
+    ASSERT_FALSE(rig.wait_status("frames", std::to_string(i + 1)).empty()) << "frame " << i;
+  }
+  EXPECT_FALSE(rig.wait_status("event", "keyframe_skipped", 2).empty());
+  probe.teach_pub["/teach/command"]->publish(exabot::testing::teach_message(TC::SAVE_MAP));
+  ASSERT_FALSE(rig.wait_status("event", "saved").empty());
+  const maps::TopologicalMap map = maps::load_map(map_dir);
+  ASSERT_EQ(map.chain().size(), 1u);
+  const auto& landmarks = std::get<maps::LandmarkSegment>(map.edge(map.chain()[0]).kind).landmarks;
+  // The core on the CLAHE images of the three keyframes gives the same count.
+  auto detector = features::make_detector("star");
+  auto clahe = cv::createCLAHE(4.0, cv::Size(8, 8));
+  std::size_t expected = 0;
+  std::vector<double> keyframe_distances;
+  for (int i : {0, 2, 4}) {
+    cv::Mat gray, equalized;
+    cv::cvtColor(exabot::testing::season_frame("season_00", i, kScale), gray, cv::COLOR_BGR2GRAY);
+    clahe->apply(gray, equalized);
+    std::vector<cv::KeyPoint> kps;
+    cv::Mat desc;
+    detector->detect(equalized, kps, kMaxFeatures);
+    features::make_extractor("brief")->compute(equalized, kps, desc);
+    expected += kps.size();
+  }
+  EXPECT_EQ(landmarks.size(), expected);
+  std::set<double> distances;
+  for (const auto& l : landmarks) {
+    EXPECT_EQ(l.count, 1u);
+    EXPECT_EQ(l.first_distance_m, l.last_distance_m);
+    distances.insert(std::round(l.first_distance_m * 10.0) / 10.0);
+  }
+  EXPECT_EQ(distances, (std::set<double>{0.0, 0.4, 0.8}));
+}
+
 TEST(LandmarkMapperComponent, GivenInvalidParameters_ThenLoadingNamesTheParameter) {
   setenv("ROS_DOMAIN_ID", "84", 1);
-  for (const std::string params : {"{extractor: usurf}", "{max_features: 0}", "{ratio: 1.5}", "{detector: nope}"}) {
+  for (const std::string params : {"{extractor: usurf}", "{max_features: 0}", "{ratio: 1.5}", "{detector: nope}",
+                                   "{keyframe_spacing_m: -0.1}", "{clahe_clip: -1}", "{clahe_tiles: 0}"}) {
     Executor ex(exabot::testing::one_component("landmark_mapper", kLib, "exabot::landmark_mapper::LandmarkMapper", params));
     EXPECT_THROW(ex.load(), ParameterError) << params;
   }

@@ -314,9 +314,10 @@ TEST(LandmarkNavigatorComponent, GivenNoUsableMap_ThenStartFailsNamingTheReason)
     Executor ex(exabot::testing::one_component("landmark_navigator", kLib, "exabot::landmark_navigator::LandmarkNavigator", "{}"));
     EXPECT_THROW(ex.start(), ParameterError) << "autostart without map_path";
   }
-  {
+  for (const std::string params : {"{histogram_bins: 2}", "{vote_weight: soft}", "{weight_exponent: 0}",
+                                   "{visibility_margin_m: -1}", "{clahe_clip: 200}"}) {
     Executor ex(exabot::testing::one_component("landmark_navigator", kLib, "exabot::landmark_navigator::LandmarkNavigator",
-                                               "{histogram_bins: 2}"));
-    EXPECT_THROW(ex.load(), ParameterError);
+                                               params));
+    EXPECT_THROW(ex.load(), ParameterError) << params;
   }
 }

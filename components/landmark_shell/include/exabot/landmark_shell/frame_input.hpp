@@ -3,13 +3,15 @@
 // replays): a 32-byte binary feature pipeline chosen by parameters, /odom kept in an
 // OdometryHistory, and the newest camera frame handed on once odometry covers its stamp.
 //
-// The constructor declares the parameters `detector`, `extractor` (brief | grief | orb),
-// `max_features` and `odom_wait_ms` and makes the feature pipeline; subscribe() (call it last
+// The constructor declares the parameters `detector`, `extractor` (brief | grief | grief_vote |
+// orb), `max_features`, `clahe_clip` / `clahe_tiles` and `odom_wait_ms` and makes the feature
+// pipeline; subscribe() (call it last
 // in the component's constructor: its callbacks may use everything built before) subscribes
 // `image_raw` (camera QoS) and `odom`. Everything runs on the component's strand: `on_odom`
 // after each odometry sample is added, `on_frame` for the newest frame (replaced ones are
 // counted in replaced()).
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <chrono>
 #include <cstdint>
@@ -45,6 +47,10 @@ class FrameInput {
                                                ParamInfo("", texts.extractor).one_of({"brief", "grief", "grief_vote", "orb"}));
     max_features_ = static_cast<int>(
         ctx.declare<int64_t>("max_features", 1000, {"", "strongest keypoints kept per frame", 1, 100000}));
+    clahe_clip_ = ctx.declare<double>("clahe_clip", 0.0,
+        {"", "OpenCV CLAHE clip limit applied before detection (0: off, thesis; replay_eval's best: 4)", 0.0, 100.0});
+    const auto clahe_tiles = static_cast<int>(ctx.declare<int64_t>("clahe_tiles", 8, {"", "CLAHE grid: tiles x tiles", 1, 64}));
+    if (clahe_clip_ > 0.0) clahe_ = cv::createCLAHE(clahe_clip_, cv::Size(clahe_tiles, clahe_tiles));
     odom_wait_ms_ = ctx.declare<double>(
         "odom_wait_ms", 100.0, {"ms", "how long a frame newer than the latest odometry waits for it", 0.0, 2000.0});
     try {
@@ -86,9 +92,15 @@ class FrameInput {
     return true;
   }
   // Keypoints and descriptors of gray() into keypoints() / descriptors().
+  // With clahe_clip > 0 both see the CLAHE image; gray() stays the camera's.
   void extract() {
-    detector_->detect(gray_, keypoints_, max_features_);
-    extractor_->compute(gray_, keypoints_, descriptors_);
+    const cv::Mat* image = &gray_;
+    if (clahe_) {
+      clahe_->apply(gray_, equalized_);
+      image = &equalized_;
+    }
+    detector_->detect(*image, keypoints_, max_features_);
+    extractor_->compute(*image, keypoints_, descriptors_);
   }
 
   const teach_replay::OdometryHistory& odometry() const { return odometry_; }
@@ -106,13 +118,15 @@ class FrameInput {
   std::string detector_name_, extractor_name_;
   int max_features_ = 1000;
   double odom_wait_ms_ = 100.0;
+  double clahe_clip_ = 0.0;
+  cv::Ptr<cv::CLAHE> clahe_;  // null when clahe_clip is 0
   std::unique_ptr<features::Detector> detector_;
   std::unique_ptr<features::Extractor> extractor_;
   teach_replay::OdometryHistory odometry_;
   std::unique_ptr<NewestGate<sensor_msgs::msg::Image>> gate_;
   Subscription<sensor_msgs::msg::Image>::SharedPtr image_sub_;
   Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
-  cv::Mat gray_, descriptors_;
+  cv::Mat gray_, equalized_, descriptors_;
   std::vector<cv::KeyPoint> keypoints_;
   bool warned_encoding_ = false;
 };
