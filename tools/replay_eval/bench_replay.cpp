@@ -48,6 +48,8 @@ options:
   --replay-ratio R  ratio test of the "extended" runs (default 0.8; teach stays 0.8)
   --vote-weight W   vote weights of the "extended" runs: none (default) | ratio | distance;
                     --weight-exponent G (default 1)
+  --no-tracking     teach the full segment as a keyframe map (TeachConfig::track_landmarks
+                    false; the all-active segment stays tracked)
   --json FILE       also write the JSON there (atomically)
   --help            this text
 )";
@@ -102,11 +104,16 @@ int main(int argc, char** argv) {
     float extended_ratio = 0.8F;
     std::string vote_weight = "none";
     float weight_exponent = 1.0F;
+    bool track_landmarks = true;
     for (int i = 1; i < argc; ++i) {
       const std::string a = argv[i];
       if (a == "--help" || a == "-h") {
         std::cout << kHelp;
         return 0;
+      }
+      if (a == "--no-tracking") {
+        track_landmarks = false;
+        continue;
       }
       if (i + 1 >= argc) throw replay_eval::UsageError(a + ": missing value (see --help)");
       const std::string v = argv[++i];
@@ -161,7 +168,9 @@ int main(int argc, char** argv) {
     std::vector<double> teach_ms(n, 0.0);
     std::vector<maps::LandmarkSegment> full(channels), all_active(channels);
     for (std::size_t c = 0; c < channels; ++c) {
-      teach_replay::SegmentTeacher teacher;
+      teach_replay::TeachConfig teach_config;
+      teach_config.track_landmarks = track_landmarks;
+      teach_replay::SegmentTeacher teacher(teach_config);
       teacher.start(0.0);
       for (std::size_t i = 0; i < n; ++i) {
         const auto t0 = teach_replay::Clock::now();
@@ -225,6 +234,7 @@ int main(int argc, char** argv) {
          << ",\n  \"extended_replay_ratio\": " << extended_ratio << ",\n  \"extended_vote_weight\": \"" << vote_weight
          << "\", \"extended_weight_exponent\": " << weight_exponent
          << ",\n  \"features_per_frame_mean\": " << feature_count / static_cast<double>(n)
+         << ",\n  \"full_segment_tracked\": " << (track_landmarks ? "true" : "false")
          << ",\n  \"full_segment_landmarks\": " << full_landmarks
          << ",\n  \"all_active_landmarks\": " << all_active_landmarks
          << ",\n  \"extract_star_brief\": " << json_stats(stats(extract_ms))

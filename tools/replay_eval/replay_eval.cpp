@@ -486,7 +486,7 @@ int run(const Options& o) {
        << ",\n  \"peak_by_window\": " << (o.peak_by_window ? "true" : "false")
        << ",\n  \"chance_votes\": " << (o.chance_votes ? "true" : "false")
        << ",\n  \"track_landmarks\": " << (o.no_tracking ? "false" : "true")
-       << ",\n  \"grief_pairs\": \"" << (o.extract.grief_pairs_file.empty() ? "shipped" : o.extract.grief_pairs_file) << "\""
+       << ",\n  \"grief_pairs\": \"" << (o.extract.grief_pairs_file.empty() ? "builtin" : o.extract.grief_pairs_file) << "\""
        << ",\n  \"vote_weight\": \"" << o.vote_weight << "\""
        << ",\n  \"weight_scale_bits\": " << json_number(o.weight_scale_bits)
        << ",\n  \"weight_exponent\": " << json_number(o.weight_exponent)
