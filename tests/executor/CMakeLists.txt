@@ -29,6 +29,22 @@ foreach(f IN LISTS _compositions)
   set_tests_properties(params_check_${n} PROPERTIES ENVIRONMENT "ROS_DOMAIN_ID=99" TIMEOUT 60)
 endforeach()
 
+# The seasonal keyframe configuration documented in components/landmark_mapper/README.md and
+# components/landmark_navigator/README.md, as --set overrides of the shipped compositions.
+add_test(NAME params_check_teach_keyframe
+         COMMAND exabot_executor params/teach.yaml --set landmark_mapper.track_landmarks=false
+                 --set landmark_mapper.keyframe_spacing_m=0.2 --set landmark_mapper.extractor=grief_vote
+                 --set landmark_mapper.max_features=3000 --set landmark_mapper.clahe_clip=4 --check
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME params_check_replay_keyframe
+         COMMAND exabot_executor params/replay.yaml --set landmark_navigator.extractor=grief_vote
+                 --set landmark_navigator.max_features=3000 --set landmark_navigator.clahe_clip=4
+                 --set landmark_navigator.ratio=1.0 --set landmark_navigator.vote_weight=ratio
+                 --set landmark_navigator.weight_exponent=0.5 --set landmark_navigator.vertical_bin_width_px=20
+                 --set landmark_navigator.peak_by_window=true --set landmark_navigator.visibility_margin_m=0.1 --check
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(params_check_teach_keyframe params_check_replay_keyframe PROPERTIES ENVIRONMENT "ROS_DOMAIN_ID=99" TIMEOUT 60)
+
 # A second DDS vendor (Cyclone DDS) as stand-in for ROS 2 tools, and two hosts in network
 # namespaces (netns uses the probe component of interop).
 add_subdirectory(interop)
