@@ -1,7 +1,6 @@
 #include "exabot/teach_replay/histogram.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -181,6 +180,8 @@ ChanceVotes::ChanceVotes(const ReplayConfig& config)
   config.validate();
   cell_counts_.assign(static_cast<std::size_t>(bins_ * vertical_bins_), 0.0F);
   expected_.assign(cell_counts_.size(), 0.0F);
+  lattice_cols_.assign(static_cast<std::size_t>(bins_) + 1, 0);
+  lattice_rows_.assign(static_cast<std::size_t>(std::max(vertical_bins_, 1)) + 1, 0);
 }
 
 void ChanceVotes::reset() { std::fill(expected_.begin(), expected_.end(), 0.0F); }
@@ -250,8 +251,8 @@ void ChanceVotes::add(float anchor_x_px, float anchor_y_px, float difference_px,
   // Lattice of cell edges in candidate coordinates: candidate = anchor + sign * difference.
   // With sign -1 both axes run backwards, so the rectangle sums below stay non-negative.
   const float s = static_cast<float>(sign_);
-  std::array<int, 1002> cols{};
-  std::array<int, 1002> rows{};
+  std::vector<int>& cols = lattice_cols_;
+  std::vector<int>& rows = lattice_rows_;
   for (int k = 0; k <= bins_; ++k) cols[static_cast<std::size_t>(k)] = column(anchor_x_px + s * edge(k, bin_width_px_, half));
   if (two_d) {
     for (int k = 0; k <= vertical_bins_; ++k) {

@@ -109,6 +109,7 @@ class ChanceVotes {
   std::vector<std::uint32_t> integral_;            // (height_ + 1) x (width_ + 1)
   std::vector<float> cell_counts_;
   std::vector<float> expected_;
+  std::vector<int> lattice_cols_, lattice_rows_;  // per-vote scratch: cell edges in the integral image
 };
 
 }  // namespace exabot::teach_replay
