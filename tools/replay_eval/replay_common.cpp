@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
@@ -151,18 +152,18 @@ teach_replay::ModeEstimate combined_mode(const std::vector<teach_replay::Segment
   if (replayers.size() == 1) return replayers.front().histogram().estimate();
   scratch.reset();
   const teach_replay::ReplayConfig& config = replayers.front().config();
-  const bool chance = config.subtract_chance_votes;
-  teach_replay::ChanceVotes chance_votes(config);
+  std::optional<teach_replay::ChanceVotes> chance;  // only built when used (per frame)
+  if (config.subtract_chance_votes) chance.emplace(config);
   for (std::size_t c = 0; c < replayers.size() && c < frame.size(); ++c) {
-    if (chance) chance_votes.set_candidates(frame[c]->keypoints, -1);  // as SegmentReplayer
+    if (chance) chance->set_candidates(frame[c]->keypoints, -1);  // as SegmentReplayer
     for (const auto& corr : replayers[c].correspondences()) {
       const float dy = corr.predicted_px.y - frame[c]->keypoints[corr.feature].pt.y;
       if (scratch.add(corr.difference_px, dy, corr.weight) && chance) {
-        chance_votes.add(corr.predicted_px.x, corr.predicted_px.y, corr.difference_px, dy, corr.weight);
+        chance->add(corr.predicted_px.x, corr.predicted_px.y, corr.difference_px, dy, corr.weight);
       }
     }
   }
-  if (chance) scratch.set_chance(chance_votes.expected());
+  if (chance) scratch.set_chance(chance->expected());
   return scratch.estimate();
 }
 
