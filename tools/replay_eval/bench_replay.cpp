@@ -207,9 +207,9 @@ int main(int argc, char** argv) {
     extended.vertical_bin_width_px = 20.0F;
     extended.peak_by_window = true;
     extended.ratio = extended_ratio;
-    if (vote_weight == "ratio") extended.vote_weight = teach_replay::VoteWeight::kRatio;
-    else if (vote_weight == "distance") extended.vote_weight = teach_replay::VoteWeight::kDistance;
-    else if (vote_weight != "none") throw replay_eval::UsageError("--vote-weight must be none, ratio or distance");
+    if (!teach_replay::parse_vote_weight(vote_weight, &extended.vote_weight)) {
+      throw replay_eval::UsageError("--vote-weight must be none, ratio or distance");
+    }
     extended.weight_exponent = weight_exponent;
     try {
       extended.validate();

@@ -180,7 +180,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--star-line-binarized") o.extract.star_line_threshold_binarized = parse_number(a, v);
     else throw replay_eval::UsageError("unknown option '" + a + "' (see --help)");
   }
-  if (o.vote_weight != "none" && o.vote_weight != "ratio" && o.vote_weight != "distance") {
+  if (teach_replay::VoteWeight w; !teach_replay::parse_vote_weight(o.vote_weight, &w)) {
     throw replay_eval::UsageError("--vote-weight must be none, ratio or distance");
   }
   if (!o.stromovka.empty()) return o;
@@ -216,9 +216,7 @@ teach_replay::ReplayConfig replay_config_of(const Options& o) {
   c.vertical_bins = o.vertical_bins;
   c.peak_by_window = o.peak_by_window;
   c.subtract_chance_votes = o.chance_votes;
-  c.vote_weight = o.vote_weight == "ratio"      ? teach_replay::VoteWeight::kRatio
-                  : o.vote_weight == "distance" ? teach_replay::VoteWeight::kDistance
-                                                : teach_replay::VoteWeight::kNone;
+  teach_replay::parse_vote_weight(o.vote_weight, &c.vote_weight);  // checked in parse()
   c.weight_distance_scale_bits = o.weight_scale_bits;
   c.weight_exponent = o.weight_exponent;
   c.lower_rows_from_px = o.lower_rows_from_px;

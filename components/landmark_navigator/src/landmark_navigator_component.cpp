@@ -64,10 +64,9 @@ class LandmarkNavigator : public Component {
     r.peak_by_window = ctx.declare<bool>("peak_by_window", false, {"", "peak by votes within mode_window_px (extension; false = thesis)"});
     r.mutual_check = ctx.declare<bool>("mutual_check", false, {"", "cross-check matches (extension; false = thesis)"});
     const std::string weight = ctx.declare<std::string>("vote_weight", "none",
-        ParamInfo("", "histogram weight of a pair: none (thesis), ratio (1 - best/second), distance").one_of({"none", "ratio", "distance"}));
-    r.vote_weight = weight == "ratio" ? teach_replay::VoteWeight::kRatio
-                    : weight == "distance" ? teach_replay::VoteWeight::kDistance
-                                           : teach_replay::VoteWeight::kNone;
+        ParamInfo("", "histogram weight of a pair: none (thesis), ratio (1 - best/second), distance")
+            .one_of(teach_replay::vote_weight_names()));
+    teach_replay::parse_vote_weight(weight, &r.vote_weight);  // one_of() admitted only these names
     r.weight_exponent = static_cast<float>(ctx.declare<double>("weight_exponent", 1.0,
         {"", "vote weight w^exponent (replay_eval's best: ratio weights ^0.5)", 0.01, 16.0}));
     r.visibility_margin_m = ctx.declare<double>("visibility_margin_m", 0.0,

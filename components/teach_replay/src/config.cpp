@@ -13,6 +13,23 @@ bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && 
 
 }  // namespace
 
+const std::vector<std::string>& vote_weight_names() {
+  static const std::vector<std::string> names = {"none", "ratio", "distance"};
+  return names;
+}
+
+bool parse_vote_weight(const std::string& name, VoteWeight* out) {
+  static constexpr VoteWeight kValues[] = {VoteWeight::kNone, VoteWeight::kRatio, VoteWeight::kDistance};
+  const auto& names = vote_weight_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) {
+      *out = kValues[i];
+      return true;
+    }
+  }
+  return false;
+}
+
 void TeachConfig::validate() const {
   require(in(ratio, 0.0, 1.0) && ratio > 0.0F, "teach.ratio", "must be in (0, 1]");
   require(min_count_to_keep >= 1 && min_count_to_keep <= 1000, "teach.min_count_to_keep", "must be in [1, 1000]");

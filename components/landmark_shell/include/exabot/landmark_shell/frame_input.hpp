@@ -47,10 +47,10 @@ class FrameInput {
                                                ParamInfo("", texts.extractor).one_of({"brief", "grief", "grief_vote", "orb"}));
     max_features_ = static_cast<int>(
         ctx.declare<int64_t>("max_features", 1000, {"", "strongest keypoints kept per frame", 1, 100000}));
-    clahe_clip_ = ctx.declare<double>("clahe_clip", 0.0,
+    const double clahe_clip = ctx.declare<double>("clahe_clip", 0.0,
         {"", "OpenCV CLAHE clip limit applied before detection (0: off, thesis; replay_eval's best: 4)", 0.0, 100.0});
     const auto clahe_tiles = static_cast<int>(ctx.declare<int64_t>("clahe_tiles", 8, {"", "CLAHE grid: tiles x tiles", 1, 64}));
-    if (clahe_clip_ > 0.0) clahe_ = cv::createCLAHE(clahe_clip_, cv::Size(clahe_tiles, clahe_tiles));
+    if (clahe_clip > 0.0) clahe_ = cv::createCLAHE(clahe_clip, cv::Size(clahe_tiles, clahe_tiles));
     odom_wait_ms_ = ctx.declare<double>(
         "odom_wait_ms", 100.0, {"ms", "how long a frame newer than the latest odometry waits for it", 0.0, 2000.0});
     try {
@@ -118,7 +118,6 @@ class FrameInput {
   std::string detector_name_, extractor_name_;
   int max_features_ = 1000;
   double odom_wait_ms_ = 100.0;
-  double clahe_clip_ = 0.0;
   cv::Ptr<cv::CLAHE> clahe_;  // null when clahe_clip is 0
   std::unique_ptr<features::Detector> detector_;
   std::unique_ptr<features::Extractor> extractor_;

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace exabot::teach_replay {
 
@@ -34,6 +35,10 @@ enum class VoteWeight {
   kRatio,     // soft ratio test: w = 1 - best / second Hamming distance (0 when they are equal)
   kDistance,  // w = max(0, 1 - best / weight_distance_scale_bits)
 };
+// The names used by parameters and tools: "none", "ratio", "distance" (in that order).
+const std::vector<std::string>& vote_weight_names();
+// false (out unchanged) for any other name.
+bool parse_vote_weight(const std::string& name, VoteWeight* out);
 
 // Algorithm 5 (traverse one segment) and histogram voting (thesis 5.3.5).
 struct ReplayConfig {
