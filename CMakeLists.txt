@@ -49,6 +49,7 @@ set(EXABOT_FOLDERS
   components/teleop
   components/simulator
   components/mission
+  params  # the shipped compositions: no CMakeLists.txt; tests/params runs them as the README says
 )
 foreach(folder IN LISTS EXABOT_FOLDERS)
   if(EXABOT_ONLY AND NOT folder IN_LIST EXABOT_ONLY)

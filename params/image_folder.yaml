@@ -7,7 +7,7 @@ components:
   - name: image_source
     plugin: {library: exabot_image_source_component, class: exabot::image_source::ImageSource}
     parameters:
-      path: ../shared/data/season_pair/season_00
+      path: ../../shared/data/season_pair/season_00   # relative to this file's folder
       rate_hz: 10.0
       loop: true
       encoding: rgb8

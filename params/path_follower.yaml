@@ -6,7 +6,7 @@ transport: camera
 components:
   - name: image_source
     plugin: {library: exabot_image_source_component, class: exabot::image_source::ImageSource}
-    parameters: {path: ../shared/data/trails, rate_hz: 5.0, width: 320, height: 240}
+    parameters: {path: ../../shared/data/trails, rate_hz: 5.0, width: 320, height: 240}
     remappings: {image_raw: /camera/image_raw}
   - name: path_follower
     plugin: {library: exabot_path_follower_component, class: exabot::path_follower::PathFollower}

@@ -13,7 +13,7 @@ components:
   - name: simulator
     plugin: {library: exabot_simulator_component, class: exabot::sim::Simulator}
     parameters:
-      world: params/worlds/park.yaml
+      world: worlds/park.yaml   # relative to this file's folder
       width_px: 320
       height_px: 240
       fps: 30.0

@@ -2,7 +2,7 @@
 # keyboard of this terminal (w forward, a/d turn, s stop, b/e start/end segment, m save) or a
 # script publishes words on /teleop/key; driving forward starts a segment, stopping or turning
 # ends it; the map is written to landmark_mapper.map_path on SAVE_MAP and at shutdown.
-# Run beside the robot and a camera, e.g.
+# In the simulator: README.md, "Teach and replay in the simulator". Beside the robot and a camera:
 #   build/bin/exabot_executor params/exabot_udp.yaml &
 #   build/bin/exabot_executor params/image_folder.yaml --set image_source.path=0 &   # or the simulator
 #   build/bin/exabot_executor params/teach.yaml --set landmark_mapper.map_path=maps_out/park

@@ -13,7 +13,7 @@ exabot_add_library(exabot_robot_transport
 exabot_add_library(exabot_robot_drive
   SOURCES drive/src/drive_config.cpp drive/src/kinematics.cpp drive/src/odometry.cpp
           drive/src/range_conversion.cpp drive/src/robot_driver.cpp
-  PUBLIC_LIBS exabot_robot_protocol
+  PUBLIC_LIBS exabot_robot_protocol exabot_config
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/drive/include)
 
 exabot_add_library(exabot_robot_sim

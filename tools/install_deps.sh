@@ -12,6 +12,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools
   liblz4-dev libzstd-dev
+  libcli11-dev nlohmann-json3-dev
   clang libclang-rt-14-dev
   iproute2
 )

@@ -6,7 +6,9 @@ exabot_add_library(exabot_features STATIC
     src/usurf.cpp
     src/factory.cpp
     src/pair_sets.cpp
+    src/hamming.cpp
     src/matching.cpp
+    src/frame_pipeline.cpp
     src/heading.cpp
   PUBLIC_LIBS ${OpenCV_LIBS}
   PRIVATE_LIBS exabot_atomic_file

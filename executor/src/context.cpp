@@ -77,44 +77,6 @@ std::string QoS::describe() const {
 
 // ---------------------------------------------------------------- parameters
 
-std::string param_type_name(const ParamValue& v) {
-  switch (v.index()) {
-    case 0: return "bool";
-    case 1: return "int";
-    case 2: return "double";
-    case 3: return "string";
-    case 4: return "double[]";
-    case 5: return "int[]";
-    default: return "string[]";
-  }
-}
-
-namespace {
-template <class T>
-std::string join(const std::vector<T>& v) {
-  std::ostringstream os;
-  os << "[";
-  for (std::size_t i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v[i];
-  os << "]";
-  return os.str();
-}
-}  // namespace
-
-std::string param_to_string(const ParamValue& v) {
-  return std::visit(
-      [](const auto& x) -> std::string {
-        using T = std::decay_t<decltype(x)>;
-        if constexpr (std::is_same_v<T, bool>) return x ? "true" : "false";
-        else if constexpr (std::is_same_v<T, std::string>) return x;
-        else if constexpr (std::is_same_v<T, int64_t> || std::is_same_v<T, double>) {
-          std::ostringstream os;
-          os << x;
-          return os.str();
-        } else return join(x);
-      },
-      v);
-}
-
 namespace detail {
 namespace {
 
@@ -174,46 +136,13 @@ bool convert(const YAML::Node& node, const ParamValue& like, ParamValue& out, st
   return false;
 }
 
-std::string check_range(const ParamValue& v, const ParamInfo& info) {
-  auto in_range = [&](double x) {
-    return !((info.min && x < *info.min) || (info.max && x > *info.max));
-  };
-  auto range_text = [&] {
-    std::ostringstream os;
-    os << "[" << (info.min ? std::to_string(*info.min) : std::string("-inf")) << ", "
-       << (info.max ? std::to_string(*info.max) : std::string("inf")) << "]";
-    return os.str();
-  };
-  std::vector<double> nums;
-  if (auto* i = std::get_if<int64_t>(&v)) nums.push_back(static_cast<double>(*i));
-  if (auto* d = std::get_if<double>(&v)) nums.push_back(*d);
-  if (auto* vd = std::get_if<std::vector<double>>(&v)) nums = *vd;
-  if (auto* vi = std::get_if<std::vector<int64_t>>(&v)) for (auto x : *vi) nums.push_back(static_cast<double>(x));
-  for (double x : nums) {
-    if (!in_range(x)) {
-      std::ostringstream os;
-      os << "value " << param_to_string(v) << " is out of range " << range_text();
-      return os.str();
-    }
-  }
-  if (!info.choices.empty()) {
-    auto check = [&](const std::string& s) {
-      return std::find(info.choices.begin(), info.choices.end(), s) != info.choices.end();
-    };
-    std::vector<std::string> strs;
-    if (auto* s = std::get_if<std::string>(&v)) strs.push_back(*s);
-    if (auto* vs = std::get_if<std::vector<std::string>>(&v)) strs = *vs;
-    for (auto& s : strs) {
-      if (!check(s)) return "value '" + s + "' is not one of " + join(info.choices);
-    }
-  }
-  return "";
-}
+std::string check_range(const ParamValue& v, const ParamInfo& info) { return param_check(v, info); }
 
 // Registry of component classes, filled by EXABOT_REGISTER_COMPONENT at library load.
 struct Registry {
   std::mutex mutex;
   std::map<std::string, ComponentFactory> factories;
+  std::set<std::string> testing;  // classes of tests, benchmarks and experiments
 };
 Registry& registry() {
   static Registry r;
@@ -223,10 +152,22 @@ Registry& registry() {
 }  // namespace
 
 bool register_component(const std::string& class_name, ComponentFactory factory) {
+  return register_component(class_name, std::move(factory), false);
+}
+
+bool register_component(const std::string& class_name, ComponentFactory factory, bool testing) {
   auto& r = registry();
   std::lock_guard<std::mutex> lock(r.mutex);
   r.factories[class_name] = std::move(factory);
+  if (testing) r.testing.insert(class_name);
+  else r.testing.erase(class_name);
   return true;
+}
+
+bool is_testing_component(const std::string& class_name) {
+  auto& r = registry();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  return r.testing.count(class_name) != 0;
 }
 
 std::vector<std::string> registered_components() {
@@ -266,6 +207,12 @@ ComponentNode::ComponentNode(Runtime& rt, std::string name_in, std::string ns_in
       qos_overrides(std::move(qos)),
       strand(rt.dispatcher().make_strand()),
       rt_(rt) {}
+
+std::string ComponentNode::origin_dir(const std::string& key, const YAML::Node& given) const {
+  const auto it = param_origins.find(key);
+  if (it == param_origins.end()) return "";
+  return param_origin_text(given) == it->second.text ? it->second.dir : "";
+}
 
 std::string ComponentNode::resolve(const std::string& topic) const {
   std::string where = "component '" + name + "'";
@@ -343,6 +290,15 @@ ParamValue Context::declare_value(const std::string& name, ParamValue default_va
     reason = detail::check_range(value, info);
     if (!reason.empty()) throw ParameterError(node_.name, name, reason);
     node_.consumed_params.insert(name);
+    // A relative path given in a file is relative to that file's folder, so that a composition
+    // runs from any working directory; a --set value is relative to the working directory.
+    if (info.path != PathRole::kNone) {
+      const std::string dir = node_.origin_dir(name, given);
+      if (auto* s = std::get_if<std::string>(&value)) *s = resolve_path_value(*s, info.path, dir);
+      if (auto* list = std::get_if<std::vector<std::string>>(&value)) {
+        for (auto& s : *list) s = resolve_path_value(s, info.path, dir);
+      }
+    }
   }
   node_.declarations.push_back(ParamDeclaration{name, param_type_name(default_value), default_value, value, info});
   return value;

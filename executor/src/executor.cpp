@@ -56,6 +56,8 @@ Executor::~Executor() {
 
 void Executor::load() {
   runtime_ = std::make_unique<detail::Runtime>(spec_.options);
+  const Logger logger("exabot_executor");
+  for (const auto& n : spec_.notes) logger.info(n);
   for (const auto& c : spec_.components) {
     std::string where = "component '" + c.name + "'";
     // "builtin": the class is linked into this program (tests, tools); nothing to load.
@@ -75,6 +77,7 @@ void Executor::load() {
     loaded->spec = c;
     loaded->node = std::make_unique<detail::ComponentNode>(*runtime_, c.name, c.ns, YAML::Clone(c.parameters),
                                                            c.remappings, c.qos);
+    loaded->node->param_origins = c.origins;
     loaded->context = std::make_unique<Context>(*loaded->node);
     try {
       loaded->component = (*factory)(*loaded->context);
@@ -88,7 +91,10 @@ void Executor::load() {
       if (loaded->node->consumed_params.count(key) == 0) {
         std::string declared;
         for (auto& d : loaded->node->declarations) declared += (declared.empty() ? "" : ", ") + d.name;
-        throw ParameterError(c.name, key, "unknown parameter (declared: " + (declared.empty() ? "none" : declared) + ")");
+        const auto origin = c.origins.find(key);
+        const std::string from =
+            origin != c.origins.end() && origin->second.profile ? " in profile " + origin->second.source : "";
+        throw ParameterError(c.name, key, "unknown parameter" + from + " (declared: " + (declared.empty() ? "none" : declared) + ")");
       }
     }
     loaded_.push_back(std::move(loaded));

@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "exabot/executor/context.hpp"
+#include "exabot/executor/executor.hpp"
 #include "exabot/executor/runtime_options.hpp"
 
 namespace exabot::detail {
@@ -176,7 +177,8 @@ class ComponentNode {
   std::string name;
   std::string ns;
   Logger logger;
-  YAML::Node given_params;                     // from the composition and --set
+  YAML::Node given_params;                     // from the composition, its profiles and --set
+  std::map<std::string, ParamOrigin> param_origins;  // where each given value came from
   std::set<std::string> consumed_params;
   std::vector<ParamDeclaration> declarations;
   std::map<std::string, std::string> remaps;   // from -> to, as written in the composition
@@ -186,6 +188,9 @@ class ComponentNode {
   std::vector<std::shared_ptr<SubscriptionImpl>> subscriptions;
   std::vector<std::shared_ptr<TimerImpl>> timers;
 
+  // The folder a relative path in the given value of `key` resolves against ("": none, the
+  // value stays as given).
+  std::string origin_dir(const std::string& key, const YAML::Node& given) const;
   std::string resolve(const std::string& topic) const;
   QoS effective_qos(const std::string& requested_name, const std::string& resolved, QoS qos) const;
 
@@ -251,6 +256,8 @@ std::string dds_topic_name(const std::string& ros_name);
 // truncated. Each data-sharing writer keeps depth + 1 such slots in /dev/shm (24 MiB for the
 // camera preset).
 inline constexpr uint32_t kFrameMaxSerializedBytes = 8u * 1024u * 1024u;
+// The text of a given parameter value that ParamOrigin::text records and compares.
+std::string param_origin_text(const YAML::Node& value);
 // Throws TopicNameError when `name` is not a valid ROS 2 topic name.
 void validate_topic_name(const std::string& name, const std::string& where);
 

@@ -50,7 +50,7 @@ std::vector<std::uint8_t> read_file(const fs::path& path) {
 }
 
 const std::regex& landmark_file_pattern() {
-  static const std::regex pattern(R"(edge_(\d+)\.g(\d+)\.lmk)");
+  static const std::regex pattern(R"(edge_(\d+)(?:_c(\d+))?\.g(\d+)\.lmk)");
   return pattern;
 }
 
@@ -63,7 +63,7 @@ std::uint64_t highest_generation(const fs::path& dir) {
     std::smatch m;
     const std::string name = entry.path().filename().string();
     if (std::regex_match(name, m, landmark_file_pattern())) {
-      highest = std::max<std::uint64_t>(highest, std::stoull(m[2].str()));
+      highest = std::max<std::uint64_t>(highest, std::stoull(m[3].str()));
     }
   }
   return highest;
@@ -87,6 +87,42 @@ T field(const YAML::Node& parent, const std::string& key, const std::string& whe
   }
 }
 
+// One landmark file named by `entry` (landmark_count, file, file_bytes, file_crc32), checked
+// against the index and the segment length.
+std::vector<Landmark> load_landmarks(const fs::path& dir, const YAML::Node& entry, const std::string& where,
+                                     const fs::path& index_path, double length_m) {
+  const auto count = field<std::size_t>(entry, "landmark_count", where, index_path);
+  const auto name = field<std::string>(entry, "file", where, index_path);
+  const auto file_bytes = field<std::size_t>(entry, "file_bytes", where, index_path);
+  const auto file_crc = field<std::string>(entry, "file_crc32", where, index_path);
+  if (!std::regex_match(name, landmark_file_pattern())) {
+    throw MapFormatError(index_path, -1, where + ": file name '" + name + "' is not edge_<id>[_c<k>].g<gen>.lmk");
+  }
+  const fs::path file = dir / name;
+  const std::vector<std::uint8_t> bytes = read_file(file);
+  if (bytes.size() != file_bytes) {
+    throw MapFormatError(file, -1, "size " + std::to_string(bytes.size()) + " bytes, index says " +
+                                       std::to_string(file_bytes));
+  }
+  if (hex32(crc32(bytes)) != file_crc) {
+    throw MapFormatError(file, -1, "checksum " + hex32(crc32(bytes)) + ", index says " + file_crc);
+  }
+  std::vector<Landmark> landmarks = decode_landmarks(bytes, file);
+  if (landmarks.size() != count) {
+    throw MapFormatError(file, -1, std::to_string(landmarks.size()) + " records, index says " +
+                                       std::to_string(count));
+  }
+  for (std::size_t r = 0; r < landmarks.size(); ++r) {
+    const Landmark& l = landmarks[r];
+    if (l.count < 1) throw MapFormatError(file, static_cast<long>(r), "count k is 0 (must be >= 1)");
+    if (!(l.first_distance_m >= 0.0 && l.first_distance_m <= l.last_distance_m &&
+          l.last_distance_m <= length_m * (1.0 + 1e-9) + 1e-9)) {
+      throw MapFormatError(file, static_cast<long>(r), "distances break 0 <= f <= g <= s");
+    }
+  }
+  return landmarks;
+}
+
 }  // namespace
 
 void save_map(const TopologicalMap& map, const fs::path& dir) {
@@ -99,8 +135,10 @@ void save_map(const TopologicalMap& map, const fs::path& dir) {
   YAML::Emitter out;
   out.SetDoublePrecision(17);
   out << YAML::BeginMap;
-  out << YAML::Key << "format_version" << YAML::Value << kIndexFormatVersion;
+  const bool channels = map.descriptor_types().size() > 1;
+  out << YAML::Key << "format_version" << YAML::Value << (channels ? kIndexFormatVersion : kIndexFormatVersionOneChannel);
   out << YAML::Key << "descriptor_type" << YAML::Value << map.descriptor_type();
+  if (channels) out << YAML::Key << "descriptor_types" << YAML::Value << YAML::Flow << map.descriptor_types();
   out << YAML::Key << "descriptor_bytes" << YAML::Value << kDescriptorBytes;
   out << YAML::Key << "generation" << YAML::Value << generation;
   out << YAML::Key << "nodes" << YAML::Value << YAML::BeginSeq;
@@ -128,6 +166,24 @@ void save_map(const TopologicalMap& map, const fs::path& dir) {
       out << YAML::Key << "file" << YAML::Value << name;
       out << YAML::Key << "file_bytes" << YAML::Value << bytes.size();
       out << YAML::Key << "file_crc32" << YAML::Value << hex32(crc32(bytes));
+      if (channels) {
+        out << YAML::Key << "channels" << YAML::Value << YAML::BeginSeq;
+        for (std::size_t c = 1; c <= segment->extra_channels.size(); ++c) {
+          const std::string cname = "edge_" + std::to_string(e.id) + "_c" + std::to_string(c) + ".g" +
+                                    std::to_string(generation) + ".lmk";
+          const std::vector<std::uint8_t> cbytes = encode_landmarks(segment->extra_channels[c - 1]);
+          write_map_file(dir / cname, cbytes);
+          written.insert(cname);
+          out << YAML::Flow << YAML::BeginMap;
+          out << YAML::Key << "descriptor_type" << YAML::Value << map.descriptor_types()[c];
+          out << YAML::Key << "landmark_count" << YAML::Value << segment->extra_channels[c - 1].size();
+          out << YAML::Key << "file" << YAML::Value << cname;
+          out << YAML::Key << "file_bytes" << YAML::Value << cbytes.size();
+          out << YAML::Key << "file_crc32" << YAML::Value << hex32(crc32(cbytes));
+          out << YAML::EndMap;
+        }
+        out << YAML::EndSeq;
+      }
     } else {
       const auto& path = std::get<PathFollowingEdge>(e.kind);
       out << YAML::Key << "kind" << YAML::Value << kKindPath;
@@ -186,9 +242,10 @@ TopologicalMap load_map(const fs::path& dir) {
   }
   if (!root.IsMap()) throw MapFormatError(index_path, -1, "top level is not a mapping");
   const auto version = field<std::uint32_t>(root, "format_version", "index", index_path);
-  if (version != kIndexFormatVersion) {
-    throw MapFormatError(index_path, -1, "unsupported format_version " + std::to_string(version) +
-                                             " (this build reads " + std::to_string(kIndexFormatVersion) + ")");
+  if (version != kIndexFormatVersionOneChannel && version != kIndexFormatVersion) {
+    throw MapFormatError(index_path, -1, "unsupported format_version " + std::to_string(version) + " (this build reads " +
+                                             std::to_string(kIndexFormatVersionOneChannel) + " and " +
+                                             std::to_string(kIndexFormatVersion) + ")");
   }
   const auto descriptor_bytes = field<std::uint32_t>(root, "descriptor_bytes", "index", index_path);
   if (descriptor_bytes != kDescriptorBytes) {
@@ -198,6 +255,14 @@ TopologicalMap load_map(const fs::path& dir) {
   TopologicalMap map;
   try {
     map.set_descriptor_type(field<std::string>(root, "descriptor_type", "index", index_path));
+    if (version >= 2) {
+      const auto types = field<std::vector<std::string>>(root, "descriptor_types", "index", index_path);
+      if (types.empty() || types.front() != map.descriptor_type()) {
+        throw MapFormatError(index_path, -1, "descriptor_types must start with descriptor_type");
+      }
+      map.set_descriptor_types(types);
+    }
+    const std::size_t extra_channels = map.descriptor_types().size() - 1;
     const YAML::Node nodes = root["nodes"];
     const YAML::Node edges = root["edges"];
     if (!nodes || !nodes.IsSequence()) throw MapFormatError(index_path, -1, "'nodes' must be a sequence");
@@ -219,33 +284,19 @@ TopologicalMap load_map(const fs::path& dir) {
         LandmarkSegment segment;
         segment.azimuth_rad = field<double>(y, "azimuth_rad", where, index_path);
         segment.length_m = field<double>(y, "length_m", where, index_path);
-        const auto count = field<std::size_t>(y, "landmark_count", where, index_path);
-        const auto name = field<std::string>(y, "file", where, index_path);
-        const auto file_bytes = field<std::size_t>(y, "file_bytes", where, index_path);
-        const auto file_crc = field<std::string>(y, "file_crc32", where, index_path);
-        if (!std::regex_match(name, landmark_file_pattern())) {
-          throw MapFormatError(index_path, -1, where + ": file name '" + name + "' is not edge_<id>.g<gen>.lmk");
-        }
-        const fs::path file = dir / name;
-        const std::vector<std::uint8_t> bytes = read_file(file);
-        if (bytes.size() != file_bytes) {
-          throw MapFormatError(file, -1, "size " + std::to_string(bytes.size()) + " bytes, index says " +
-                                             std::to_string(file_bytes));
-        }
-        if (hex32(crc32(bytes)) != file_crc) {
-          throw MapFormatError(file, -1, "checksum " + hex32(crc32(bytes)) + ", index says " + file_crc);
-        }
-        segment.landmarks = decode_landmarks(bytes, file);
-        if (segment.landmarks.size() != count) {
-          throw MapFormatError(file, -1, std::to_string(segment.landmarks.size()) + " records, index says " +
-                                             std::to_string(count));
-        }
-        for (std::size_t r = 0; r < segment.landmarks.size(); ++r) {
-          const Landmark& l = segment.landmarks[r];
-          if (l.count < 1) throw MapFormatError(file, static_cast<long>(r), "count k is 0 (must be >= 1)");
-          if (!(l.first_distance_m >= 0.0 && l.first_distance_m <= l.last_distance_m &&
-                l.last_distance_m <= segment.length_m * (1.0 + 1e-9) + 1e-9)) {
-            throw MapFormatError(file, static_cast<long>(r), "distances break 0 <= f <= g <= s");
+        segment.landmarks = load_landmarks(dir, y, where, index_path, segment.length_m);
+        if (extra_channels > 0) {
+          const YAML::Node list = y["channels"];
+          if (!list || !list.IsSequence() || list.size() != extra_channels) {
+            throw MapFormatError(index_path, -1, where + ": 'channels' must list " + std::to_string(extra_channels) +
+                                                     " descriptor channels");
+          }
+          for (std::size_t c = 0; c < extra_channels; ++c) {
+            const std::string cwhere = where + ".channels[" + std::to_string(c) + "]";
+            if (field<std::string>(list[c], "descriptor_type", cwhere, index_path) != map.descriptor_types()[c + 1]) {
+              throw MapFormatError(index_path, -1, cwhere + ": descriptor_type differs from descriptor_types");
+            }
+            segment.extra_channels.push_back(load_landmarks(dir, list[c], cwhere, index_path, segment.length_m));
           }
         }
         edge.kind = std::move(segment);

@@ -31,18 +31,22 @@ void validate_edge_kind(const EdgeKind& kind, const std::string& where) {
     }
     // Landmarks are seen inside the segment: 0 <= f <= g <= s (a small slack for rounding).
     const double slack_m = 1e-9 * std::max(1.0, segment->length_m);
-    for (std::size_t i = 0; i < segment->landmarks.size(); ++i) {
-      const Landmark& l = segment->landmarks[i];
-      const std::string at = where + ", landmark " + std::to_string(i);
-      if (l.count < 1) throw MapError(at + ": count k must be >= 1");
-      if (!std::isfinite(l.first_distance_m) || !std::isfinite(l.last_distance_m) ||
-          l.first_distance_m < -slack_m || l.last_distance_m < l.first_distance_m ||
-          l.last_distance_m > segment->length_m + slack_m) {
-        throw MapError(at + ": distances must satisfy 0 <= f <= g <= s");
-      }
-      for (float v : {l.first_position.x_px, l.first_position.y_px, l.last_position.x_px,
-                      l.last_position.y_px}) {
-        if (!std::isfinite(v)) throw MapError(at + ": image positions must be finite");
+    for (std::size_t c = 0; c <= segment->extra_channels.size(); ++c) {
+      const auto& landmarks = c == 0 ? segment->landmarks : segment->extra_channels[c - 1];
+      for (std::size_t i = 0; i < landmarks.size(); ++i) {
+        const Landmark& l = landmarks[i];
+        const std::string at = where + (c == 0 ? std::string() : ", channel " + std::to_string(c)) + ", landmark " +
+                               std::to_string(i);
+        if (l.count < 1) throw MapError(at + ": count k must be >= 1");
+        if (!std::isfinite(l.first_distance_m) || !std::isfinite(l.last_distance_m) ||
+            l.first_distance_m < -slack_m || l.last_distance_m < l.first_distance_m ||
+            l.last_distance_m > segment->length_m + slack_m) {
+          throw MapError(at + ": distances must satisfy 0 <= f <= g <= s");
+        }
+        for (float v : {l.first_position.x_px, l.first_position.y_px, l.last_position.x_px,
+                        l.last_position.y_px}) {
+          if (!std::isfinite(v)) throw MapError(at + ": image positions must be finite");
+        }
       }
     }
   } else {
@@ -64,10 +68,32 @@ TopologicalMap::TopologicalMap(std::string descriptor_type) {
 }
 
 void TopologicalMap::set_descriptor_type(std::string type) {
-  if (type.empty() || !valid_parameter_name(type)) {
-    throw MapError("descriptor_type '" + type + "' must match [A-Za-z0-9_]+");
+  std::vector<std::string> types;
+  types.push_back(std::move(type));
+  set_descriptor_types(std::move(types));
+}
+
+void TopologicalMap::set_descriptor_types(std::vector<std::string> types) {
+  if (types.empty() || types.size() > 4) throw MapError("descriptor_types: a map has 1 to 4 descriptor channels");
+  for (std::size_t i = 0; i < types.size(); ++i) {
+    if (types[i].empty() || !valid_parameter_name(types[i])) {
+      throw MapError("descriptor_type '" + types[i] + "' must match [A-Za-z0-9_]+");
+    }
+    if (std::find(types.begin(), types.begin() + static_cast<std::ptrdiff_t>(i), types[i]) !=
+        types.begin() + static_cast<std::ptrdiff_t>(i)) {
+      throw MapError("descriptor_types: '" + types[i] + "' appears twice");
+    }
   }
-  descriptor_type_ = std::move(type);
+  descriptor_types_ = std::move(types);
+  for (const Edge& e : edges_) check_channels(e.kind, e.id);
+}
+
+void TopologicalMap::check_channels(const EdgeKind& kind, EdgeId id) const {
+  const auto* segment = std::get_if<LandmarkSegment>(&kind);
+  if (segment != nullptr && segment->extra_channels.size() + 1 != descriptor_types_.size()) {
+    throw MapError("edge " + std::to_string(id) + ": " + std::to_string(segment->extra_channels.size() + 1) +
+                   " landmark channels, the map has " + std::to_string(descriptor_types_.size()) + " descriptor types");
+  }
 }
 
 NodeId TopologicalMap::add_node(std::string name) {
@@ -81,9 +107,10 @@ EdgeId TopologicalMap::add_edge(NodeId from, NodeId to, EdgeKind kind) {
 }
 
 EdgeId TopologicalMap::append_edge(EdgeKind kind) {
+  validate_edge_kind(kind, "appended edge");  // before any node is added
+  check_channels(kind, next_edge_id_);
   if (nodes_.empty()) add_node("start");
   const NodeId from = nodes_.back().id;
-  validate_edge_kind(kind, "appended edge");
   const NodeId to = add_node();
   return add_edge(from, to, std::move(kind));
 }
@@ -105,6 +132,7 @@ void TopologicalMap::insert_edge(Edge edge) {
   (void)node(edge.from);
   (void)node(edge.to);
   validate_edge_kind(edge.kind, where);
+  check_channels(edge.kind, edge.id);
   next_edge_id_ = std::max(next_edge_id_, edge.id + 1);
   edges_.push_back(std::move(edge));
 }
@@ -166,6 +194,7 @@ void TopologicalMap::validate() const {
       throw MapError(where + ": endpoint node does not exist");
     }
     validate_edge_kind(e.kind, where);
+    check_channels(e.kind, e.id);
   }
 }
 

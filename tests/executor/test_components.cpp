@@ -44,7 +44,8 @@ void Talker::tick() {
 }
 
 Listener::Listener(Context& ctx) : ctx_(ctx) {
-  result_file = ctx.declare<std::string>("result_file", "", {"", "write counts here on stop (cross-process tests)"});
+  result_file = ctx.declare<std::string>("result_file", "",
+                                         ParamInfo("", "write counts here on stop (cross-process tests)").names(PathRole::kOutput));
   twist_sub_ = ctx.create_subscription<geometry_msgs::msg::Twist>(
       "cmd_vel", QoS::default_profile(), [this](std::shared_ptr<const geometry_msgs::msg::Twist> m) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -87,6 +88,15 @@ ParamProbe::ParamProbe(Context& ctx) {
   weights = ctx.declare<std::vector<double>>("weights", {1.0, 2.0}, {"", "a list", 0.0, 100.0});
 }
 
+PathProbe::PathProbe(Context& ctx) {
+  input_dir = ctx.declare<std::string>("input_dir", "", ParamInfo("", "a folder read").names(PathRole::kInputDir));
+  input_file = ctx.declare<std::string>("input_file", "", ParamInfo("", "a file read").names(PathRole::kInputFile));
+  output = ctx.declare<std::string>("output", "", ParamInfo("", "a file written").names(PathRole::kOutput));
+  device = ctx.declare<std::string>("device", "", ParamInfo("", "a device").names(PathRole::kDevice));
+  source = ctx.declare<std::string>("source", "", ParamInfo("", "a file, folder or device").names(PathRole::kInputOrDevice));
+  input_files = ctx.declare<std::vector<std::string>>("input_files", {}, ParamInfo("", "files read").names(PathRole::kInputFile));
+}
+
 void FailingStart::start() {
   throw ComponentError("component '" + ctx_.name() + "': parameter 'device'", "'/dev/video99' does not exist");
 }
@@ -116,9 +126,10 @@ ClockSource::ClockSource(Context& ctx) {
 
 }  // namespace exabot::testing
 
-EXABOT_REGISTER_COMPONENT(exabot::testing::Talker)
-EXABOT_REGISTER_COMPONENT(exabot::testing::Listener)
-EXABOT_REGISTER_COMPONENT(exabot::testing::ParamProbe)
-EXABOT_REGISTER_COMPONENT(exabot::testing::FailingStart)
-EXABOT_REGISTER_COMPONENT(exabot::testing::Ticker)
-EXABOT_REGISTER_COMPONENT(exabot::testing::ClockSource)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::testing::Talker)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::testing::Listener)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::testing::ParamProbe)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::testing::PathProbe)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::testing::FailingStart)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::testing::Ticker)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::testing::ClockSource)

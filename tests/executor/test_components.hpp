@@ -66,6 +66,14 @@ class ParamProbe : public Component {
   std::vector<double> weights;
 };
 
+// Declares one parameter of each path role, all empty by default (path resolution and --check).
+class PathProbe : public Component {
+ public:
+  explicit PathProbe(Context& ctx);
+  std::string input_dir, input_file, output, device, source;
+  std::vector<std::string> input_files;
+};
+
 // Fails in start() (a missing device), so that start errors can be tested.
 class FailingStart : public Component {
  public:

@@ -31,7 +31,8 @@ std::string load_error(const std::string& yaml, const std::vector<std::string>& 
 
 class CompositionTest : public ::testing::Test {
  protected:
-  void SetUp() override { setenv("ROS_DOMAIN_ID", "61", 1); }
+  void SetUp() override { exabot::testing::claim_domain(); }
+  void TearDown() override { exabot::testing::claim_domain(); }  // undoes a test's own ROS_DOMAIN_ID
 };
 
 TEST_F(CompositionTest, GivenMalformedYaml_WhenParsed_ThenCompositionErrorNamesTheFile) {
@@ -156,7 +157,7 @@ TEST_F(CompositionTest, GivenComponentFailingAtStart_ThenComponentErrorNamesIt) 
 }
 
 TEST_F(CompositionTest, GivenRosDomainId_ThenItOverridesTheFile) {
-  setenv("ROS_DOMAIN_ID", "77", 1);
+  setenv("ROS_DOMAIN_ID", "77", 1);  // parsed only: no participant joins domain 77
   CompositionSpec spec = parse_composition("domain: 3\ncomponents: []\n", "t.yaml");
   EXPECT_EQ(spec.options.domain_id, 77);
   setenv("ROS_DOMAIN_ID", "x7", 1);

@@ -49,7 +49,7 @@ struct Probe {
 };
 
 TEST(RosGraph, GivenAnExecutor_ThenRosToolsCanSeeItsNodesAndBothReaderKindsGetCameraFrames) {
-  setenv("ROS_DOMAIN_ID", "66", 1);
+  const auto& domain = exabot::testing::claim_domain();
   std::string yaml = std::string("name: graph_test\ncomponents:\n  - name: talker\n    namespace: /robot\n") +
                      "    plugin: {library: " + EXABOT_TEST_COMPONENTS_LIB + ", class: exabot::testing::Talker}\n" +
                      "    parameters: {rate_hz: 30, width: 320, height: 240}\n" +
@@ -59,7 +59,7 @@ TEST(RosGraph, GivenAnExecutor_ThenRosToolsCanSeeItsNodesAndBothReaderKindsGetCa
 
   ParticipantWatcher watcher;
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipant* p = factory->create_participant(66, fdds::PARTICIPANT_QOS_DEFAULT, &watcher);
+  fdds::DomainParticipant* p = factory->create_participant(domain.id, fdds::PARTICIPANT_QOS_DEFAULT, &watcher);
   ASSERT_NE(p, nullptr);
   fdds::TypeSupport info_type(new rmw_dds_common::msg::ParticipantEntitiesInfoPubSubType());
   fdds::TypeSupport image_type(new sensor_msgs::msg::ImagePubSubType());

@@ -23,7 +23,7 @@ std::string component_yaml(const std::string& name, const std::string& cls, cons
 }
 
 TEST(Runtime, GivenTalkerAndListenerInOneExecutor_ThenListenerGetsThePublishedBuffersWithoutCopy) {
-  setenv("ROS_DOMAIN_ID", "62", 1);
+  exabot::testing::claim_domain();
   std::string yaml = "threads: 4\ncomponents:\n" + component_yaml("talker", "Talker", "{rate_hz: 200, count: 40}") +
                      component_yaml("listener", "Listener");
   Executor ex(parse_composition(yaml, "t.yaml"));
@@ -58,7 +58,7 @@ TEST(Runtime, GivenTalkerAndListenerInOneExecutor_ThenListenerGetsThePublishedBu
 }
 
 TEST(Runtime, GivenShutdown_ThenComponentsAreStoppedInReverseOrder) {
-  setenv("ROS_DOMAIN_ID", "63", 1);
+  exabot::testing::claim_domain();
   std::string yaml = "components:\n" + component_yaml("talker", "Talker") + component_yaml("listener", "Listener");
   Executor ex(parse_composition(yaml, "t.yaml"));
   ex.start();
@@ -79,7 +79,7 @@ TEST(Runtime, GivenShutdown_ThenComponentsAreStoppedInReverseOrder) {
 }
 
 TEST(Runtime, GivenUseSimTime_ThenTimersAndNowFollowClock) {
-  setenv("ROS_DOMAIN_ID", "64", 1);
+  exabot::testing::claim_domain();
   // Simulated time runs 10x faster than the wall: 10 ms per 1 ms tick, starting at 1000 s.
   Executor sim(parse_composition(
       "components:\n" + component_yaml("clock", "ClockSource", "{start_s: 1000, step_s: 0.01, period_ms: 1}"),
@@ -114,11 +114,11 @@ std::set<std::string> datasharing_files(const std::string& maps_path) {
 }
 
 TEST(Runtime, GivenTwoExecutorProcesses_ThenImagesAndTwistsCrossOverDds) {
-  setenv("ROS_DOMAIN_ID", "65", 1);
+  const auto& domain = exabot::testing::claim_domain();
   std::string talker_file = exabot::testing::write_file(
       "talker.yaml", "transport: camera\ncomponents:\n" +
                          component_yaml("talker", "Talker", "{rate_hz: 30, width: 640, height: 480}"));
-  exabot::testing::Child child = exabot::testing::Child::spawn({EXABOT_EXECUTOR, talker_file}, {"ROS_DOMAIN_ID=65"});
+  exabot::testing::Child child = exabot::testing::Child::spawn({EXABOT_EXECUTOR, talker_file}, {domain.env()});
   Executor ex(parse_composition("transport: camera\ncomponents:\n" + component_yaml("listener", "Listener"), "l.yaml"));
   ex.start();
   auto* listener = dynamic_cast<exabot::testing::Listener*>(ex.component("listener"));
@@ -156,7 +156,7 @@ TEST(Runtime, GivenTwoExecutorProcesses_ThenImagesAndTwistsCrossOverDds) {
 namespace {
 
 TEST(Runtime, GivenDiscoveryServer_ThenTwoExecutorsFindEachOtherWithoutMulticast) {
-  setenv("ROS_DOMAIN_ID", "68", 1);
+  exabot::testing::claim_domain();
   const char* server_bin = "/usr/bin/fast-discovery-server";
   if (access(server_bin, X_OK) != 0) GTEST_SKIP() << "fast-discovery-server (fastdds-tools) is not installed";
   exabot::testing::Child server = exabot::testing::Child::spawn({server_bin, "-i", "0", "-l", "127.0.0.1", "-p", "11931"});

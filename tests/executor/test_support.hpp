@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "../support/child_process.hpp"
+#include "../support/test_domain.hpp"  // claim_domain(): every DDS test's domain
 
 namespace exabot::testing {
 

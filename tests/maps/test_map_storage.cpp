@@ -72,6 +72,66 @@ TEST_F(MapStorageTest, GivenMapWithBothEdgeKindsWhenSavedAndLoadedThenItIsIdenti
   EXPECT_DOUBLE_EQ(path.parameters.at("max_speed_mps"), 0.3);
 }
 
+// Two descriptor channels (e.g. BRIEF and GRIEF): format version 2, one landmark file per
+// channel and segment.
+TopologicalMap make_two_channel_map(std::size_t landmarks_per_segment, unsigned seed) {
+  TopologicalMap one = make_map(landmarks_per_segment, seed);
+  TopologicalMap map;
+  map.set_descriptor_types({"star_brief32", "star_grief_vote32"});
+  for (EdgeId id : one.chain()) {
+    EdgeKind kind = one.edge(id).kind;
+    if (auto* segment = std::get_if<LandmarkSegment>(&kind)) {
+      std::vector<Landmark> second = segment->landmarks;
+      for (Landmark& l : second) l.descriptor[0] ^= 0xFF;  // other descriptors, same positions
+      second.pop_back();                                    // and another count
+      segment->extra_channels.push_back(std::move(second));
+    }
+    map.append_edge(std::move(kind));
+  }
+  return map;
+}
+
+TEST_F(MapStorageTest, GivenTwoDescriptorChannelsWhenSavedAndLoadedThenBothAreIdenticalInVersionTwo) {
+  const TopologicalMap map = make_two_channel_map(20, 5);
+  save_map(map, dir_);
+  const TopologicalMap loaded = load_map(dir_);
+  EXPECT_EQ(loaded, map);
+  EXPECT_EQ(loaded.descriptor_types(), (std::vector<std::string>{"star_brief32", "star_grief_vote32"}));
+  const auto& segment = std::get<LandmarkSegment>(loaded.edge(loaded.chain()[0]).kind);
+  ASSERT_EQ(segment.extra_channels.size(), 1U);
+  EXPECT_EQ(segment.extra_channels[0].size(), 19U);
+  const auto bytes = read_bytes(dir_ / kIndexFileName);
+  const std::string text(bytes.begin(), bytes.end());
+  EXPECT_NE(text.find("format_version: 2"), std::string::npos) << text;
+  EXPECT_NE(text.find("descriptor_types: [star_brief32, star_grief_vote32]"), std::string::npos) << text;
+  EXPECT_TRUE(fs::exists(dir_ / "edge_0_c1.g1.lmk"));
+  // A second save replaces both channels' files (new generation, old ones removed).
+  save_map(map, dir_);
+  EXPECT_FALSE(fs::exists(dir_ / "edge_0_c1.g1.lmk"));
+  EXPECT_TRUE(fs::exists(dir_ / "edge_0_c1.g2.lmk"));
+  EXPECT_EQ(load_map(dir_), map);
+}
+
+TEST_F(MapStorageTest, GivenAOneChannelMapThenItIsStillWrittenAsVersionOne) {
+  save_map(make_map(4, 6), dir_);
+  const auto bytes = read_bytes(dir_ / kIndexFileName);
+  const std::string text(bytes.begin(), bytes.end());
+  EXPECT_NE(text.find("format_version: 1"), std::string::npos) << "older builds must still read it";
+  EXPECT_EQ(text.find("descriptor_types"), std::string::npos);
+  EXPECT_EQ(text.find("channels"), std::string::npos);
+}
+
+TEST(TopologicalMapChannels, GivenASegmentWithTheWrongNumberOfChannelsThenItIsRefused) {
+  TopologicalMap map;
+  map.set_descriptor_types({"star_brief32", "star_grief32"});
+  EXPECT_THROW(map.append_edge(LandmarkSegment{0.0, 1.0, {}, {}}), MapError) << "no second channel";
+  EXPECT_TRUE(map.nodes().empty()) << "nothing added";
+  EXPECT_NO_THROW(map.append_edge(LandmarkSegment{0.0, 1.0, {}, {{}}}));
+  EXPECT_THROW(map.set_descriptor_types({"star_brief32"}), MapError) << "the segment holds two channels";
+  EXPECT_THROW(map.set_descriptor_types({"a", "a"}), MapError);
+  EXPECT_THROW(map.set_descriptor_types({}), MapError);
+}
+
 TEST_F(MapStorageTest, GivenSavedMapThenIndexIsHumanReadableYamlWithSegmentSummary) {
   save_map(make_map(7, 2), dir_);
   const auto bytes = read_bytes(dir_ / kIndexFileName);
@@ -201,9 +261,24 @@ void edit_index(const fs::path& dir, const std::string& from, const std::string&
   write_bytes(dir / kIndexFileName, std::vector<std::uint8_t>(text.begin(), text.end()));
 }
 
+TEST_F(MapStorageTest, GivenVersionTwoIndexEditsThenTheChannelFieldsAreChecked) {
+  const std::vector<std::pair<std::string, std::string>> edits = {
+      {"descriptor_types: [star_brief32, star_grief_vote32]", "descriptor_types: [star_grief_vote32, star_brief32]"},
+      {"descriptor_types: [star_brief32, star_grief_vote32]", "descriptor_typez: [star_brief32, star_grief_vote32]"},
+      {"{descriptor_type: star_grief_vote32, landmark_count: 19", "{descriptor_type: star_orb32, landmark_count: 19"},
+      {"landmark_count: 19", "landmark_count: 18"},
+  };
+  for (const auto& [from, to] : edits) {
+    fs::remove_all(dir_);
+    save_map(make_two_channel_map(20, 7), dir_);
+    edit_index(dir_, from, to);
+    EXPECT_THROW((void)load_map(dir_), MapFormatError) << to;
+  }
+}
+
 TEST_F(MapStorageTest, GivenValidChecksumButWrongContentWhenLoadingThenFieldIsNamed) {
   const std::vector<std::pair<std::string, std::string>> edits = {
-      {"format_version: 1", "format_version: 2"},
+      {"format_version: 1", "format_version: 3"},
       {"descriptor_bytes: 32", "descriptor_bytes: 64"},
       {"landmark_count: 2", "landmark_count: 3"},
       {"kind: path_following", "kind: teleport"},

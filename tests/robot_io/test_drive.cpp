@@ -8,6 +8,7 @@
 #include "exabot/robot_io/odometry.hpp"
 #include "exabot/robot_io/range_conversion.hpp"
 #include "exabot/robot_io/robot_driver.hpp"
+#include "../support/param_table_sweep.hpp"
 
 using namespace exabot::robot_io;
 using namespace std::chrono_literals;
@@ -42,14 +43,30 @@ TEST(DriveConfig, GivenInvalidFields_WhenValidated_ThenConfigErrorNamesTheField)
   c.cmd_timeout_ms = -1;
   expect_field(c, "cmd_timeout_ms");
   c = {};
-  c.ir_table = {{10, 0.3}, {5, 0.2}};
-  expect_field(c, "ir_table");
+  c.ir_table_raw = {10, 5};
+  c.ir_table_distance_m = {0.3, 0.2};
+  expect_field(c, "ir_table_raw");
+  c = {};
+  c.ir_table_distance_m.pop_back();
+  expect_field(c, "ir_table_distance_m");
+  c = {};
+  c.dead_band_pulses = 12;
+  c.max_wheel_pulses = 10;
+  expect_field(c, "dead_band_pulses");
   c = {};
   c.pid_period_s = std::nan("");
   expect_field(c, "pid_period_s");
   DriveConfig bad;
   bad.dead_band_pulses = -1;
   EXPECT_THROW(RobotDriver{bad}, ConfigError);
+}
+
+// GIVEN the defaults WHEN each entry of the drive table takes a value just outside its range
+// THEN validate() throws ConfigError naming that entry's key (the parameter key).
+TEST(DriveConfig, GivenTheDefaults_WhenEachTableEntryLeavesItsRange_ThenConfigErrorNamesTheKey) {
+  EXPECT_GE(exabot::testing::expect_table_rejects_out_of_range(drive_table()), 30U);
+  EXPECT_EQ(drive_table().entries().size(), 22U) << "every DriveConfig field has an entry";
+  EXPECT_NE(drive_table().find("max_speed_m_s"), nullptr) << "the compositions' key of max_linear_mps";
 }
 
 TEST(Kinematics, GivenStraightAndSpinTwists_WhenConverted_ThenWheelRatesFollowDifferentialDrive) {

@@ -7,6 +7,7 @@
 
 #include "exabot/robot_io/firmware_emulator.hpp"
 #include "exabot/robot_io/robot_driver.hpp"
+#include "../support/param_table_sweep.hpp"
 
 using namespace exabot::robot_io;
 
@@ -60,6 +61,16 @@ TEST(MotorPid, GivenInvalidGains_WhenValidated_ThenConfigErrorNamesField) {
   } catch (const ConfigError& err) {
     EXPECT_NE(std::string(err.what()).find("left_wheel_scale"), std::string::npos);
   }
+}
+
+// GIVEN the defaults WHEN each entry of the emulator and motor tables takes a value just
+// outside its range THEN validate() throws ConfigError naming that entry's key.
+TEST(EmulatorConfig, GivenTheDefaults_WhenEachTableEntryLeavesItsRange_ThenConfigErrorNamesTheKey) {
+  EXPECT_GE(exabot::testing::expect_table_rejects_out_of_range(motor_table()), 14U);
+  EXPECT_GE(exabot::testing::expect_table_rejects_out_of_range(emulator_table()), 40U);
+  EXPECT_NE(emulator_table().find("motor.kp"), nullptr);
+  EXPECT_NE(emulator_table().find("right_wheel_scale"), nullptr);
+  EXPECT_EQ(emulator_table().find("max_speed_m_s"), nullptr) << "the host's limits are not the firmware's";
 }
 
 namespace {

@@ -45,6 +45,6 @@ exabot_add_library(exabot_bag_testing
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/testing/include)
 target_compile_definitions(exabot_bag_testing PRIVATE EXABOT_SHARED_DIR="${EXABOT_SHARED_DIR}")
 
-exabot_add_executable(exabot_bag SOURCES app/exabot_bag_main.cpp LIBS exabot_bag_dds)
-exabot_add_executable(exabot_bag_test_pub SOURCES app/test_pub_main.cpp LIBS exabot_bag_dds exabot_bag_testing)
-exabot_add_benchmark(exabot_bench_bag SOURCES bench/bench_bag_main.cpp LIBS exabot_bag_dds exabot_bag_testing)
+exabot_add_executable(exabot_bag SOURCES app/exabot_bag_main.cpp LIBS exabot_bag_dds exabot_cli)
+exabot_add_executable(exabot_bag_test_pub SOURCES app/test_pub_main.cpp LIBS exabot_bag_dds exabot_bag_testing exabot_cli)
+exabot_add_benchmark(exabot_bench_bag SOURCES bench/bench_bag_main.cpp LIBS exabot_bag_dds exabot_bag_testing exabot_cli)

@@ -1,20 +1,3 @@
 # exabot_sim_robot: the simulated ExaBot firmware as a standalone program (UDP or pty).
-exabot_add_executable(exabot_sim_robot SOURCES exabot_sim_robot.cpp LIBS exabot_robot_sim exabot_atomic_file util)
-
-add_test(NAME exabot_sim_robot_help COMMAND exabot_sim_robot --help)
-add_test(NAME exabot_sim_robot_pid_report COMMAND exabot_sim_robot --pid-step-test)
-set_tests_properties(exabot_sim_robot_pid_report PROPERTIES PASS_REGULAR_EXPRESSION "\"all_under_100\": true")
-add_test(NAME exabot_sim_robot_bad_argument COMMAND exabot_sim_robot --slip 7)
-set_tests_properties(exabot_sim_robot_bad_argument PROPERTIES WILL_FAIL TRUE)
-add_test(NAME exabot_sim_robot_short_udp_run
-         COMMAND exabot_sim_robot --udp 0 --bind 127.0.0.1 --duration 1 --time-scale 10)
-set_tests_properties(exabot_sim_robot_help exabot_sim_robot_pid_report exabot_sim_robot_bad_argument
-                     exabot_sim_robot_short_udp_run PROPERTIES TIMEOUT 30)
-add_test(NAME exabot_sim_robot_short_pty_run COMMAND exabot_sim_robot --pty --duration 1 --time-scale 10)
-set_tests_properties(exabot_sim_robot_short_pty_run PROPERTIES TIMEOUT 30 PASS_REGULAR_EXPRESSION "pty: /dev/")
-add_test(NAME exabot_sim_robot_world_run
-         COMMAND exabot_sim_robot --udp 0 --bind 127.0.0.1 --world ${CMAKE_CURRENT_SOURCE_DIR}/example_world.yaml
-                 --duration 0.5 --time-scale 10 --print-truth)
-set_tests_properties(exabot_sim_robot_world_run PROPERTIES TIMEOUT 30)
-add_test(NAME exabot_sim_robot_missing_world COMMAND exabot_sim_robot --world /nonexistent.yaml)
-set_tests_properties(exabot_sim_robot_missing_world PROPERTIES WILL_FAIL TRUE TIMEOUT 30)
+# Its tests: tests/tools/exabot_sim_robot.
+exabot_add_executable(exabot_sim_robot SOURCES exabot_sim_robot.cpp LIBS exabot_robot_sim exabot_cli util)

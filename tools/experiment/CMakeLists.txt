@@ -8,8 +8,11 @@ exabot_add_component(exabot_experiment_component
   SOURCES src/operator_components.cpp
   LIBS exabot_experiment_core exabot_sim_core exabot_maps)
 
-exabot_add_executable(exabot_experiment SOURCES exabot_experiment.cpp
-  LIBS exabot_experiment_core exabot_runtime exabot_sim_core exabot_maps exabot_teach_replay yaml-cpp)
+# The program: the command line and the run (exabot_experiment.cpp), the scenario table and
+# protocols (app/scenarios.cpp), a phase (app/phase.cpp), the result JSON (app/report.cpp).
+exabot_add_executable(exabot_experiment
+  SOURCES exabot_experiment.cpp app/scenarios.cpp app/phase.cpp app/report.cpp
+  LIBS exabot_experiment_core exabot_cli exabot_runtime exabot_sim_core exabot_maps exabot_teach_replay yaml-cpp)
 target_compile_definitions(exabot_experiment PRIVATE EXABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The executor loads these by name at run time.
 add_dependencies(exabot_experiment exabot_experiment_component exabot_simulator_component exabot_robot_io_component

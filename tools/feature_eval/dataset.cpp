@@ -1,5 +1,7 @@
 #include "dataset.hpp"
 
+#include "exabot/features/frame_pipeline.hpp"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -194,10 +196,9 @@ void parallel_for(int n, int threads, const std::function<void(int)>& fn) {
 Dataset with_clahe(const Dataset& raw, double clahe, int tiles) {
   Dataset ds = raw;
   if (clahe > 0.0) {
-    auto c = cv::createCLAHE(clahe, cv::Size(tiles, tiles));
     for (auto& im : ds.images) {
       cv::Mat o;
-      c->apply(im.gray, o);
+      features::apply_clahe(im.gray, o, clahe, tiles);  // the frame pipeline's CLAHE
       im.gray = o;
     }
   }

@@ -6,12 +6,14 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <map>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -53,8 +55,6 @@ Scores heading estimation from matched features (thesis Ch. 6).
                          (default auto: per fold, the score keeping most training comparisons),
                          --max-train-incorrect PCT (default 0.5: training incorrect <= PCT %),
                          --with-brief (grief: also BRIEF votes in the same histogram);
-                         --chance-votes: peaks scored by votes minus the votes expected from
-                         wrong matches (teach_replay ChanceVotes; default off);
                          --config-grid: each fold also picks the voting configuration from a
                          fixed grid (CLAHE 0/4, 1000/3000 features, ratio 0.8/1.0, 1-D/2-D,
                          exponent 0/0.5) on its training locations (grief: chosen with BRIEF
@@ -65,9 +65,6 @@ Scores heading estimation from matched features (thesis Ch. 6).
   --no-sweep             skip by_features (success rate for 100..1600 features)
   --threads N            worker threads for matching (default 2)
   --json FILE            write the results as JSON (atomically)
-  --nested-threshold     --descriptor grief --method vote --cross-validate: calibrate each fold's
-                         threshold on votes of pair sets evolved without that training location
-                         too (inner leave-one-out; 4 more evolutions per fold)
   --two-way PX           --method vote: accept a comparison only when the reverse comparison
                          (same two images, swapped) estimates the opposite shift within PX
                          (e.g. the tolerance, 35); with --cross-validate also in training
@@ -94,8 +91,6 @@ struct Args {
   float weight_exponent = 0.5f, vertical_bin_px = 20.0f, separation_px = 60.0f, max_train_incorrect_pct = 0.5f;
   std::string confidence = "auto";
   std::string dump;  // per held-out comparison lines (vote cross-validation)
-  bool nested_threshold = false;  // grief vote CV: calibrate on inner-fold votes
-  bool chance_votes = false;      // vote method: peaks by votes minus expected chance votes
   float two_way_px = -1.0f;       // vote CV: >= 0: A->B and B->A must agree within this
   bool with_brief = false, config_grid = false;
   double clahe = 0.0;
@@ -155,8 +150,6 @@ Args parse(int argc, char** argv) {
     else if (f == "--threads") a.threads = to_int(f, need(i, f), 1, 64);
     else if (f == "--json") a.json = need(i, f);
     else if (f == "--dump") a.dump = need(i, f);
-    else if (f == "--nested-threshold") a.nested_threshold = true;
-    else if (f == "--chance-votes") a.chance_votes = true;
     else if (f == "--two-way") a.two_way_px = to_float(f, need(i, f), 0.0f, 10000.0f);
     else if (f == "--weight-exponent") a.weight_exponent = to_float(f, need(i, f), 0.0f, 16.0f);
     else if (f == "--vertical-bin-px") a.vertical_bin_px = to_float(f, need(i, f), 0.0f, 1000.0f);
@@ -180,11 +173,8 @@ Args parse(int argc, char** argv) {
   if (a.confidence != "auto" && !parse_confidence(a.confidence, &c)) {
     usage_error("--confidence '" + a.confidence + "': use share, wshare, margin, relmargin or auto");
   }
-  if (a.config_grid && (a.method != "vote" || !a.cross_validate || a.clahe > 0.0 || a.with_brief || a.nested_threshold)) {
-    usage_error("--config-grid needs --method vote --cross-validate and no --clahe, --with-brief or --nested-threshold");
-  }
-  if (a.nested_threshold && (a.method != "vote" || !a.cross_validate || a.descriptor != "grief")) {
-    usage_error("--nested-threshold needs --method vote --cross-validate --descriptor grief");
+  if (a.config_grid && (a.method != "vote" || !a.cross_validate || a.clahe > 0.0 || a.with_brief)) {
+    usage_error("--config-grid needs --method vote --cross-validate and no --clahe or --with-brief");
   }
   if (!a.dump.empty() && (a.method != "vote" || !a.cross_validate)) usage_error("--dump needs --method vote --cross-validate");
   if (a.two_way_px >= 0.0f && a.method != "vote") usage_error("--two-way needs --method vote");
@@ -282,8 +272,7 @@ RunResult run_one(const Dataset& ds, const Args& a, const std::string& det_name,
 // Leave-one-location-out for GRIEF: location L is scored with a pair set evolved on the others.
 // GRIEF pairs evolved on every location but `held` (leave-one-location-out), from BRIEF's
 // pairs, for the matching that is scored (a.ratio); progress on stderr.
-// Evolves a pair set on every location but `held` and, when >= 0, `also_held` (the inner fold
-// of --nested-threshold).
+// Evolves a pair set on every location but `held` (and `also_held` when >= 0).
 features::PairSet evolve_without_location(const Dataset& ds, int held, const std::vector<std::vector<cv::KeyPoint>>& kps,
                                           const Args& a, TrainReport& rep, int also_held = -1) {
   std::vector<int> train_locs;
@@ -402,7 +391,6 @@ VotingOptions voting_options(const Args& a) {
   vo.bin_width_px = static_cast<float>(a.bin_width);
   vo.vertical_bin_width_px = a.vertical_bin_px;
   vo.separation_px = a.separation_px;
-  vo.subtract_chance_votes = a.chance_votes;
   return vo;
 }
 
@@ -410,17 +398,15 @@ VotingOptions voting_options(const Args& a) {
 // votes in one histogram.
 VoteResult vote_comparison(const Dataset& ds, const Comparison& c, const std::vector<const std::vector<FeatureSet>*>& channels,
                            const VotingOptions& vo) {
-  std::vector<Vote> votes;
-  std::optional<teach_replay::ChanceVotes> chance;
-  if (vo.subtract_chance_votes) chance.emplace(vo.replay_config());
-  for (const auto* fs : channels) {
-    const auto v = collect_votes((*fs)[c.query].kps, (*fs)[c.query].descriptors, (*fs)[c.train].kps,
-                                 (*fs)[c.train].descriptors, vo);
-    if (chance) add_chance(*chance, v, (*fs)[c.train].kps);
-    votes.insert(votes.end(), v.begin(), v.end());
+  std::array<teach_replay::FrameChannel, teach_replay::kMaxChannels> query{}, train{};
+  const std::size_t n = std::min(channels.size(), teach_replay::kMaxChannels);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& fs = *channels[k];
+    query[k] = teach_replay::FrameChannel{&fs[c.query].kps, &fs[c.query].descriptors};
+    train[k] = teach_replay::FrameChannel{&fs[c.train].kps, &fs[c.train].descriptors};
   }
   (void)ds;
-  return vote(votes, vo, chance ? &chance->expected() : nullptr);
+  return vote(std::span(query.data(), n), std::span(train.data(), n), vo);
 }
 
 std::vector<FeatureSet> describe(const Dataset& ds, const std::vector<std::vector<cv::KeyPoint>>& kps,
@@ -588,7 +574,6 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
   folds << "[";
   for (int held = 0; held < static_cast<int>(ds.locations.size()); ++held) {
     std::vector<std::vector<VoteResult>> fold_votes;
-    std::vector<VoteResult> inner_votes;  // --nested-threshold: training comparisons, inner-fold votes
     std::vector<std::string> fold_names;
     std::ostringstream fold_note;
     std::vector<int> train_cmps, test_cmps;  // training side: the other locations' comparisons
@@ -631,25 +616,6 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
       parallel_for(n_cmp, a.threads, [&](int k) {
         fold_votes[0][k] = vote_comparison(*fold_ds, fold_ds->comparisons[k], channels, fold_vo);
       });
-      if (a.nested_threshold) {
-        // The threshold must be calibrated on scores of comparisons the pair set has not been
-        // evolved on, as the held-out location's will be: scored on its own training locations
-        // an evolved set is optimistic. So each training location j is voted with a set evolved
-        // without L and without j, and those votes calibrate the threshold.
-        inner_votes.assign(static_cast<std::size_t>(n_cmp), VoteResult{});
-        for (int j = 0; j < static_cast<int>(ds.locations.size()); ++j) {
-          if (j == held) continue;
-          TrainReport inner_rep;
-          const auto inner_set = evolve_without_location(ds, held, kps, a, inner_rep, j);
-          auto inner_ext = features::make_pair_extractor(inner_set, "grief");
-          const auto inner_fs = describe(ds, kps, *inner_ext, nullptr);
-          std::vector<const std::vector<FeatureSet>*> inner_channels = {&inner_fs};
-          if (a.with_brief) inner_channels.push_back(&brief_fs);
-          parallel_for(n_cmp, a.threads, [&](int k) {
-            if (ds.comparisons[k].location == j) inner_votes[k] = vote_comparison(ds, ds.comparisons[k], inner_channels, vo);
-          });
-        }
-      }
     } else {
       if (shared_votes.empty()) {
         if (a.config_grid) {
@@ -667,7 +633,7 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
     const std::vector<std::vector<VoteResult>>& cands = a.descriptor == "grief" ? fold_votes : shared_votes;
     const std::vector<std::string>& cand_names = a.descriptor == "grief" ? fold_names : shared_names;
     std::ostringstream per_kind;
-    const Selection sel = select_on_training(cands, cand_names, train_cmps, inner_votes.empty() ? nullptr : &inner_votes,
+    const Selection sel = select_on_training(cands, cand_names, train_cmps, nullptr,
                                              &per_kind);
     const std::size_t best_cand = sel.cand;
     const Confidence best_kind = sel.kind;
@@ -718,9 +684,8 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Args& a) {
         << ", \"separation_px\": " << vo.separation_px << ", \"clahe\": " << a.clahe << ", \"clahe_tiles\": "
         << a.clahe_tiles << ", \"confidence\": \"" << a.confidence << "\", \"max_train_incorrect_pct\": "
         << a.max_train_incorrect_pct << ", \"generations\": " << (a.descriptor == "grief" ? a.generations : 0)
-        << ", \"with_brief\": " << (a.with_brief ? "true" : "false") << ", \"two_way_px\": " << a.two_way_px << ", \"nested_threshold\": "
-        << (a.nested_threshold ? "true" : "false") << ", \"config_grid\": "
-        << (a.config_grid ? "true" : "false") << ", \"chance_votes\": " << (a.chance_votes ? "true" : "false")
+        << ", \"with_brief\": " << (a.with_brief ? "true" : "false") << ", \"two_way_px\": " << a.two_way_px << ", \"config_grid\": "
+        << (a.config_grid ? "true" : "false")
         << "}, \"no_threshold\": " << tally_json(no_threshold)
         << ", \"folds\": " << folds.str();
   r.extra_json = extra.str();
@@ -766,8 +731,7 @@ RunResult run_vote_plain(const Dataset& ds, const Args& a) {
     r.total.add(o);
     r.per_location[c.location].add(o);
   }
-  r.extra_json = "\"vote\": {\"two_way_px\": " + std::to_string(a.two_way_px) +
-                 ", \"chance_votes\": " + (a.chance_votes ? "true" : "false") + "}";
+  r.extra_json = "\"vote\": {\"two_way_px\": " + std::to_string(a.two_way_px) + "}";
   return r;
 }
 
@@ -804,7 +768,6 @@ void print_table(const Dataset& ds, const std::vector<RunResult>& results, const
     std::cout << "Vote: ratio " << a.ratio << ", weight exponent " << a.weight_exponent << ", vertical bin "
               << a.vertical_bin_px << " px, CLAHE " << a.clahe << "/" << a.clahe_tiles << ", confidence "
               << a.confidence << ", training incorrect <= " << a.max_train_incorrect_pct << " %"
-              << (a.nested_threshold ? ", threshold on inner-fold votes" : "")
               << (a.two_way_px >= 0.0f ? ", two-way within " + std::to_string(a.two_way_px) + " px" : std::string()) << "\n";
   }
   std::cout << "\n";

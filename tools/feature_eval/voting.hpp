@@ -1,24 +1,21 @@
-// Heading by the teach_replay core's voting (2-D (dx, dy) histogram, windowed peak, soft ratio
-// weights) plus a confidence score per comparison and a failure threshold on it that is
-// calibrated on training comparisons only (issue 8: honest leave-one-location-out).
+// Heading by the teach_replay core's replay (2-D (dx, dy) histogram, windowed peak, soft ratio
+// weights, several descriptor channels in one histogram, confidence scores): the query image
+// is taught as a one-frame map, the train image is the current frame. Plus the tool's own part:
+// a failure threshold on a confidence score, calibrated on training comparisons only (issue 8:
+// honest leave-one-location-out).
 #pragma once
 
 #include "exabot/teach_replay/config.hpp"
+#include "exabot/teach_replay/frame_channel.hpp"
 #include "exabot/teach_replay/histogram.hpp"
 
 #include <opencv2/core.hpp>
 
+#include <span>
 #include <string>
 #include <vector>
 
 namespace exabot::feature_eval {
-
-struct Vote {
-  float dx_px = 0.0f;   // x_train - x_query (the truth's sign convention)
-  float dy_px = 0.0f;   // y_train - y_query
-  float weight = 1.0f;  // (1 - d1/d2)^exponent, or 1
-  float anchor_x_px = 0.0f, anchor_y_px = 0.0f;  // the query feature (for chance votes)
-};
 
 struct VotingOptions {
   float ratio = 1.0f;               // accept best < ratio * second (strict); (0, 1]
@@ -30,49 +27,34 @@ struct VotingOptions {
   float mode_window_px = 30.0f;
   bool peak_by_window = true;
   float separation_px = 60.0f;      // the second peak's centre must be farther than this (dx)
-  bool subtract_chance_votes = false;  // peaks scored by votes minus expected chance votes
-  teach_replay::ReplayConfig replay_config() const;  // the histogram's configuration
+  teach_replay::ReplayConfig replay_config() const;  // the replayer's configuration
 };
-
-// For every query row: the two nearest train rows by Hamming distance (32-byte rows, CV_8U);
-// a vote when best < ratio * second. kps index the rows (same order, same count).
-std::vector<Vote> collect_votes(const std::vector<cv::KeyPoint>& q_kps, const cv::Mat& q_desc,
-                                const std::vector<cv::KeyPoint>& t_kps, const cv::Mat& t_desc,
-                                const VotingOptions& options);
-
-// Adds the expected chance votes of `votes` (all from one channel, whose train keypoints are
-// `train_kps`) to `chance` (teach_replay::ChanceVotes of options.replay_config()).
-void add_chance(teach_replay::ChanceVotes& chance, const std::vector<Vote>& votes,
-                const std::vector<cv::KeyPoint>& train_kps);
 
 struct VoteResult {
   bool ok = false;            // a mode exists
   float estimate_px = 0.0f;   // the mode: estimated x_train - x_query
   int total_votes = 0, window_votes = 0;
   float total_weight = 0.0f, window_weight = 0.0f;
-  float second_weight = 0.0f;  // best window score (weights, minus chance when subtracted) of a
-                               // cell whose dx centre is farther than separation_px from the peak
-  float chance_weight = 0.0f;  // expected chance weight of the peak window (0 without chance)
+  float second_weight = 0.0f;  // ModeEstimate::second_weight
+  teach_replay::ModeEstimate mode;  // all of it
 };
 
-// The teach_replay DisplacementHistogram's mode and the separated second peak. With
-// options.subtract_chance_votes, `chance` must be the ChanceVotes::expected() of these votes
-// (add_chance()); throws std::invalid_argument when it is missing.
-VoteResult vote(const std::vector<Vote>& votes, const VotingOptions& options,
-                const std::vector<float>* chance = nullptr);
+// One comparison: query[c] and train[c] are channel c's features of the two images (same
+// channel count, 32-byte binary rows). The query image's features become a one-frame segment
+// (k = 1, u = v, f = g = 0) replayed by teach_replay::SegmentReplayer on the train image at
+// d = 0, so every query feature is matched against the train features (ratio test, weight)
+// and all channels vote in one histogram. Throws std::invalid_argument for malformed input.
+VoteResult vote(std::span<const teach_replay::FrameChannel> query, std::span<const teach_replay::FrameChannel> train,
+                const VotingOptions& options);
 
-// Confidence scores (higher = more trustworthy); a comparison is accepted when score > threshold.
-enum class Confidence {
-  kShare,        // window_votes / total_votes
-  kWeightShare,  // window_weight / total_weight
-  kMargin,       // (window_weight - chance_weight) - second_weight (weighted votes)
-  kRelMargin,    // 1 - second_weight / (window_weight - chance_weight)
-};
-const std::vector<Confidence>& all_confidences();
-std::string confidence_name(Confidence c);
-bool parse_confidence(const std::string& name, Confidence* out);  // false: unknown name
+// Confidence scores (teach_replay::Confidence; higher = more trustworthy); a comparison is
+// accepted when score > threshold.
+using teach_replay::Confidence;
+using teach_replay::all_confidences;
+using teach_replay::parse_confidence;
+using teach_replay::confidence_name;
 // -1 when !r.ok (never accepted by a threshold >= -1; failure anyway).
-double confidence(const VoteResult& r, Confidence c);
+inline double confidence(const VoteResult& r, Confidence c) { return teach_replay::confidence_score(r.mode, c); }
 
 struct Calibration {
   double threshold = 0.0;  // accept when score > threshold

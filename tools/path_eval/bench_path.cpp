@@ -5,12 +5,10 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -19,20 +17,19 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common.hpp"
+#include "exabot/cli/cli.hpp"
 #include "exabot/path_follower/path_detector.hpp"
 
 namespace fs = std::filesystem;
 using namespace exabot::path_follower;
+namespace cli = exabot::cli;
 
 namespace {
 
-const char* kHelp =
-    "Usage: exabot_bench_path [--json FILE] [--images DIR]... [--repeat N] [--set key=value]...\n"
+const char* kDescription =
     "Times the whole path-detection iteration (thesis Ch. 4) per frame at 320x240 and 640x480\n"
     "on one thread. Default images: " EXABOT_SHARED_DIR "/data/camvid_val/images and\n"
-    EXABOT_SHARED_DIR "/data/trails. Prints JSON on stdout; --json also writes it atomically.\n"
-    "  --repeat N   passes over the image set per resolution (default 3)\n"
-    "  --set k=v    detector parameter override (keys as exabot_path_eval --help)\n";
+    EXABOT_SHARED_DIR "/data/trails. Prints JSON on stdout; --json also writes it atomically.";
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -58,14 +55,14 @@ struct Timing {
   int frames = 0, found = 0;
 };
 
-Timing run(const PathFollowerConfig& config, const std::vector<cv::Mat>& frames, int repeat) {
+Timing run(const PathFollowerConfig& config, const std::vector<cv::Mat>& frames, int passes) {
   PathDetector detector(config);
   PathResult result;
   for (int i = 0; i < std::min<int>(3, frames.size()); ++i) detector.process(frames[i], result);  // warm-up
   std::vector<double> total, cpu;
   std::array<std::vector<double>, kStepNames.size()> steps;
   Timing t;
-  for (int r = 0; r < repeat; ++r) {
+  for (int r = 0; r < passes; ++r) {
     for (const cv::Mat& f : frames) {
       const double cpu_start = thread_cpu_ms();
       detector.process(f, result);
@@ -84,73 +81,44 @@ Timing run(const PathFollowerConfig& config, const std::vector<cv::Mat>& frames,
   return t;
 }
 
-}  // namespace
+struct Options {
+  std::string json;
+  std::vector<std::string> dirs;
+  int passes = 3;
+  std::vector<std::string> overrides;  // --set KEY=VALUE, handed to tools::apply_override in order
+};
 
-int main(int argc, char** argv) {
-  fs::path json;
-  std::vector<fs::path> dirs;
-  int repeat = 3;
+int bench(const Options& o) {
   PathFollowerConfig config;
+  for (const std::string& assignment : o.overrides) tools::apply_override(config, assignment);
   try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if (i + 1 >= argc) throw tools::UsageError(a + ": missing value");
-        return argv[++i];
-      };
-      if (a == "--help" || a == "-h") {
-        std::cout << kHelp;
-        return 0;
-      } else if (a == "--json") {
-        json = value();
-      } else if (a == "--images") {
-        dirs.emplace_back(value());
-      } else if (a == "--repeat") {
-        const std::string v = value();
-        try {
-          repeat = std::stoi(v);
-        } catch (const std::exception&) {
-          repeat = 0;
-        }
-        if (repeat < 1) throw tools::UsageError("--repeat: '" + v + "' is not a positive integer");
-      } else if (a == "--set") {
-        tools::apply_override(config, value());
-      } else {
-        throw tools::UsageError("unknown argument '" + a + "' (see --help)");
-      }
-    }
     config.validate();
-    if (dirs.empty()) {
-      dirs = {fs::path(EXABOT_SHARED_DIR) / "data/camvid_val/images", fs::path(EXABOT_SHARED_DIR) / "data/trails"};
-    }
   } catch (const std::exception& e) {
-    std::cerr << "exabot_bench_path: " << e.what() << "\n";
-    return 2;
+    throw tools::UsageError(e.what());
+  }
+  std::vector<fs::path> dirs(o.dirs.begin(), o.dirs.end());
+  if (dirs.empty()) {
+    dirs = {fs::path(EXABOT_SHARED_DIR) / "data/camvid_val/images", fs::path(EXABOT_SHARED_DIR) / "data/trails"};
   }
   cv::setNumThreads(1);
 
   std::vector<cv::Mat> originals;
-  try {
-    for (const fs::path& d : dirs) {
-      for (const fs::path& f : tools::list_images(d)) {
-        cv::Mat img = cv::imread(f.string(), cv::IMREAD_COLOR);
-        if (img.empty()) throw tools::UsageError("cannot read image '" + f.string() + "'");
-        originals.push_back(img);
-      }
+  for (const fs::path& d : dirs) {
+    for (const fs::path& f : tools::list_images(d)) {
+      cv::Mat img = cv::imread(f.string(), cv::IMREAD_COLOR);
+      if (img.empty()) throw tools::UsageError("cannot read image '" + f.string() + "'");
+      originals.push_back(img);
     }
-  } catch (const std::exception& e) {
-    std::cerr << "exabot_bench_path: " << e.what() << "\n";
-    return 2;
   }
-  std::cerr << "exabot_bench_path: " << originals.size() << " images, " << repeat << " passes\n";
+  std::cerr << "exabot_bench_path: " << originals.size() << " images, " << o.passes << " passes\n";
 
   const std::vector<cv::Size> sizes{{320, 240}, {640, 480}};
-  std::ostringstream js;
-  js.precision(4);
   double load = -1.0;  // 1-minute load average while starting: timings on a busy machine are inflated
   std::ifstream("/proc/loadavg") >> load;
-  js << std::fixed << "{\n  \"threads\": 1,\n  \"images\": " << originals.size()
-     << ",\n  \"load_average_1min_at_start\": " << load;
+  cli::OrderedJson js;
+  js["threads"] = 1;
+  js["images"] = originals.size();
+  js["load_average_1min_at_start"] = load;
   std::map<std::string, Timing> segmenter_times;
   for (const cv::Size& size : sizes) {
     std::vector<cv::Mat> frames;
@@ -161,14 +129,12 @@ int main(int argc, char** argv) {
     }
     const std::string key = std::to_string(size.width) + "x" + std::to_string(size.height);
     std::cerr << "exabot_bench_path: " << key << "\n";
-    const Timing t = run(config, frames, repeat);
-    js << ",\n  \"" << key << "\": {\"median_ms\": " << t.median_ms << ", \"p90_ms\": " << t.p90_ms
-       << ", \"cpu_median_ms\": " << t.cpu_median_ms << ", \"cpu_p90_ms\": " << t.cpu_p90_ms
-       << ", \"frames\": " << t.frames << ", \"found\": " << t.found << ", \"steps\": {";
-    for (std::size_t s = 0; s < kStepNames.size(); ++s) {
-      js << (s ? ", " : "") << "\"" << kStepNames[s] << "\": " << t.steps[s];
-    }
-    js << "}}";
+    const Timing t = run(config, frames, o.passes);
+    cli::OrderedJson steps;
+    for (std::size_t s = 0; s < kStepNames.size(); ++s) steps[std::string(kStepNames[s])] = t.steps[s];
+    js[key] = {{"median_ms", t.median_ms}, {"p90_ms", t.p90_ms}, {"cpu_median_ms", t.cpu_median_ms},
+               {"cpu_p90_ms", t.cpu_p90_ms}, {"frames", t.frames},   {"found", t.found},
+               {"steps", steps}};
     // Segmenter comparison: same pipeline, one pass, only the segment step reported.
     const std::vector<std::pair<std::string, SegmentationMethod>> methods{
         {"graph_ours", SegmentationMethod::kGraph},
@@ -182,22 +148,33 @@ int main(int argc, char** argv) {
       segmenter_times[key + "/" + name] = run(c, subset, 1);
     }
   }
-  js << ",\n  \"segmenters\": {";
-  bool first = true;
+  cli::OrderedJson segmenters = cli::OrderedJson::object();
   for (const auto& [name, t] : segmenter_times) {
-    js << (first ? "" : ", ") << "\"" << name << "\": {\"segment_ms\": " << t.steps[4]
-       << ", \"iteration_cpu_ms\": " << t.cpu_median_ms << "}";
-    first = false;
+    segmenters[name] = {{"segment_ms", t.steps[4]}, {"iteration_cpu_ms", t.cpu_median_ms}};
   }
-  js << "}\n}\n";
-  std::cout << js.str();
-  if (!json.empty()) {
+  js["segmenters"] = segmenters;
+  std::cout << cli::to_text(js);
+  if (!o.json.empty()) {
     try {
-      tools::write_file_atomically(json, js.str());
+      cli::write_json(o.json, js);
     } catch (const std::exception& e) {
       std::cerr << "exabot_bench_path: --json: " << e.what() << "\n";
-      return 1;
+      return cli::kExitFailed;
     }
   }
-  return 0;
+  return cli::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cli::App app("exabot_bench_path", kDescription);
+  Options o;
+  auto& r = app.root();
+  cli::add_json_flag(r, o.json);
+  cli::add_repeatable(r, "--images", o.dirs, "DIR", "image folder (repeatable; default: the two above)");
+  cli::add_passes_flag(r, o.passes, "passes over the image set per resolution (default 3)");
+  cli::add_set_flag(r, o.overrides, "detector parameter override (keys as exabot_path_eval --help)");
+  app.footer("Exit status: 0 ok, 1 --json could not be written, 2 bad usage (flags, --set, image folders).");
+  return app.run(argc, argv, [&] { return bench(o); });
 }

@@ -2,10 +2,8 @@
 // the detected path region against the given mask classes (IoU, precision, recall).
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -15,87 +13,66 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common.hpp"
+#include "exabot/cli/cli.hpp"
 #include "exabot/path_follower/path_detector.hpp"
 
 namespace fs = std::filesystem;
 using namespace exabot::path_follower;
+namespace cli = exabot::cli;
 
 namespace {
 
-const char* kHelp =
-    "Usage: exabot_path_eval --images DIR [--masks DIR --path-classes 3[,4]] [--out DIR]\n"
-    "                        [--json FILE] [--process-width PX] [--set key=value]...\n"
-    "Runs the segmentation-based path detector (thesis Ch. 4) on every image in DIR.\n"
-    "  --images DIR        input frames (png/jpg/bmp/ppm)\n"
-    "  --masks DIR         label masks with the same file names (8-bit class index per pixel)\n"
-    "  --path-classes L    comma-separated mask classes that count as path (default 3)\n"
-    "  --out DIR           write <name>_mask.png (255 = path) and <name>_overlay.png\n"
-    "  --json FILE         write mean_iou, mean_precision, mean_recall, per_image (atomically)\n"
-    "  --process-width PX  resize frames to this width before detection, 0 = native (default 320,\n"
-    "                      the thesis resolution); masks are scored at the original size\n"
-    "  --set key=value     override a detector parameter; keys:\n";
-
 struct Options {
-  fs::path images, masks, out, json;
+  std::string images, masks, out, json, path_classes_text;
   std::vector<int> path_classes{3};
   int process_width = 320;
-  std::vector<std::string> overrides;
+  std::vector<std::string> overrides;  // --set KEY=VALUE, handed to tools::apply_override in order
+  bool describe = false;
 };
 
-Options parse(int argc, char** argv) {
-  Options o;
-  bool classes_given = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw tools::UsageError(a + ": missing value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kHelp << tools::override_keys();
-      std::exit(0);
-    } else if (a == "--images") {
-      o.images = value();
-    } else if (a == "--masks") {
-      o.masks = value();
-    } else if (a == "--out") {
-      o.out = value();
-    } else if (a == "--json") {
-      o.json = value();
-    } else if (a == "--path-classes") {
-      o.path_classes.clear();
-      classes_given = true;
-      std::stringstream ss(value());
-      std::string item;
-      while (std::getline(ss, item, ',')) {
-        try {
-          const int c = std::stoi(item);
-          if (c < 0 || c > 255) throw std::out_of_range("class");
-          o.path_classes.push_back(c);
-        } catch (const std::exception&) {
-          throw tools::UsageError("--path-classes: '" + item + "' is not a class index 0..255");
-        }
-      }
-      if (o.path_classes.empty()) throw tools::UsageError("--path-classes: empty list");
-    } else if (a == "--process-width") {
-      const std::string v = value();
-      try {
-        o.process_width = std::stoi(v);
-      } catch (const std::exception&) {
-        throw tools::UsageError("--process-width: '" + v + "' is not an integer");
-      }
-      if (o.process_width != 0 && o.process_width < 32) {
-        throw tools::UsageError("--process-width: must be 0 or at least 32 px");
-      }
-    } else if (a == "--set") {
-      o.overrides.push_back(value());
-    } else {
-      throw tools::UsageError("unknown argument '" + a + "' (see --help)");
+void add_flags(cli::App& app, Options& o) {
+  auto& r = app.root();
+  r.add_option("--images", o.images, "input frames (png/jpg/bmp/ppm)")->type_name("DIR");
+  r.add_option("--masks", o.masks, "label masks with the same file names (8-bit class index per pixel)")
+      ->type_name("DIR");
+  r.add_option("--path-classes", o.path_classes_text, "comma-separated mask classes that count as path (default 3)")
+      ->type_name("L");
+  r.add_option("--out", o.out, "write <name>_mask.png (255 = path) and <name>_overlay.png")->type_name("DIR");
+  cli::add_json_flag(r, o.json, "write mean_iou, mean_precision, mean_recall, per_image (atomically)");
+  cli::add_number(r, "--process-width", o.process_width, "PX",
+                  "resize frames to this width before detection, 0 = native (default 320, the thesis resolution); "
+                  "masks are scored at the original size");
+  cli::add_describe_flag(r, o.describe,
+                         "print every detector parameter (after --set) with its default, range, unit and "
+                         "description, then exit");
+  cli::add_set_flag(r, o.overrides,
+                    "override a detector parameter (the path_follower component's parameter of the same key; keys "
+                    "below)");
+  app.footer("--set keys:\n" + tools::override_keys() +
+             "Exit status: 0 ok, 1 an image or mask could not be read or scored (or --json not written), 2 bad usage "
+             "(flags, --set, the --images/--masks folders).");
+}
+
+// Checks what the flags' own checks cannot: combinations, the class list, the width.
+void check(Options& o) {
+  if (o.images.empty() && !o.describe) throw cli::UsageError("--images DIR is required");
+  if (!o.path_classes_text.empty()) {
+    if (o.masks.empty()) throw cli::UsageError("--path-classes needs --masks");
+    o.path_classes.clear();
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t end = o.path_classes_text.find(',', start);
+      const std::string item = o.path_classes_text.substr(start, end == std::string::npos ? end : end - start);
+      const auto c = cli::parse_number<int>(item);
+      if (!c || *c < 0 || *c > 255) throw cli::UsageError("--path-classes: '" + item + "' is not a class index 0..255");
+      o.path_classes.push_back(*c);
+      if (end == std::string::npos) break;
+      start = end + 1;
     }
   }
-  if (o.images.empty()) throw tools::UsageError("--images DIR is required");
-  if (classes_given && o.masks.empty()) throw tools::UsageError("--path-classes needs --masks");
-  return o;
+  if (o.process_width != 0 && o.process_width < 32) {
+    throw cli::UsageError("--process-width: must be 0 or at least 32 px");
+  }
 }
 
 struct Score {
@@ -104,30 +81,24 @@ struct Score {
   bool found = false;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options opt;
+int evaluate(const cli::App& app, Options& opt) {
+  check(opt);
   PathFollowerConfig config;
+  for (const std::string& assignment : opt.overrides) tools::apply_override(config, assignment);
   try {
-    opt = parse(argc, argv);
-    for (const std::string& s : opt.overrides) tools::apply_override(config, s);
     config.validate();
   } catch (const std::exception& e) {
-    std::cerr << "exabot_path_eval: " << e.what() << "\n";
-    return 2;
+    throw cli::UsageError(e.what());
   }
-  std::vector<fs::path> files;
-  try {
-    files = tools::list_images(opt.images);
-    if (!opt.masks.empty() && !fs::is_directory(opt.masks)) {
-      throw tools::UsageError("--masks: '" + opt.masks.string() + "' is not a directory");
-    }
-    if (!opt.out.empty()) fs::create_directories(opt.out);
-  } catch (const std::exception& e) {
-    std::cerr << "exabot_path_eval: " << e.what() << "\n";
-    return 2;
+  if (opt.describe) {
+    std::cout << tools::describe_parameters(config);
+    return cli::kExitOk;
   }
+  const std::vector<fs::path> files = tools::list_images(opt.images);
+  if (!opt.masks.empty() && !fs::is_directory(opt.masks)) {
+    throw cli::UsageError("--masks: '" + opt.masks + "' is not a directory");
+  }
+  if (!opt.out.empty()) fs::create_directories(opt.out);
 
   PathDetector detector(config);
   PathResult result;
@@ -163,11 +134,11 @@ int main(int argc, char** argv) {
     cv::resize(result.path_mask, mask, image.size(), 0, 0, cv::INTER_NEAREST);
     if (!opt.out.empty()) {
       const std::string stem = file.stem().string();
-      cv::imwrite((opt.out / (stem + "_mask.png")).string(), mask);
-      cv::imwrite((opt.out / (stem + "_overlay.png")).string(), draw_debug(frame, result));
+      cv::imwrite((fs::path(opt.out) / (stem + "_mask.png")).string(), mask);
+      cv::imwrite((fs::path(opt.out) / (stem + "_overlay.png")).string(), draw_debug(frame, result));
     }
     if (!scoring) continue;
-    const fs::path mask_file = opt.masks / file.filename();
+    const fs::path mask_file = fs::path(opt.masks) / file.filename();
     const cv::Mat labels = cv::imread(mask_file.string(), cv::IMREAD_UNCHANGED);
     if (labels.empty() || labels.type() != CV_8UC1 || labels.size() != image.size()) {
       std::cerr << "exabot_path_eval: mask '" << mask_file.string()
@@ -211,26 +182,36 @@ int main(int argc, char** argv) {
     std::printf("path found on %d of %zu images\n", found, files.size());
   }
   if (!opt.json.empty()) {
-    std::ostringstream js;
-    js.precision(6);
-    js << "{\n  \"images\": " << files.size() << ",\n  \"found\": " << found << ",\n  \"failed\": " << failed;
+    cli::OrderedJson js;
+    js["images"] = files.size();
+    js["found"] = found;
+    js["failed"] = failed;
     if (scoring) {
-      js << ",\n  \"mean_iou\": " << mi << ",\n  \"mean_precision\": " << mp << ",\n  \"mean_recall\": " << mr
-         << ",\n  \"per_image\": [";
-      for (std::size_t i = 0; i < scores.size(); ++i) {
-        const Score& s = scores[i];
-        js << (i ? ",\n" : "\n") << "    {\"file\": \"" << s.file << "\", \"iou\": " << s.iou
-           << ", \"precision\": " << s.precision << ", \"recall\": " << s.recall << "}";
+      js["mean_iou"] = mi;
+      js["mean_precision"] = mp;
+      js["mean_recall"] = mr;
+      js["per_image"] = cli::OrderedJson::array();
+      for (const Score& sc : scores) {
+        js["per_image"].push_back(
+            {{"file", sc.file}, {"iou", sc.iou}, {"precision", sc.precision}, {"recall", sc.recall}});
       }
-      js << "\n  ]";
     }
-    js << "\n}\n";
     try {
-      tools::write_file_atomically(opt.json, js.str());
+      cli::write_json(opt.json, js);
     } catch (const std::exception& e) {
-      std::cerr << "exabot_path_eval: --json: " << e.what() << "\n";
-      return 1;
+      return app.failure(std::string("--json: ") + e.what());
     }
   }
-  return failed == 0 ? 0 : 1;
+  return failed == 0 ? cli::kExitOk : cli::kExitFailed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cli::App app("exabot_path_eval",
+               "Runs the segmentation-based path detector (thesis Ch. 4) on every image in DIR; with masks, scores the\n"
+               "detected path region against the given mask classes (IoU, precision, recall).");
+  Options opt;
+  add_flags(app, opt);
+  return app.run(argc, argv, [&] { return evaluate(app, opt); });
 }

@@ -2,15 +2,10 @@
 add_library(exabot_replay_eval_common STATIC replay_common.cpp)
 target_include_directories(exabot_replay_eval_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 exabot_target_defaults(exabot_replay_eval_common)
-target_link_libraries(exabot_replay_eval_common PUBLIC exabot_atomic_file exabot_teach_replay)
-if(TARGET exabot_features)
-  target_link_libraries(exabot_replay_eval_common PUBLIC exabot_features opencv_imgproc opencv_core)
-  target_compile_definitions(exabot_replay_eval_common PRIVATE EXABOT_HAVE_FEATURES=1)
-else()
-  message(WARNING "tools/replay_eval: exabot_features not built; falling back to OpenCV ORB "
-                  "(add components/features to EXABOT_ONLY for STAR+BRIEF)")
-  target_link_libraries(exabot_replay_eval_common PUBLIC opencv_features2d opencv_imgproc opencv_core)
-endif()
+target_link_libraries(exabot_replay_eval_common PUBLIC exabot_atomic_file exabot_teach_replay exabot_features opencv_core
+                      PRIVATE yaml-cpp)
+# Profiles are looked up in <source>/params/profiles/ (--profile NAME).
+target_compile_definitions(exabot_replay_eval_common PUBLIC EXABOT_PROFILE_DIR="${PROJECT_SOURCE_DIR}/params/profiles")
 
 exabot_add_executable(exabot_replay_eval
   SOURCES replay_eval.cpp

@@ -22,6 +22,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "exabot/features/frame_pipeline.hpp"
 #include "exabot/teach_replay/replayer.hpp"
 #include "exabot/teach_replay/teacher.hpp"
 #include "replay_common.hpp"
@@ -33,8 +34,9 @@ namespace {
 
 constexpr const char* kHelp = R"(usage: exabot_bench_replay [options]
 
-Per-frame cost of SegmentReplayer::process() at 1024x384 with ~1000 STAR+BRIEF features, one
-thread, against (a) the full taught segment and (b) ~N landmarks all active.
+Per-frame cost of features::FramePipeline::process() (extract_cpu) and SegmentReplayer::process()
+at 1024x384 with ~1000 STAR+BRIEF features, one thread, against (a) the full taught segment and
+(b) ~N landmarks all active.
 
 options:
   --data DIR        season_pair folder (default: EXABOT_SHARED_DIR/data/season_pair)
@@ -42,11 +44,12 @@ options:
   --repeats R       passes over the repeat frames (default 3)
   --frames F        frames used per run (default 101)
   --max-features N  strongest keypoints per frame (default 1000)
-  --extractor NAME  descriptor (default brief); --extractor2 NAME adds a second channel (its own
-                    map and replay per frame, votes combined in one histogram, timed together)
+  --extractor NAME  descriptor (default brief); --extractor2 NAME adds a second channel at the
+                    same keypoints (one segment of both channels, one SegmentReplayer, one
+                    histogram: the navigator's path)
   --clahe CLIP      CLAHE before detection (default 0 = off); --clahe-tiles N (default 8)
   --replay-ratio R  ratio test of the "extended" runs (default 0.8; teach stays 0.8)
-  --vote-weight W   vote weights of the "extended" runs: none (default) | ratio | distance;
+  --vote-weight W   vote weights of the "extended" runs: none (default) | ratio;
                     --weight-exponent G (default 1)
   --no-tracking     teach the full segment as a keyframe map (TeachConfig::track_landmarks
                     false; the all-active segment stays tracked)
@@ -100,7 +103,7 @@ int main(int argc, char** argv) {
     fs::path json_file;
     long landmarks_target = 3000, repeats = 3, max_frames = 101, max_features = 1000;
     std::string extractor_name = "brief", extractor2_name;
-    replay_eval::ExtractOptions extract_options;
+    features::FramePipelineConfig pipeline_config;
     float extended_ratio = 0.8F;
     std::string vote_weight = "none";
     float weight_exponent = 1.0F;
@@ -125,8 +128,8 @@ int main(int argc, char** argv) {
       else if (a == "--max-features") max_features = parse_count(a, v);
       else if (a == "--extractor") extractor_name = v;
       else if (a == "--extractor2") extractor2_name = v;
-      else if (a == "--clahe") extract_options.clahe_clip = std::strtod(v.c_str(), nullptr);
-      else if (a == "--clahe-tiles") extract_options.clahe_tiles = static_cast<int>(parse_count(a, v));
+      else if (a == "--clahe") pipeline_config.clahe_clip = std::strtod(v.c_str(), nullptr);
+      else if (a == "--clahe-tiles") pipeline_config.clahe_tiles = static_cast<int>(parse_count(a, v));
       else if (a == "--vote-weight") vote_weight = v;
       else if (a == "--weight-exponent") weight_exponent = static_cast<float>(std::strtod(v.c_str(), nullptr));
       else if (a == "--replay-ratio") extended_ratio = static_cast<float>(std::strtod(v.c_str(), nullptr));
@@ -136,15 +139,13 @@ int main(int argc, char** argv) {
     const auto teach_paths = replay_eval::list_frames(data / "season_00");
     const auto repeat_paths = replay_eval::list_frames(data / "season_01");
     const std::size_t n = std::min({teach_paths.size(), repeat_paths.size(), static_cast<std::size_t>(max_frames)});
-    std::vector<std::unique_ptr<replay_eval::FeatureExtractor>> extractors;
-    extractors.push_back(std::make_unique<replay_eval::FeatureExtractor>("star", extractor_name,
-                                                                         static_cast<int>(max_features), extract_options));
-    if (!extractor2_name.empty()) {
-      extractors.push_back(std::make_unique<replay_eval::FeatureExtractor>(
-          "star", extractor2_name, static_cast<int>(max_features), extract_options));
-    }
-    const std::size_t channels = extractors.size();
-    std::vector<std::vector<replay_eval::Features>> teach(channels), repeat(channels);  // [channel][frame]
+    pipeline_config.extractors = {extractor_name};
+    if (!extractor2_name.empty()) pipeline_config.extractors.push_back(extractor2_name);
+    pipeline_config.max_features = static_cast<int>(max_features);
+    features::FramePipeline pipeline(pipeline_config);  // throws ConfigError (exit 1)
+    const std::size_t channels = pipeline.channel_count();
+    // [frame][channel]; extraction = the whole pipeline (CLAHE, one detection, every channel).
+    std::vector<std::vector<features::ChannelFeatures>> teach_frames, repeat_frames;
     std::vector<double> extract_ms;
     cv::Size size;
     double feature_count = 0;
@@ -154,15 +155,17 @@ int main(int argc, char** argv) {
       const cv::Mat b = cv::imread(repeat_paths[i].string());
       if (a.empty() || b.empty()) throw replay_eval::UsageError("cannot read frame " + std::to_string(i) + " under " + data.string());
       size = b.size();
-      double frame_ms = 0.0;
-      for (std::size_t c = 0; c < channels; ++c) {
-        teach[c].push_back(extractors[c]->extract(a));
-        const auto t0 = teach_replay::Clock::now();
-        repeat[c].push_back(extractors[c]->extract(b));
-        frame_ms += std::chrono::duration<double, std::milli>(teach_replay::Clock::now() - t0).count();
-        feature_count += static_cast<double>(repeat[c].back().keypoints.size());
-      }
-      extract_ms.push_back(frame_ms);
+      pipeline.process(a);
+      teach_frames.push_back(pipeline.channels());
+      const double c0 = thread_cpu_ms();
+      pipeline.process(b);
+      extract_ms.push_back(thread_cpu_ms() - c0);
+      repeat_frames.push_back(pipeline.channels());
+      for (const auto& c : repeat_frames.back()) feature_count += static_cast<double>(c.keypoints.size());
+    }
+    std::vector<std::vector<features::ChannelFeatures>> teach(channels);  // [channel][frame]
+    for (std::size_t c = 0; c < channels; ++c) {
+      for (std::size_t i = 0; i < n; ++i) teach[c].push_back(teach_frames[i][c]);
     }
     const double d_step = 0.2;
     std::vector<double> teach_ms(n, 0.0);
@@ -208,7 +211,7 @@ int main(int argc, char** argv) {
     extended.peak_by_window = true;
     extended.ratio = extended_ratio;
     if (!teach_replay::parse_vote_weight(vote_weight, &extended.vote_weight)) {
-      throw replay_eval::UsageError("--vote-weight must be none, ratio or distance");
+      throw replay_eval::UsageError("--vote-weight must be none or ratio");
     }
     extended.weight_exponent = weight_exponent;
     try {
@@ -229,27 +232,24 @@ int main(int argc, char** argv) {
     std::ostringstream json;
     json << "{\n  \"benchmark\": \"exabot_bench_replay\",\n  \"image\": \"" << size.width << "x" << size.height
          << "\",\n  \"threads\": 1,\n  \"frames\": " << n << ",\n  \"repeats\": " << repeats
-         << ",\n  \"features\": \"" << extractors.front()->name() << (channels > 1 ? "+" + extractors.back()->name() : "")
-         << "\",\n  \"max_features\": " << max_features << ",\n  \"clahe_clip\": " << extract_options.clahe_clip
+         << ",\n  \"features\": \"" << pipeline.channel_name(0) << (channels > 1 ? "+" + pipeline.channel_name(1) : "")
+         << "\",\n  \"max_features\": " << max_features << ",\n  \"clahe_clip\": " << pipeline_config.clahe_clip
          << ",\n  \"extended_replay_ratio\": " << extended_ratio << ",\n  \"extended_vote_weight\": \"" << vote_weight
          << "\", \"extended_weight_exponent\": " << weight_exponent
          << ",\n  \"features_per_frame_mean\": " << feature_count / static_cast<double>(n)
          << ",\n  \"full_segment_tracked\": " << (track_landmarks ? "true" : "false")
          << ",\n  \"full_segment_landmarks\": " << full_landmarks
          << ",\n  \"all_active_landmarks\": " << all_active_landmarks
-         << ",\n  \"extract_star_brief\": " << json_stats(stats(extract_ms))
+         << ",\n  \"extract_cpu\": " << json_stats(stats(extract_ms))
          << ",\n  \"teach_per_frame\": " << json_stats(stats(teach_ms));
     double load[3] = {0, 0, 0};
     if (getloadavg(load, 3) > 0) json << ",\n  \"load_average_1min\": " << load[0];
     for (const Run& run : runs) {
-      std::vector<teach_replay::SegmentReplayer> replayers;
-      for (std::size_t c = 0; c < channels; ++c) {
-        replayers.emplace_back(*run.config);
-        replayers.back().set_segment((*run.segment)[c]);
-      }
-      teach_replay::DisplacementHistogram combined(*run.config);
-      combined.reserve(all_active_landmarks + full_landmarks);
-      std::vector<const replay_eval::Features*> frame(channels);
+      // One segment of every channel, one replayer (the navigator's core path).
+      maps::LandmarkSegment segment = (*run.segment)[0];
+      for (std::size_t c = 1; c < channels; ++c) segment.extra_channels.push_back((*run.segment)[c].landmarks);
+      teach_replay::SegmentReplayer replayer(*run.config);
+      replayer.set_segment(segment);
       std::vector<double> ms, cpu;
       double active = 0;
       for (long r = 0; r < repeats; ++r) {
@@ -257,15 +257,11 @@ int main(int argc, char** argv) {
           const double d = run.fixed_distance ? 0.5 * (*run.segment)[0].length_m : static_cast<double>(i) * d_step;
           const auto w0 = teach_replay::Clock::now();
           const double c0 = thread_cpu_ms();
-          for (std::size_t c = 0; c < channels; ++c) {
-            const auto result = replayers[c].process(repeat[c][i].keypoints, repeat[c][i].descriptors, d);
-            active += result.active_landmarks;
-            frame[c] = &repeat[c][i];
-          }
-          const auto mode = replay_eval::combined_mode(replayers, frame, combined);
+          const auto result = replayer.process(repeat_frames[i], d);
+          active += result.active_landmarks;
           cpu.push_back(thread_cpu_ms() - c0);
           ms.push_back(std::chrono::duration<double, std::milli>(teach_replay::Clock::now() - w0).count());
-          if (mode.total_votes < 0) std::cerr << "";  // keep the estimate from being optimised away
+          if (result.mode.total_votes < 0) std::cerr << "";  // keep the estimate from being optimised away
         }
       }
       json << ",\n  \"" << run.name << "\": {\"active_landmarks_mean\": "

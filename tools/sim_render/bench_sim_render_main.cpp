@@ -5,26 +5,15 @@
 #include <ctime>
 #include <cmath>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include "cli_util.hpp"
+#include "exabot/cli/cli.hpp"
 #include "exabot/sim/renderer.hpp"
-#include "exabot/executor/atomic_file.hpp"
+
+namespace cli = exabot::cli;
 
 namespace {
-
-void print_help() {
-  std::cout << "Usage: exabot_bench_sim_render [--json FILE] [--world FILE]... [--frames N]\n"
-               "                               [--size WxH]...\n"
-               "Times Renderer::render (image + path mask) at 320x240 and 640x480 on one core.\n"
-               "  --world FILE   world YAML (repeatable; default: park, square and indoor_route\n"
-               "                 from params/worlds/ of the source tree)\n"
-               "  --frames N     frames per world and size (default 300)\n"
-               "  --size WxH     image size (repeatable; default 320x240 and 640x480)\n"
-               "  --json FILE    also write the results there (atomically)\n";
-}
 
 struct Result {
   std::string world;
@@ -39,61 +28,33 @@ double thread_cpu_ms() {
   return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  namespace tools = exabot::sim::tools;
-  std::vector<std::string> worlds;
-  std::vector<std::pair<int, int>> sizes;
+struct Options {
+  std::vector<std::string> worlds, size_texts;
   std::string json_path;
   long long frames = 300;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string arg = argv[i];
-      if (arg == "--help" || arg == "-h") {
-        print_help();
-        return 0;
-      }
-      if (i + 1 >= argc) {
-        throw tools::ArgError{arg + ": missing value (or unknown argument; see --help)"};
-      }
-      const std::string value = argv[++i];
-      if (arg == "--world") {
-        worlds.push_back(value);
-      } else if (arg == "--size") {
-        int w = 0, h = 0;
-        tools::parse_size(arg, value, w, h);
-        sizes.emplace_back(w, h);
-      } else if (arg == "--json") {
-        json_path = value;
-      } else if (arg == "--frames") {
-        frames = tools::parse_int(arg, value);
-        if (frames < 1 || frames > 1000000) {
-          throw tools::ArgError{"--frames: must be 1..1000000"};
-        }
-      } else {
-        throw tools::ArgError{"unknown argument '" + arg + "' (see --help)"};
-      }
-    }
-  } catch (const tools::ArgError& e) {
-    std::cerr << "exabot_bench_sim_render: " << e.message << "\n";
-    return 2;
+};
+
+// The benchmark proper; throws cli::UsageError for a bad --size.
+int run(const cli::App& app, Options o) {
+  std::vector<std::pair<int, int>> sizes;
+  for (const std::string& t : o.size_texts) {
+    const auto wh = cli::parse_number_list<int>("--size", t, 'x', 2, "WIDTHxHEIGHT");
+    sizes.emplace_back(wh[0], wh[1]);
   }
-  if (worlds.empty()) {
+  if (o.worlds.empty()) {
     const std::string dir = std::string(EXABOT_SOURCE_DIR) + "/params/worlds/";
-    worlds = {dir + "park.yaml", dir + "square.yaml", dir + "indoor_route.yaml"};
+    o.worlds = {dir + "park.yaml", dir + "square.yaml", dir + "indoor_route.yaml"};
   }
   if (sizes.empty()) {
     sizes = {{320, 240}, {640, 480}};
   }
   std::vector<Result> results;
-  for (const std::string& path : worlds) {
+  for (const std::string& path : o.worlds) {
     exabot::sim::World world;
     try {
       world = exabot::sim::load_world(path);
     } catch (const exabot::sim::WorldError& e) {
-      std::cerr << "exabot_bench_sim_render: --world: " << e.what() << "\n";
-      return 1;
+      return app.failure(std::string("--world: ") + e.what());
     }
     for (const auto& [w, h] : sizes) {
       exabot::sim::CameraConfig camera;
@@ -101,17 +62,16 @@ int main(int argc, char** argv) {
       camera.height_px = h;
       try {
         camera.validate();
-      } catch (const exabot::sim::CameraConfigError& e) {
-        std::cerr << "exabot_bench_sim_render: --size: " << e.what() << "\n";
-        return 2;
+      } catch (const exabot::sim::ConfigError& e) {
+        throw cli::UsageError(std::string("--size: ") + e.what());
       }
       exabot::sim::Renderer renderer(world, camera, 1);
       cv::Mat image, mask;
       std::vector<double> times_ms;
-      times_ms.reserve(static_cast<std::size_t>(frames));
+      times_ms.reserve(static_cast<std::size_t>(o.frames));
       double cpu_ms = 0.0;
       std::cerr << "exabot_bench_sim_render: " << world.name << " " << w << "x" << h << "\n";
-      for (long long f = 0; f < frames + 10; ++f) {
+      for (long long f = 0; f < o.frames + 10; ++f) {
         // A slow circle of 2 m radius around the start: the view sweeps all directions.
         const double t = 0.1 * static_cast<double>(f);
         const double a = 0.05 * t;
@@ -141,29 +101,49 @@ int main(int argc, char** argv) {
       results.push_back(r);
     }
   }
-  std::ostringstream js;
-  js.setf(std::ios::fixed);
-  js.precision(3);
-  js << "{\n  \"benchmark\": \"sim_render\",\n  \"threads\": 1,\n  \"frames\": " << frames
-     << ",\n  \"includes_path_mask\": true,\n  \"results\": [\n";
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const Result& r = results[i];
-    js << "    {\"world\": \"" << r.world << "\", \"width_px\": " << r.width
-       << ", \"height_px\": " << r.height << ", \"mean_ms\": " << r.mean_ms
-       << ", \"median_ms\": " << r.median_ms << ", \"p95_ms\": " << r.p95_ms
-       << ", \"max_ms\": " << r.max_ms << ", \"fps\": " << r.fps
-       << ", \"cpu_mean_ms\": " << r.cpu_mean_ms << "}"
-       << (i + 1 < results.size() ? "," : "") << "\n";
+  cli::OrderedJson js;
+  js["benchmark"] = "sim_render";
+  js["threads"] = 1;
+  js["frames"] = o.frames;
+  js["includes_path_mask"] = true;
+  js["results"] = cli::OrderedJson::array();
+  for (const Result& res : results) {
+    js["results"].push_back({{"world", res.world},
+                             {"width_px", res.width},
+                             {"height_px", res.height},
+                             {"mean_ms", res.mean_ms},
+                             {"median_ms", res.median_ms},
+                             {"p95_ms", res.p95_ms},
+                             {"max_ms", res.max_ms},
+                             {"fps", res.fps},
+                             {"cpu_mean_ms", res.cpu_mean_ms}});
   }
-  js << "  ]\n}\n";
-  std::cout << js.str();
-  if (!json_path.empty()) {
+  std::cout << cli::to_text(js);
+  if (!o.json_path.empty()) {
     try {
-      exabot::write_file_atomically(json_path, js.str());
+      cli::write_json(o.json_path, js);
     } catch (const exabot::FileWriteError& e) {
-      std::cerr << "exabot_bench_sim_render: --json " << e.what() << "\n";
-      return 1;
+      return app.failure(std::string("--json ") + e.what());
     }
   }
-  return 0;
+  return cli::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cli::App app("exabot_bench_sim_render",
+               "Times Renderer::render (image + path mask) at 320x240 and 640x480 on one core, along a moving\n"
+               "trajectory; prints JSON on stdout.");
+  Options o;
+  auto& r = app.root();
+  cli::add_repeatable(r, "--world", o.worlds, "FILE",
+                      "world YAML (repeatable; default: park, square and indoor_route from params/worlds/ of the "
+                      "source tree)");
+  cli::add_number(r, "--frames", o.frames, "N", "frames per world and size (default 300)")
+      ->check(cli::in_range(1LL, 1000000LL));
+  cli::add_repeatable(r, "--size", o.size_texts, "WxH", "image size (repeatable; default 320x240 and 640x480)");
+  cli::add_json_flag(r, o.json_path, "also write the results there (atomically)");
+  app.footer("Exit status: 0 ok, 1 failed (world file, --json), 2 bad usage.");
+  return app.run(argc, argv, [&] { return run(app, o); });
 }

@@ -4,24 +4,13 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
 
-namespace {
+#include "exabot/cli/cli.hpp"
 
-void print_help() {
-  std::cout << "Usage: exabot_sim_crop_texture --image FILE --rect X,Y,W,H --out FILE.jpg\n"
-               "                               [--size WxH] [--quality Q] [--mirror-tile]\n"
-               "  --image FILE    source photograph (any format OpenCV reads)\n"
-               "  --rect X,Y,W,H  crop rectangle in source pixels\n"
-               "  --size WxH      resize the crop to WxH pixels (default: keep)\n"
-               "  --quality Q     JPEG quality 1..100 (default 85)\n"
-               "  --mirror-tile   blend the crop's borders so that it tiles without seams\n"
-               "                  (for ground textures repeated over the plane)\n";
-}
+namespace {
 
 // Makes a texture tile seamlessly: blends each border band with the opposite one, so the
 // left column continues the right one and the top row continues the bottom one.
@@ -60,79 +49,43 @@ cv::Mat make_seamless(const cv::Mat& in) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string image_path;
-  std::string out_path;
-  int rx = -1, ry = -1, rw = -1, rh = -1;
-  int sw = 0, sh = 0;
+  namespace cli = exabot::cli;
+  cli::App app("exabot_sim_crop_texture", "Cuts a texture for the simulated worlds out of a real photograph.");
+  std::string image_path, out_path, rect_text, size_text;
   int quality = 85;
   bool seamless = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) {
-        std::cerr << "exabot_sim_crop_texture: " << name << " needs a value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      print_help();
-      return 0;
-    } else if (arg == "--image") {
-      image_path = value("--image");
-    } else if (arg == "--out") {
-      out_path = value("--out");
-    } else if (arg == "--rect") {
-      const std::string v = value("--rect");
-      if (std::sscanf(v.c_str(), "%d,%d,%d,%d", &rx, &ry, &rw, &rh) != 4 || rw <= 0 || rh <= 0) {
-        std::cerr << "exabot_sim_crop_texture: --rect '" << v << "' is not X,Y,W,H with W,H > 0\n";
-        return 2;
-      }
-    } else if (arg == "--size") {
-      const std::string v = value("--size");
-      if (std::sscanf(v.c_str(), "%dx%d", &sw, &sh) != 2 || sw <= 0 || sh <= 0) {
-        std::cerr << "exabot_sim_crop_texture: --size '" << v << "' is not WxH with W,H > 0\n";
-        return 2;
-      }
-    } else if (arg == "--quality") {
-      quality = std::stoi(value("--quality"));
-      if (quality < 1 || quality > 100) {
-        std::cerr << "exabot_sim_crop_texture: --quality must be 1..100\n";
-        return 2;
-      }
-    } else if (arg == "--mirror-tile") {
-      seamless = true;
-    } else {
-      std::cerr << "exabot_sim_crop_texture: unknown argument '" << arg << "' (see --help)\n";
-      return 2;
+  auto& r = app.root();
+  r.add_option("--image", image_path, "source photograph (any format OpenCV reads)")->type_name("FILE")->required();
+  r.add_option("--rect", rect_text, "crop rectangle in source pixels")->type_name("X,Y,W,H")->required();
+  r.add_option("--out", out_path, "the texture (JPEG)")->type_name("FILE.jpg")->required();
+  r.add_option("--size", size_text, "resize the crop to WxH pixels (default: keep)")->type_name("WxH");
+  cli::add_number(r, "--quality", quality, "Q", "JPEG quality 1..100 (default 85)")->check(cli::in_range(1, 100));
+  r.add_flag("--mirror-tile", seamless,
+             "blend the crop's borders so that it tiles without seams (for ground textures repeated over the plane)");
+  app.footer("Exit status: 0 ok, 1 failed (reading or writing an image), 2 bad usage (also a --rect outside the image).");
+  return app.run(argc, argv, [&]() -> int {
+    const auto rv = cli::parse_number_list<int>("--rect", rect_text, ',', 4, "X,Y,W,H");
+    if (rv[2] <= 0 || rv[3] <= 0) throw cli::UsageError("--rect: '" + rect_text + "' is not X,Y,W,H with W,H > 0");
+    cv::Size size;
+    if (!size_text.empty()) {
+      const auto wh = cli::parse_number_list<int>("--size", size_text, 'x', 2, "WxH");
+      if (wh[0] <= 0 || wh[1] <= 0) throw cli::UsageError("--size: '" + size_text + "' is not WxH with W,H > 0");
+      size = cv::Size(wh[0], wh[1]);
     }
-  }
-  if (image_path.empty() || out_path.empty() || rw <= 0) {
-    std::cerr << "exabot_sim_crop_texture: --image, --rect and --out are required (see --help)\n";
-    return 2;
-  }
-  const cv::Mat image = cv::imread(image_path, cv::IMREAD_COLOR);
-  if (image.empty()) {
-    std::cerr << "exabot_sim_crop_texture: cannot read image '" << image_path << "'\n";
-    return 1;
-  }
-  const cv::Rect rect(rx, ry, rw, rh);
-  if ((rect & cv::Rect(0, 0, image.cols, image.rows)) != rect) {
-    std::cerr << "exabot_sim_crop_texture: --rect lies outside the " << image.cols << "x"
-              << image.rows << " image '" << image_path << "'\n";
-    return 2;
-  }
-  cv::Mat crop = image(rect).clone();
-  if (sw > 0) {
-    cv::resize(crop, crop, cv::Size(sw, sh), 0, 0, cv::INTER_AREA);
-  }
-  if (seamless) {
-    crop = make_seamless(crop);
-  }
-  if (!cv::imwrite(out_path, crop, {cv::IMWRITE_JPEG_QUALITY, quality})) {
-    std::cerr << "exabot_sim_crop_texture: cannot write '" << out_path << "'\n";
-    return 1;
-  }
-  std::cout << out_path << " " << crop.cols << "x" << crop.rows << "\n";
-  return 0;
+    const cv::Mat image = cv::imread(image_path, cv::IMREAD_COLOR);
+    if (image.empty()) return app.failure("cannot read image '" + image_path + "'");
+    const cv::Rect rect(rv[0], rv[1], rv[2], rv[3]);
+    if ((rect & cv::Rect(0, 0, image.cols, image.rows)) != rect) {
+      throw cli::UsageError("--rect lies outside the " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                            " image '" + image_path + "'");
+    }
+    cv::Mat crop = image(rect).clone();
+    if (size.width > 0) cv::resize(crop, crop, size, 0, 0, cv::INTER_AREA);
+    if (seamless) crop = make_seamless(crop);
+    if (!cv::imwrite(out_path, crop, {cv::IMWRITE_JPEG_QUALITY, quality})) {
+      return app.failure("cannot write '" + out_path + "'");
+    }
+    std::cout << out_path << " " << crop.cols << "x" << crop.rows << "\n";
+    return cli::kExitOk;
+  });
 }

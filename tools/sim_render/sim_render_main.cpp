@@ -5,122 +5,73 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "cli_util.hpp"
+#include "exabot/cli/cli.hpp"
 #include "exabot/sim/renderer.hpp"
 
-namespace {
-
-void print_help() {
-  std::cout
-      << "Usage: exabot_sim_render --world FILE --pose X,Y,YAW --out PNG [options]\n"
-         "Renders what the simulated ExaBot's camera sees from a pose.\n"
-         "  --world FILE      world YAML (params/worlds/*.yaml)\n"
-         "  --pose X,Y,YAW    robot pose: metres, metres, degrees (counter-clockwise from x);\n"
-         "                    'start' uses the world's start pose\n"
-         "  --out PNG         rendered BGR image\n"
-         "  --mask PNG        also write the path mask (255 = pixel sees a path region)\n"
-         "  --size WxH        image size in pixels (default 320x240)\n"
-         "  --hfov DEG        horizontal field of view (default 65)\n"
-         "  --tilt DEG        camera pitch down (default 10)\n"
-         "  --height M        camera height above ground (default 0.4)\n"
-         "  --time S          simulated time for light changes and clouds (default 0)\n"
-         "  --frame N         frame index (seeds the camera noise, default 0)\n"
-         "  --seed N          world seed (default 1)\n"
-         "Prints the pixel counts (ground, path, objects, sky) on stdout.\n";
-}
-
-}  // namespace
+namespace cli = exabot::cli;
 
 int main(int argc, char** argv) {
-  using exabot::sim::tools::ArgError;
-  namespace tools = exabot::sim::tools;
-  std::string world_path, out_path, mask_path, pose_text;
+  cli::App app("exabot_sim_render", "Renders what the simulated ExaBot's camera sees from a pose.");
+  std::string world_path, out_path, mask_path, pose_text, size_text;
   exabot::sim::CameraConfig camera;
   double time_s = 0.0;
-  long long frame = 0, seed = 1;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string arg = argv[i];
-      if (arg == "--help" || arg == "-h") {
-        print_help();
-        return 0;
-      }
-      if (i + 1 >= argc) {
-        throw ArgError{arg + ": missing value (or unknown argument; see --help)"};
-      }
-      const std::string value = argv[++i];
-      if (arg == "--world") {
-        world_path = value;
-      } else if (arg == "--pose") {
-        pose_text = value;
-      } else if (arg == "--out") {
-        out_path = value;
-      } else if (arg == "--mask") {
-        mask_path = value;
-      } else if (arg == "--size") {
-        tools::parse_size(arg, value, camera.width_px, camera.height_px);
-      } else if (arg == "--hfov") {
-        camera.hfov_deg = tools::parse_double(arg, value);
-      } else if (arg == "--tilt") {
-        camera.tilt_deg = tools::parse_double(arg, value);
-      } else if (arg == "--height") {
-        camera.height_m = tools::parse_double(arg, value);
-      } else if (arg == "--time") {
-        time_s = tools::parse_double(arg, value);
-      } else if (arg == "--frame") {
-        frame = tools::parse_int(arg, value);
-      } else if (arg == "--seed") {
-        seed = tools::parse_int(arg, value);
-      } else {
-        throw ArgError{"unknown argument '" + arg + "' (see --help)"};
-      }
+  std::uint64_t frame = 0, seed = 1;
+  auto& r = app.root();
+  r.add_option("--world", world_path, "world YAML (params/worlds/*.yaml)")->type_name("FILE")->required();
+  r.add_option("--pose", pose_text,
+               "robot pose: metres, metres, degrees (counter-clockwise from x); 'start' uses the world's start pose")
+      ->type_name("X,Y,YAW")
+      ->required();
+  r.add_option("--out", out_path, "rendered BGR image")->type_name("PNG")->required();
+  r.add_option("--mask", mask_path, "also write the path mask (255 = pixel sees a path region)")->type_name("PNG");
+  r.add_option("--size", size_text, "image size in pixels (default 320x240)")->type_name("WxH");
+  cli::add_number(r, "--hfov", camera.hfov_deg, "DEG", "horizontal field of view (default 65)");
+  cli::add_number(r, "--tilt", camera.tilt_deg, "DEG", "camera pitch down (default 10)");
+  cli::add_number(r, "--camera-height-m", camera.height_m, "M", "camera height above ground (default 0.4)");
+  cli::add_number(r, "--time-s", time_s, "S", "simulated time for light changes and clouds (default 0)");
+  cli::add_number(r, "--frame", frame, "N", "frame index (seeds the camera noise, default 0)");
+  cli::add_seed_flag(r, seed, "world seed (default 1)");
+  app.footer("Prints the pixel counts (ground, path, objects, sky) on stdout.\n"
+             "Exit status: 0 ok, 1 failed (world file, writing), 2 bad usage (flags, camera values).");
+  return app.run(argc, argv, [&]() -> int {
+    if (!size_text.empty()) {
+      const auto wh = cli::parse_number_list<int>("--size", size_text, 'x', 2, "WIDTHxHEIGHT");
+      camera.width_px = wh[0];
+      camera.height_px = wh[1];
     }
-    if (world_path.empty() || pose_text.empty() || out_path.empty()) {
-      throw ArgError{"--world, --pose and --out are required (see --help)"};
+    try {
+      camera.validate();
+    } catch (const exabot::sim::ConfigError& e) {
+      throw cli::UsageError(e.what());
     }
-  } catch (const ArgError& e) {
-    std::cerr << "exabot_sim_render: " << e.message << "\n";
-    return 2;
-  }
-  try {
-    exabot::sim::World world = exabot::sim::load_world(world_path);
+    exabot::sim::World world;
+    try {
+      world = exabot::sim::load_world(world_path);
+    } catch (const exabot::sim::WorldError& e) {
+      return app.failure(std::string("--world: ") + e.what());
+    }
     exabot::sim::Pose2D pose;
     if (pose_text == "start") {
       pose = {world.start_x_m, world.start_y_m, world.start_yaw_rad};
     } else {
-      double yaw_deg = 0.0;
-      tools::parse_pose("--pose", pose_text, pose.x_m, pose.y_m, yaw_deg);
-      pose.yaw_rad = yaw_deg * M_PI / 180.0;
+      const auto p = cli::parse_number_list<double>("--pose", pose_text, ',', 3, "X_M,Y_M,YAW_DEG");
+      pose = {p[0], p[1], p[2] * M_PI / 180.0};
     }
     std::cerr << "exabot_sim_render: world '" << world.name << "', " << world.regions.size()
               << " regions, " << world.objects.size() << " objects\n";
-    exabot::sim::Renderer renderer(std::move(world), camera, static_cast<std::uint64_t>(seed));
+    exabot::sim::Renderer renderer(std::move(world), camera, seed);
     cv::Mat image, mask;
     exabot::sim::RenderStats stats;
-    if (renderer.render(pose, time_s, static_cast<std::uint64_t>(frame), image,
-                        mask_path.empty() ? nullptr : &mask, &stats) != exabot::sim::RenderStatus::kOk) {
-      std::cerr << "exabot_sim_render: --pose/--time: not finite\n";
-      return 2;
+    if (renderer.render(pose, time_s, frame, image, mask_path.empty() ? nullptr : &mask, &stats) !=
+        exabot::sim::RenderStatus::kOk) {
+      throw cli::UsageError("--pose/--time-s: not finite");
     }
-    if (!cv::imwrite(out_path, image)) {
-      std::cerr << "exabot_sim_render: --out: cannot write '" << out_path << "'\n";
-      return 1;
-    }
+    if (!cv::imwrite(out_path, image)) return app.failure("--out: cannot write '" + out_path + "'");
     if (!mask_path.empty() && !cv::imwrite(mask_path, mask)) {
-      std::cerr << "exabot_sim_render: --mask: cannot write '" << mask_path << "'\n";
-      return 1;
+      return app.failure("--mask: cannot write '" + mask_path + "'");
     }
-    std::cout << "ground_px " << stats.ground_px << "\npath_px " << stats.path_px
-              << "\nobject_px " << stats.object_px << "\nsky_px " << stats.sky_px << "\n";
-  } catch (const exabot::sim::WorldError& e) {
-    std::cerr << "exabot_sim_render: --world: " << e.what() << "\n";
-    return 1;
-  } catch (const exabot::sim::CameraConfigError& e) {
-    std::cerr << "exabot_sim_render: " << e.what() << "\n";
-    return 2;
-  } catch (const ArgError& e) {
-    std::cerr << "exabot_sim_render: " << e.message << "\n";
-    return 2;
-  }
-  return 0;
+    std::cout << "ground_px " << stats.ground_px << "\npath_px " << stats.path_px << "\nobject_px " << stats.object_px
+              << "\nsky_px " << stats.sky_px << "\n";
+    return cli::kExitOk;
+  });
 }

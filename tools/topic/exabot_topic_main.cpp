@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -28,29 +29,13 @@
 #include "exabot/bag/msg_definitions.hpp"
 #include "exabot/bag/raw_type.hpp"
 #include "exabot/bag/ros2_profile.hpp"
-#include "exabot/executor/atomic_file.hpp"
+#include "exabot/cli/cli.hpp"
 
 namespace fdds = eprosima::fastdds::dds;
+namespace cli = exabot::cli;
 using namespace std::chrono;
 
 namespace {
-
-const char* kUsage = R"(usage: exabot_topic list [--wait-s S]
-       exabot_topic echo TOPIC [--count N] [--wait-s S] [--full]
-       exabot_topic hz TOPIC [--duration-s S] [--wait-s S] [--json FILE]
-       exabot_topic --help
-
-list  every topic with a writer or reader on the domain (any DDS vendor): ROS name, ROS type,
-      writer and reader counts. Waits S seconds (default 2) for discovery; echo and hz wait
-      up to S seconds (default 5) for a writer of TOPIC.
-echo  prints each message of TOPIC as YAML, decoded with the project's message definitions
-      (arrays longer than 16 items are shortened unless --full). Stops after N messages.
-hz    message rate of TOPIC every second, and the latency from header.stamp to reception
-      (same host clock) for types that start with a std_msgs/Header; with --duration-s it ends
-      after S seconds and prints a summary (and writes it to FILE as JSON with --json).
-
-TOPIC is a ROS name (/camera/image_raw). ROS_DOMAIN_ID selects the domain.
-exit status: 0 ok, 1 runtime error (e.g. topic never appeared), 2 bad usage.)";
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
@@ -145,43 +130,48 @@ struct Args {
   bool full = false;
 };
 
-int usage_error(const std::string& msg) {
-  std::cerr << "exabot_topic: " << msg << " (see --help)\n";
-  return 2;
+void add_flags(cli::App& app, Args& a) {
+  auto& root = app.root();
+  root.require_subcommand(0, 1);
+  auto topic_check = CLI::Validator(
+      [](std::string& t) -> std::string {
+        return !t.empty() && t[0] == '/' ? "" : "'" + t + "' is not an absolute ROS name such as /cmd_vel";
+      },
+      "", "ros_name");
+  auto* list = root.add_subcommand(
+      "list",
+      "every topic with a writer or reader on the domain (any DDS vendor): ROS name, ROS type, writer and reader "
+      "counts");
+  cli::add_number(*list, "--wait-s", a.wait_s, "S", "wait S seconds for discovery (default 2)")
+      ->check(cli::in_range(0.0, 3600.0));
+  auto* echo = root.add_subcommand(
+      "echo",
+      "prints each message of TOPIC as YAML, decoded with the project's message definitions (arrays longer than 16 "
+      "items are shortened unless --full)");
+  echo->add_option("TOPIC", a.topic, "ROS name (/camera/image_raw)")->required()->check(topic_check);
+  cli::add_number(*echo, "--count", a.count, "N", "stop after N messages (default: until SIGINT)")
+      ->check(cli::in_range(0L, std::numeric_limits<long>::max()));
+  cli::add_number(*echo, "--wait-s", a.wait_s, "S", "wait up to S seconds for a writer of TOPIC (default 5)")
+      ->check(cli::in_range(0.0, 3600.0));
+  echo->add_flag("--full", a.full, "print every array item");
+  auto* hz = root.add_subcommand(
+      "hz",
+      "message rate of TOPIC every second, and the latency from header.stamp to reception (same host clock) for "
+      "types that start with a std_msgs/Header");
+  hz->add_option("TOPIC", a.topic, "ROS name (/camera/image_raw)")->required()->check(topic_check);
+  cli::add_duration_flag(*hz, a.duration_s, "end after S seconds and print a summary (default: until SIGINT)");
+  cli::add_number(*hz, "--wait-s", a.wait_s, "S", "wait up to S seconds for a writer of TOPIC (default 5)")
+      ->check(cli::in_range(0.0, 3600.0));
+  cli::add_json_flag(*hz, a.json, "write the summary to FILE as JSON (with --duration-s)");
+  for (CLI::App* sub : {list, echo, hz}) sub->callback([&a, sub] { a.verb = sub->get_name(); });
+  app.footer(
+      "ROS_DOMAIN_ID selects the domain. `exabot_topic VERB --help` lists a verb's flags.\n"
+      "Exit status: 0 ok, 1 runtime error (e.g. topic never appeared), 2 bad usage.");
 }
 
-
-}  // namespace
-
-int main(int argc, char** argv) {
-  Args a;
-  std::vector<std::string> args(argv + 1, argv + argc);
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& s = args[i];
-    auto need = [&](const char* what) -> std::string {
-      if (i + 1 >= args.size()) throw std::invalid_argument(std::string(what) + " needs a value");
-      return args[++i];
-    };
-    try {
-      if (s == "--help" || s == "-h") {
-        std::cout << kUsage << "\n";
-        return 0;
-      } else if (s == "--wait-s") a.wait_s = std::stod(need("--wait-s"));
-      else if (s == "--duration-s") a.duration_s = std::stod(need("--duration-s"));
-      else if (s == "--count") a.count = std::stol(need("--count"));
-      else if (s == "--json") a.json = need("--json");
-      else if (s == "--full") a.full = true;
-      else if (!s.empty() && s[0] == '-') return usage_error("unknown option '" + s + "'");
-      else if (a.verb.empty()) a.verb = s;
-      else if (a.topic.empty()) a.topic = s;
-      else return usage_error("unexpected argument '" + s + "'");
-    } catch (const std::invalid_argument& e) {
-      return usage_error(std::string("bad value: ") + e.what());
-    }
-  }
-  if (a.verb != "list" && a.verb != "echo" && a.verb != "hz") return usage_error("expected list, echo or hz");
+int run(Args& a) {
+  if (a.verb.empty()) throw cli::UsageError("name a verb: list, echo or hz");
   if (a.wait_s < 0.0) a.wait_s = a.verb == "list" ? 2.0 : 5.0;
-  if (a.verb != "list" && (a.topic.empty() || a.topic[0] != '/')) return usage_error(a.verb + " needs an absolute TOPIC such as /cmd_vel");
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
@@ -300,14 +290,17 @@ int main(int argc, char** argv) {
       auto pct = [&](double p) {
         return latencies_ms.empty() ? 0.0 : latencies_ms[std::min(latencies_ms.size() - 1, static_cast<std::size_t>(p * latencies_ms.size()))];
       };
-      std::ostringstream js;
-      js << "{\"topic\": \"" << a.topic << "\", \"type\": \"" << full_type << "\", \"messages\": " << received
-         << ", \"duration_s\": " << total_s << ", \"rate_hz\": " << received / total_s
-         << ", \"latency_p50_ms\": " << pct(0.5) << ", \"latency_p99_ms\": " << pct(0.99) << "}\n";
+      const cli::OrderedJson js = {{"topic", a.topic},
+                                   {"type", full_type},
+                                   {"messages", received},
+                                   {"duration_s", total_s},
+                                   {"rate_hz", received / total_s},
+                                   {"latency_p50_ms", pct(0.5)},
+                                   {"latency_p99_ms", pct(0.99)}};
       std::printf("summary: %ld messages in %.2f s (%.2f Hz)\n", received, total_s, received / total_s);
       if (!a.json.empty()) {
         try {
-          exabot::write_file_atomically(a.json, js.str());
+          cli::write_json(a.json, js);
         } catch (const std::exception& e) {
           std::cerr << "exabot_topic: " << e.what() << "\n";
           rc = 1;
@@ -319,4 +312,13 @@ int main(int argc, char** argv) {
   participant->set_listener(nullptr);
   exabot::bag::destroy_participant(participant);
   return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cli::App app("exabot_topic", "list, echo and hz of DDS topics, like `ros2 topic`.");
+  Args a;
+  add_flags(app, a);
+  return app.run(argc, argv, [&] { return run(a); });
 }

@@ -32,7 +32,8 @@ class LandmarkMapper : public Component {
  public:
   explicit LandmarkMapper(Context& ctx) : ctx_(ctx) {
     map_path_ = ctx.declare<std::string>("map_path", "",
-        {"", "map directory written on SAVE_MAP without argument and at shutdown (empty: only SAVE_MAP with argument)"});
+        ParamInfo("", "map directory written on SAVE_MAP without argument and at shutdown (empty: only SAVE_MAP with argument)")
+            .names(PathRole::kOutput));
     save_on_stop_ = ctx.declare<bool>("save_on_stop", true, {"", "write the map to map_path at shutdown if it changed"});
     teach_replay::TeachConfig teach;
     teach.ratio = static_cast<float>(ctx.declare<double>("ratio", 0.8, {"", "ratio test: best < ratio x second (thesis 5.3.3)", 0.01, 1.0}));
@@ -45,7 +46,7 @@ class LandmarkMapper : public Component {
     input_ = std::make_unique<landmark_shell::FrameInput>(
         ctx, landmark_shell::FrameInput::Texts{"keypoint detector (thesis: STAR)", "32-byte binary descriptor (thesis: BRIEF)"});
     try {
-      mapper_ = std::make_unique<teach_replay::Mapper>(teach, input_->detector_name() + "_" + input_->extractor_name() + "32");
+      mapper_ = std::make_unique<teach_replay::Mapper>(teach, input_->descriptor_types());
     } catch (const std::exception& e) {
       throw ComponentError("component '" + ctx.name() + "'", e.what());
     }
@@ -98,7 +99,7 @@ class LandmarkMapper : public Component {
       return;
     }
     input_->extract();
-    last_ = mapper_->process(input_->keypoints(), input_->descriptors(), pose.odometer_m);
+    last_ = mapper_->process(input_->channels(), pose.odometer_m);
     last_distance_m_ = pose.odometer_m - segment_start_m_;
     ++frames_;
     publish_status("frame", &msg->header().stamp());

@@ -43,7 +43,8 @@ const char* state_name(NavigationPhase p) {
 class LandmarkNavigator : public Component {
  public:
   explicit LandmarkNavigator(Context& ctx) : ctx_(ctx) {
-    map_path_ = ctx.declare<std::string>("map_path", "", {"", "map directory loaded at start (autostart) or on START_REPLAY without argument"});
+    map_path_ = ctx.declare<std::string>("map_path", "",
+        ParamInfo("", "map directory loaded at start (autostart) or on START_REPLAY without argument").names(PathRole::kInputDir));
     autostart_ = ctx.declare<bool>("autostart", true, {"", "load map_path and start replaying at start()"});
     input_ = std::make_unique<landmark_shell::FrameInput>(
         ctx, landmark_shell::FrameInput::Texts{"keypoint detector; must match the map's",
@@ -64,7 +65,7 @@ class LandmarkNavigator : public Component {
     r.peak_by_window = ctx.declare<bool>("peak_by_window", false, {"", "peak by votes within mode_window_px (extension; false = thesis)"});
     r.mutual_check = ctx.declare<bool>("mutual_check", false, {"", "cross-check matches (extension; false = thesis)"});
     const std::string weight = ctx.declare<std::string>("vote_weight", "none",
-        ParamInfo("", "histogram weight of a pair: none (thesis), ratio (1 - best/second), distance")
+        ParamInfo("", "histogram weight of a pair: none (thesis), ratio (1 - best/second)")
             .one_of(teach_replay::vote_weight_names()));
     teach_replay::parse_vote_weight(weight, &r.vote_weight);  // one_of() admitted only these names
     r.weight_exponent = static_cast<float>(ctx.declare<double>("weight_exponent", 1.0,
@@ -77,6 +78,8 @@ class LandmarkNavigator : public Component {
     nc.turn_gain_per_s = ctx.declare<double>("turn_gain_per_s", 1.5, {"1/s", "turn in place: omega = gain * heading error", 0.01, 20.0});
     nc.max_turn_speed_radps = ctx.declare<double>("max_turn_speed_radps", 0.6, {"rad/s", "|omega| limit while turning", 0.01, 5.0});
     nc.turn_tolerance_rad = ctx.declare<double>("turn_tolerance_rad", 0.03, {"rad", "the turn is done below this heading error", 0.001, 0.5});
+    nc.min_turn_speed_radps = ctx.declare<double>("min_turn_speed_radps", 0.0,
+        {"rad/s", "smallest angular speed that moves the wheels (the drive's; 0 = unknown, unchecked); a turn_gain_per_s x turn_tolerance_rad below it is refused", 0.0, 5.0});
     try {
       navigator_ = std::make_unique<teach_replay::Navigator>(nc);
     } catch (const std::exception& e) {
@@ -108,7 +111,15 @@ class LandmarkNavigator : public Component {
  private:
   bool load_and_start(const std::string& dir, std::string& reason) {
     try {
-      auto segments = teach_replay::landmark_segments(maps::load_map(dir));
+      const maps::TopologicalMap map = maps::load_map(dir);
+      if (map.descriptor_types() != input_->descriptor_types()) {
+        std::string have, want;
+        for (const auto& t : map.descriptor_types()) have += (have.empty() ? "" : "+") + t;
+        for (const auto& t : input_->descriptor_types()) want += (want.empty() ? "" : "+") + t;
+        reason = "map '" + dir + "' has descriptors " + have + ", the detector/extractor/extractor2 parameters give " + want;
+        return false;
+      }
+      auto segments = teach_replay::landmark_segments(map);
       if (segments.empty()) {
         reason = "map '" + dir + "' has no landmark segment";
         return false;
@@ -168,7 +179,7 @@ class LandmarkNavigator : public Component {
                             std::chrono::duration<double, std::milli>(frame_deadline_ms_));
       }
       input_->extract();
-      out = navigator_->update(input_->keypoints(), input_->descriptors(), pose.odometer_m, pose.heading_rad, deadline);
+      out = navigator_->update(input_->channels(), pose.odometer_m, pose.heading_rad, deadline);
     } else {
       input_->keypoints().clear();
       out = navigator_->update(pose.odometer_m, pose.heading_rad);

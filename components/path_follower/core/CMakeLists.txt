@@ -13,7 +13,7 @@ set(_sources
   src/debug_draw.cpp)
 exabot_add_library(exabot_path_follower_core
   SOURCES ${_sources}
-  PUBLIC_LIBS ${OpenCV_LIBS}
+  PUBLIC_LIBS ${OpenCV_LIBS} exabot_config
   PRIVATE_LIBS Eigen3::Eigen)
 
 # ---- Optional CUDA Quick shift (cuda/): target exabot_path_follower_cuda only when

@@ -1,6 +1,8 @@
 #include "exabot/teach_replay/config.hpp"
 
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 namespace exabot::teach_replay {
 namespace {
@@ -14,12 +16,12 @@ bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && 
 }  // namespace
 
 const std::vector<std::string>& vote_weight_names() {
-  static const std::vector<std::string> names = {"none", "ratio", "distance"};
+  static const std::vector<std::string> names = {"none", "ratio"};
   return names;
 }
 
 bool parse_vote_weight(const std::string& name, VoteWeight* out) {
-  static constexpr VoteWeight kValues[] = {VoteWeight::kNone, VoteWeight::kRatio, VoteWeight::kDistance};
+  static constexpr VoteWeight kValues[] = {VoteWeight::kNone, VoteWeight::kRatio};
   const auto& names = vote_weight_names();
   for (std::size_t i = 0; i < names.size(); ++i) {
     if (names[i] == name) {
@@ -53,15 +55,10 @@ void ReplayConfig::validate() const {
   require(max_vertical_difference_px < 0.0F || in(max_vertical_difference_px, 0.0, 10000.0),
           "replay.max_vertical_difference_px", "must be < 0 (off) or in [0, 10000]");
   require(in(visibility_margin_m, 0.0, 100.0), "replay.visibility_margin_m", "must be in [0, 100]");
-  require(vote_weight == VoteWeight::kNone || vote_weight == VoteWeight::kRatio ||
-              vote_weight == VoteWeight::kDistance,
-          "replay.vote_weight", "must be none, ratio or distance");
-  require(in(weight_distance_scale_bits, 0.0, 256.0) && weight_distance_scale_bits > 0.0F,
-          "replay.weight_distance_scale_bits", "must be in (0, 256]");
+  require(vote_weight == VoteWeight::kNone || vote_weight == VoteWeight::kRatio, "replay.vote_weight",
+          "must be none or ratio");
   require(in(weight_exponent, 0.0, 16.0) && weight_exponent > 0.0F, "replay.weight_exponent", "must be in (0, 16]");
-  require(lower_rows_from_px < 0.0F || in(lower_rows_from_px, 0.0, 100000.0), "replay.lower_rows_from_px",
-          "must be < 0 (off) or in [0, 100000]");
-  require(in(lower_rows_weight, 0.0, 1.0), "replay.lower_rows_weight", "must be in [0, 1]");
+  require(in(second_peak_separation_px, 0.0, 10000.0), "replay.second_peak_separation_px", "must be in [0, 10000]");
   require(in(frame_budget_ms, 0.0, 10000.0), "replay.frame_budget_ms", "must be in [0, 10000] (0 = unlimited)");
   require(deadline_check_interval >= 1 && deadline_check_interval <= 4096, "replay.deadline_check_interval",
           "must be in [1, 4096]");
@@ -77,6 +74,24 @@ void NavigatorConfig::validate() const {
   require(in(max_turn_speed_radps, 0.0, 5.0) && max_turn_speed_radps > 0.0, "max_turn_speed_radps",
           "must be in (0, 5]");
   require(in(turn_tolerance_rad, 0.0, 0.5) && turn_tolerance_rad > 0.0, "turn_tolerance_rad", "must be in (0, 0.5]");
+  require(in(min_turn_speed_radps, 0.0, 5.0), "min_turn_speed_radps", "must be in [0, 5] rad/s");
+  const auto rad_s = [](double v) {
+    std::ostringstream s;
+    s << std::setprecision(3) << v << " rad/s";
+    return s.str();
+  };
+  require(max_turn_speed_radps >= min_turn_speed_radps, "max_turn_speed_radps",
+          rad_s(max_turn_speed_radps) + " is below min_turn_speed_radps " + rad_s(min_turn_speed_radps) +
+              ": the drive cannot turn in place that slowly");
+  // The turn command at the tolerance is the smallest one sent before the turn counts as done.
+  if (turn_gain_per_s * turn_tolerance_rad < min_turn_speed_radps) {
+    std::ostringstream s;
+    s << std::setprecision(3) << turn_gain_per_s << " /s commands " << rad_s(turn_gain_per_s * turn_tolerance_rad)
+      << " at turn_tolerance_rad " << turn_tolerance_rad << ", below min_turn_speed_radps " << rad_s(min_turn_speed_radps)
+      << " (the smallest turn that moves the wheels): the turn would stall short of the azimuth; needs at least "
+      << min_turn_speed_radps / turn_tolerance_rad << " /s";
+    require(false, "turn_gain_per_s", s.str());
+  }
 }
 
 }  // namespace exabot::teach_replay

@@ -23,7 +23,7 @@ cv::Mat draw_debug(const cv::Mat& image, const std::vector<cv::KeyPoint>& keypoi
   for (const cv::KeyPoint& k : keypoints) cv::circle(canvas, k.pt, 3, green, 1, cv::LINE_AA);
   for (const cv::Point2f& p : replayer.predictions()) cv::circle(canvas, p, 2, red, cv::FILLED, cv::LINE_AA);
   for (const Correspondence& c : replayer.correspondences()) {
-    if (c.feature < keypoints.size()) cv::line(canvas, c.predicted_px, keypoints[c.feature].pt, yellow, 1, cv::LINE_AA);
+    if (c.channel == 0 && c.feature < keypoints.size()) cv::line(canvas, c.predicted_px, keypoints[c.feature].pt, yellow, 1, cv::LINE_AA);
   }
 
   // Histogram strip: one bar per bin, the highest in yellow, the mode as a red tick.

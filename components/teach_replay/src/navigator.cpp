@@ -92,9 +92,15 @@ NavigationOutput Navigator::update(double odometer_m, double heading_rad) { retu
 
 NavigationOutput Navigator::update(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& descriptors,
                                    double odometer_m, double heading_rad, std::optional<Clock::time_point> deadline) {
+  const FrameChannel channel{&keypoints, &descriptors};
+  return update(std::span<const FrameChannel>(&channel, 1), odometer_m, heading_rad, deadline);
+}
+
+NavigationOutput Navigator::update(std::span<const FrameChannel> frame, double odometer_m, double heading_rad,
+                                   std::optional<Clock::time_point> deadline) {
   NavigationOutput out = advance(odometer_m, heading_rad);
   if (out.phase != NavigationPhase::kFollowing) return out;
-  const ReplayResult r = replayer_.process(keypoints, descriptors, out.distance_m, deadline);
+  const ReplayResult r = replayer_.process(frame, out.distance_m, deadline);
   // No valid mode: drive straight rather than keep a stale correction (thesis 5.3.5).
   last_angular_radps_ = r.mode.valid ? std::clamp(config_.steering_gain_radps_per_px * r.mode.mode_px,
                                                   -config_.max_angular_speed_radps, config_.max_angular_speed_radps)

@@ -1,13 +1,20 @@
 #include "exabot/teach_replay/replayer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
-#include "exabot/teach_replay/hamming.hpp"
+#include "exabot/features/hamming.hpp"
 
 namespace exabot::teach_replay {
+
+using features::BestTwo;
+using features::kBinaryDescriptorBytes;
+constexpr std::size_t kDescriptorBytes = kBinaryDescriptorBytes;
 
 const char* to_string(ReplayStatus status) {
   switch (status) {
@@ -21,52 +28,57 @@ const char* to_string(ReplayStatus status) {
   return "unknown";
 }
 
-SegmentReplayer::SegmentReplayer(const ReplayConfig& config) : config_(config), histogram_(config), chance_(config) {}
+SegmentReplayer::SegmentReplayer(const ReplayConfig& config) : config_(config), histogram_(config) {}
 
 float vote_weight(const ReplayConfig& config, int best_distance, int second_distance) {
-  float w = 1.0F;
-  switch (config.vote_weight) {
-    case VoteWeight::kNone: return 1.0F;
-    case VoteWeight::kRatio:
-      w = second_distance > 0 && second_distance <= 256
-              ? 1.0F - static_cast<float>(best_distance) / static_cast<float>(second_distance)
-              : 0.0F;
-      break;
-    case VoteWeight::kDistance:
-      w = 1.0F - static_cast<float>(best_distance) / config.weight_distance_scale_bits;
-      break;
-  }
+  if (config.vote_weight == VoteWeight::kNone) return 1.0F;
+  float w = second_distance > 0 && second_distance <= 256
+                ? 1.0F - static_cast<float>(best_distance) / static_cast<float>(second_distance)
+                : 0.0F;
   w = std::max(w, 0.0F);
   return config.weight_exponent == 1.0F ? w : std::pow(w, config.weight_exponent);
 }
 
-float SegmentReplayer::vote_weight(const BestTwo& m) const {
-  return teach_replay::vote_weight(config_, m.best_distance, m.second_distance);
-}
-
 void SegmentReplayer::set_segment(const maps::LandmarkSegment& segment) {
-  const std::size_t n = segment.landmarks.size();
-  std::vector<std::uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0U);
-  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return segment.landmarks[a].count > segment.landmarks[b].count;
+  if (segment.extra_channels.size() + 1 > kMaxChannels) {
+    throw std::invalid_argument("SegmentReplayer::set_segment: more than " + std::to_string(kMaxChannels) +
+                                " descriptor channels");
+  }
+  channels_ = 1 + segment.extra_channels.size();
+  auto list = [&](std::size_t c) -> const std::vector<maps::Landmark>& {
+    return c == 0 ? segment.landmarks : segment.extra_channels[c - 1];
+  };
+  // (channel, index) of every landmark, channel by channel, then stably by decreasing k.
+  std::vector<std::pair<std::uint8_t, std::uint32_t>> order;
+  for (std::size_t c = 0; c < channels_; ++c) {
+    for (std::size_t i = 0; i < list(c).size(); ++i) {
+      order.emplace_back(static_cast<std::uint8_t>(c), static_cast<std::uint32_t>(i));
+    }
+  }
+  std::stable_sort(order.begin(), order.end(), [&](const auto& a, const auto& b) {
+    return list(a.first)[a.second].count > list(b.first)[b.second].count;
   });
+  const std::size_t n = order.size();
   descriptors_.resize(n * kDescriptorBytes);
+  channel_.resize(n);
   count_.resize(n);
-  original_index_ = order;
+  original_index_.resize(n);
   first_px_.resize(n);
   last_px_.resize(n);
   first_m_.resize(n);
   last_m_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const maps::Landmark& l = segment.landmarks[order[i]];
+    const maps::Landmark& l = list(order[i].first)[order[i].second];
     std::memcpy(descriptors_.data() + i * kDescriptorBytes, l.descriptor.data(), kDescriptorBytes);
+    channel_[i] = order[i].first;
     count_[i] = l.count;
+    original_index_[i] = order[i].second;
     first_px_[i] = {l.first_position.x_px, l.first_position.y_px};
     last_px_[i] = {l.last_position.x_px, l.last_position.y_px};
     first_m_[i] = l.first_distance_m;
     last_m_[i] = l.last_distance_m;
   }
+  frame_descriptors_.resize(channels_);
   histogram_.reserve(n);
   candidates_.reserve(n);
   candidate_weights_.reserve(n);
@@ -79,6 +91,17 @@ void SegmentReplayer::set_segment(const maps::LandmarkSegment& segment) {
 
 ReplayResult SegmentReplayer::process(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& descriptors,
                                       double distance_m, std::optional<Clock::time_point> deadline) {
+  const FrameChannel channel{&keypoints, &descriptors};
+  return process(std::span<const FrameChannel>(&channel, 1), distance_m, deadline);
+}
+
+ReplayResult SegmentReplayer::process(const std::vector<features::ChannelFeatures>& frame, double distance_m,
+                                      std::optional<Clock::time_point> deadline) {
+  return process(FrameChannels(frame).span(), distance_m, deadline);
+}
+
+ReplayResult SegmentReplayer::process(std::span<const FrameChannel> frame, double distance_m,
+                                      std::optional<Clock::time_point> deadline) {
   const Clock::time_point start = Clock::now();
   ReplayResult result;
   histogram_.reset();
@@ -90,23 +113,39 @@ ReplayResult SegmentReplayer::process(const std::vector<cv::KeyPoint>& keypoints
     return result;
   };
   if (!has_segment_) return finish(ReplayStatus::kNoSegment);
-  const std::size_t n_features = keypoints.size();
-  if (!descriptors.empty() &&
-      (descriptors.type() != CV_8UC1 || descriptors.cols != static_cast<int>(kDescriptorBytes) ||
-       descriptors.rows != static_cast<int>(n_features))) {
-    return finish(ReplayStatus::kBadFeatures);
-  }
-  if (descriptors.empty() && n_features > 0) return finish(ReplayStatus::kBadFeatures);
-  if (n_features < 2) return finish(ReplayStatus::kNoFeatures);
-  const std::uint8_t* rows = descriptors.ptr<std::uint8_t>(0);
-  if (!descriptors.isContinuous()) {
-    frame_descriptors_.resize(n_features * kDescriptorBytes);
-    for (std::size_t r = 0; r < n_features; ++r) {
-      std::memcpy(frame_descriptors_.data() + r * kDescriptorBytes, descriptors.ptr<std::uint8_t>(static_cast<int>(r)),
-                  kDescriptorBytes);
+  if (frame.size() < channels_) return finish(ReplayStatus::kBadFeatures);
+  // Per channel: contiguous descriptor rows, feature count, offset into the mutual-check arrays.
+  std::array<const std::uint8_t*, kMaxChannels> rows{};
+  std::array<std::size_t, kMaxChannels> n_features{};
+  std::array<std::size_t, kMaxChannels> offset{};
+  std::size_t all_features = 0;
+  bool any_two = false;
+  for (std::size_t c = 0; c < channels_; ++c) {
+    if (frame[c].keypoints == nullptr || frame[c].descriptors == nullptr) return finish(ReplayStatus::kBadFeatures);
+    const cv::Mat& descriptors = *frame[c].descriptors;
+    const std::size_t nf = frame[c].keypoints->size();
+    if (!descriptors.empty() &&
+        (descriptors.type() != CV_8UC1 || descriptors.cols != static_cast<int>(kDescriptorBytes) ||
+         descriptors.rows != static_cast<int>(nf))) {
+      return finish(ReplayStatus::kBadFeatures);
     }
-    rows = frame_descriptors_.data();
+    if (descriptors.empty() && nf > 0) return finish(ReplayStatus::kBadFeatures);
+    n_features[c] = nf;
+    offset[c] = all_features;
+    all_features += nf;
+    any_two = any_two || nf >= 2;
+    rows[c] = nf > 0 ? descriptors.ptr<std::uint8_t>(0) : nullptr;
+    if (nf > 0 && !descriptors.isContinuous()) {
+      std::vector<std::uint8_t>& copy = frame_descriptors_[c];
+      copy.resize(nf * kDescriptorBytes);
+      for (std::size_t r = 0; r < nf; ++r) {
+        std::memcpy(copy.data() + r * kDescriptorBytes, descriptors.ptr<std::uint8_t>(static_cast<int>(r)),
+                    kDescriptorBytes);
+      }
+      rows[c] = copy.data();
+    }
   }
+  if (!any_two) return finish(ReplayStatus::kNoFeatures);
 
   std::optional<Clock::time_point> limit = deadline;
   if (config_.frame_budget_ms > 0.0) {
@@ -121,26 +160,20 @@ ReplayResult SegmentReplayer::process(const std::vector<cv::KeyPoint>& keypoints
   const bool vertical_gate = config_.max_vertical_difference_px >= 0.0F;
   const bool mutual = config_.mutual_check;
   const double margin_m = config_.visibility_margin_m;
-  const bool lower_rows = config_.lower_rows_from_px >= 0.0F;
   std::vector<float>& weights = candidate_weights_;
-  if (mutual) weights.clear();
   if (mutual) {
-    feature_best_distance_.assign(n_features, 257);
-    feature_best_landmark_.assign(n_features, 0);
+    weights.clear();
+    feature_best_distance_.assign(all_features, 257);
+    feature_best_landmark_.assign(all_features, 0);
     candidates_.clear();
   }
-  const bool chance = config_.subtract_chance_votes;
-  if (chance) {
-    chance_.reset();
-    chance_.set_candidates(keypoints, -1);  // difference = p - u: a wrong match picks some u
-  }
   auto vote = [&](std::uint32_t landmark, std::uint32_t feature, const cv::Point2f& p, float weight) {
-    const float difference = p.x - keypoints[feature].pt.x;
+    const std::uint8_t c = channel_[landmark];
+    const cv::KeyPoint& k = (*frame[c].keypoints)[feature];
+    const float difference = p.x - k.pt.x;
     ++result.matched_landmarks;
-    if (lower_rows && keypoints[feature].pt.y >= config_.lower_rows_from_px) weight *= config_.lower_rows_weight;
-    const float dy = p.y - keypoints[feature].pt.y;
-    if (histogram_.add(difference, dy, weight) && chance) chance_.add(p.x, p.y, difference, dy, weight);
-    correspondences_.push_back(Correspondence{original_index_[landmark], feature, p, difference, weight});
+    histogram_.add(difference, p.y - k.pt.y, weight);
+    correspondences_.push_back(Correspondence{original_index_[landmark], feature, c, p, difference, weight});
   };
   for (std::size_t i = 0; i < n; ++i) {
     if (count_[i] < config_.min_landmark_count) break;  // sorted by decreasing k
@@ -161,14 +194,19 @@ ReplayResult SegmentReplayer::process(const std::vector<cv::KeyPoint>& keypoints
         span_m > 0.0 ? static_cast<float>(std::clamp((distance_m - first_m_[i]) / span_m, 0.0, 1.0)) : 0.0F;
     const cv::Point2f p = first_px_[i] + t * (last_px_[i] - first_px_[i]);
     predictions_.push_back(p);
+    const std::uint8_t c = channel_[i];
     const std::uint8_t* e = descriptors_.data() + i * kDescriptorBytes;
-    const BestTwo m = mutual ? best_two_tracking(e, rows, n_features, feature_best_distance_.data(),
-                                                 feature_best_landmark_.data(), static_cast<std::uint32_t>(i))
-                             : best_two(e, rows, n_features);
-    if (!passes_ratio(m, config_.ratio)) continue;
+    const BestTwo m = mutual ? features::best_two_tracking(e, rows[c], n_features[c],
+                                                           feature_best_distance_.data() + offset[c],
+                                                           feature_best_landmark_.data() + offset[c],
+                                                           static_cast<std::uint32_t>(i))
+                             : features::best_two(e, rows[c], n_features[c]);
+    if (!features::passes_ratio(m, config_.ratio)) continue;
     const auto feature = static_cast<std::uint32_t>(m.best_index);
-    if (vertical_gate && std::abs(keypoints[feature].pt.y - p.y) > config_.max_vertical_difference_px) continue;
-    const float w = vote_weight(m);
+    if (vertical_gate && std::abs((*frame[c].keypoints)[feature].pt.y - p.y) > config_.max_vertical_difference_px) {
+      continue;
+    }
+    const float w = vote_weight(config_, m.best_distance, m.second_distance);
     if (mutual) {
       candidates_.push_back(Candidate{static_cast<std::uint32_t>(i), feature, p});
       weights.push_back(w);
@@ -177,12 +215,13 @@ ReplayResult SegmentReplayer::process(const std::vector<cv::KeyPoint>& keypoints
     }
   }
   if (mutual) {
-    for (std::size_t c = 0; c < candidates_.size(); ++c) {
-      const Candidate& cand = candidates_[c];
-      if (feature_best_landmark_[cand.feature] == cand.landmark) vote(cand.landmark, cand.feature, cand.predicted, weights[c]);
+    for (std::size_t k = 0; k < candidates_.size(); ++k) {
+      const Candidate& cand = candidates_[k];
+      if (feature_best_landmark_[offset[channel_[cand.landmark]] + cand.feature] == cand.landmark) {
+        vote(cand.landmark, cand.feature, cand.predicted, weights[k]);
+      }
     }
   }
-  if (chance) histogram_.set_chance(chance_.expected());
   result.mode = histogram_.estimate();
   if (result.active_landmarks == 0) return finish(ReplayStatus::kNoActiveLandmarks);
   return finish(result.mode.valid ? ReplayStatus::kOk : ReplayStatus::kNoMode);

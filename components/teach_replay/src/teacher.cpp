@@ -5,9 +5,14 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "exabot/teach_replay/hamming.hpp"
+#include "exabot/features/hamming.hpp"
 
 namespace exabot::teach_replay {
+
+using features::BestTwo;
+using features::best_two;
+using features::passes_ratio;
+constexpr std::size_t kDescriptorBytes = features::kBinaryDescriptorBytes;
 
 const char* to_string(TeachStatus status) {
   switch (status) {
@@ -119,8 +124,61 @@ maps::LandmarkSegment SegmentTeacher::finish(double distance_m) {
   return segment;
 }
 
+ChannelTeachers::ChannelTeachers(const TeachConfig& config, std::size_t channels) {
+  if (channels < 1 || channels > kMaxChannels) {
+    throw ConfigError("channels: must be in [1, " + std::to_string(kMaxChannels) + "]");
+  }
+  for (std::size_t c = 0; c < channels; ++c) teachers_.emplace_back(config);
+}
+
+void ChannelTeachers::start(double azimuth_rad) {
+  for (SegmentTeacher& t : teachers_) t.start(azimuth_rad);
+}
+
+TeachFrameResult ChannelTeachers::process(std::span<const FrameChannel> frame, double distance_m) {
+  TeachFrameResult sum;
+  if (frame.size() < teachers_.size()) {
+    sum.status = learning() ? TeachStatus::kBadFeatures : TeachStatus::kNotLearning;
+    return sum;
+  }
+  sum.status = TeachStatus::kOk;
+  for (std::size_t c = 0; c < teachers_.size(); ++c) {
+    static const std::vector<cv::KeyPoint> kNoKeypoints;
+    static const cv::Mat kNoDescriptors;
+    const auto& kps = frame[c].keypoints != nullptr ? *frame[c].keypoints : kNoKeypoints;
+    const auto& desc = frame[c].descriptors != nullptr ? *frame[c].descriptors : kNoDescriptors;
+    const TeachFrameResult r = teachers_[c].process(kps, desc, distance_m);
+    if (sum.status == TeachStatus::kOk && r.status != TeachStatus::kOk) sum.status = r.status;
+    sum.tracked += r.tracked;
+    sum.continued += r.continued;
+    sum.started += r.started;
+    sum.finished += r.finished;
+    sum.map_landmarks += r.map_landmarks;
+  }
+  return sum;
+}
+
+maps::LandmarkSegment ChannelTeachers::finish(double distance_m) {
+  maps::LandmarkSegment segment = teachers_.front().finish(distance_m);
+  for (std::size_t c = 1; c < teachers_.size(); ++c) {
+    segment.extra_channels.push_back(std::move(teachers_[c].finish(distance_m).landmarks));
+  }
+  return segment;
+}
+
+std::size_t ChannelTeachers::tracked() const {
+  std::size_t n = 0;
+  for (const SegmentTeacher& t : teachers_) n += t.tracked();
+  return n;
+}
+
 Mapper::Mapper(const TeachConfig& config, std::string descriptor_type)
-    : teacher_(config), map_(std::move(descriptor_type)) {}
+    : teacher_(config, 1), map_(std::move(descriptor_type)) {}
+
+Mapper::Mapper(const TeachConfig& config, std::vector<std::string> descriptor_types)
+    : teacher_(config, descriptor_types.size()) {
+  map_.set_descriptor_types(std::move(descriptor_types));
+}
 
 bool Mapper::command(TeachCommand command, double odometer_m, double heading_rad) {
   if (command == TeachCommand::kEndSegment) {
@@ -136,7 +194,12 @@ bool Mapper::command(TeachCommand command, double odometer_m, double heading_rad
 
 TeachFrameResult Mapper::process(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& descriptors,
                                  double odometer_m) {
-  return teacher_.process(keypoints, descriptors, odometer_m - segment_start_odometer_m_);
+  const FrameChannel channel{&keypoints, &descriptors};
+  return process(std::span<const FrameChannel>(&channel, 1), odometer_m);
+}
+
+TeachFrameResult Mapper::process(std::span<const FrameChannel> frame, double odometer_m) {
+  return teacher_.process(frame, odometer_m - segment_start_odometer_m_);
 }
 
 }  // namespace exabot::teach_replay

@@ -29,18 +29,28 @@ std::optional<TeleopInput> teleop_input_from_word(const char* word) {
   return std::nullopt;
 }
 
-void TeleopConfig::validate() const {
-  auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v > lo && v <= hi; };
-  if (!in(max_forward_speed_mps, 0.0, 1.3)) throw ConfigError("max_forward_speed_mps: must be in (0, 1.3]");
-  if (!in(forward_speed_mps, 0.0, max_forward_speed_mps)) {
-    throw ConfigError("forward_speed_mps: must be in (0, max_forward_speed_mps]");
-  }
-  if (!in(speed_step_mps, 0.0, 0.5)) throw ConfigError("speed_step_mps: must be in (0, 0.5]");
-  if (!in(turn_speed_radps, 0.0, 3.0)) throw ConfigError("turn_speed_radps: must be in (0, 3]");
-  if (!std::isfinite(input_timeout_s) || input_timeout_s < 0.0 || input_timeout_s > 10.0) {
-    throw ConfigError("input_timeout_s: must be in [0, 10]");
-  }
+const config::ParamTable<TeleopConfig>& teleop_table() {
+  static const auto table =
+      config::ParamTable<TeleopConfig>()
+          .add("forward_speed_mps", [](auto& c) -> auto& { return c.forward_speed_mps; },
+               ParamInfo("m/s", "initial forward speed (at most max_forward_speed_mps)").above(0.0).at_most(1.3))
+          .add("max_forward_speed_mps", [](auto& c) -> auto& { return c.max_forward_speed_mps; },
+               ParamInfo("m/s", "limit of 'faster' (ExaBot top speed ~1.3 m/s, thesis Ch. 3)").above(0.0).at_most(1.3))
+          .add("speed_step_mps", [](auto& c) -> auto& { return c.speed_step_mps; },
+               ParamInfo("m/s", "step of 'faster' and 'slower'").above(0.0).at_most(0.5))
+          .add("turn_speed_radps", [](auto& c) -> auto& { return c.turn_speed_radps; },
+               ParamInfo("rad/s", "speed of turns in place").above(0.0).at_most(3.0))
+          .add("input_timeout_s", [](auto& c) -> auto& { return c.input_timeout_s; },
+               {"s", "a turn stops when no input came for this long (key repeat as dead-man); 0 = never", 0.0, 10.0})
+          .check([](const TeleopConfig& c) {
+            if (c.forward_speed_mps > c.max_forward_speed_mps) {
+              throw config::ConfigError("forward_speed_mps", "is above max_forward_speed_mps");
+            }
+          });
+  return table;
 }
+
+void TeleopConfig::validate() const { teleop_table().validate(*this); }
 
 TurnMoveTeleop::TurnMoveTeleop(const TeleopConfig& config) : config_(config), speed_mps_(config.forward_speed_mps) {
   config_.validate();

@@ -4,9 +4,10 @@
 // `exabot/bumpers`, `exabot/line_sensors`, and the safety/link events on `exabot/events`.
 // With the default namespace these are the /cmd_vel, /odom, /exabot/... topics of DESIGN.md.
 //
-// Thin shell over RobotDriver (robot_io/drive) and HostLink (robot_io/transport): parameters are
-// declared here once with the DriveConfig defaults, DriveConfig::validate() judges them, and
-// its ConfigError becomes a ParameterError naming the key.
+// Thin shell over RobotDriver (robot_io/drive) and HostLink (robot_io/transport): the drive's
+// parameters are its table (drive_table(), declared with ctx.declare_table: a bad value is a
+// ParameterError naming the key); the link's are the shell table link_table() below; the
+// outputs' (rates, frame ids, beam angles) are declared one by one.
 //
 // Time: without use_sim_time the command tick, the acceleration limiter and the watchdogs
 // (cmd_timeout_ms, telemetry_timeout_ms) run on the steady wall clock, because the link to
@@ -20,9 +21,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "exabot/executor/component.hpp"
@@ -38,29 +39,60 @@ namespace {
 using EventMsg = exabot_msgs::msg::RobotEvent;
 namespace EventCodes = exabot_msgs::msg::RobotEvent_Constants;
 
-// DriveConfig field (as ConfigError names it) -> our parameter key, where they differ.
-const std::map<std::string, std::string>& field_to_key() {
-  static const std::map<std::string, std::string> m = {
-      {"max_linear_mps", "max_speed_m_s"},
-      {"max_angular_radps", "max_angular_speed_rad_s"},
-      {"max_linear_accel_mps2", "max_accel_m_s2"},
-      {"max_angular_accel_radps2", "max_angular_accel_rad_s2"},
-      {"ir_table", "ir_table_raw"},
-  };
-  return m;
-}
-
-// "robot_io.<field>: reason" -> (key, reason).
-std::pair<std::string, std::string> split_config_error(const std::string& what) {
-  std::string text = what;
-  const std::string prefix = "robot_io.";
-  if (text.rfind(prefix, 0) == 0) text = text.substr(prefix.size());
-  const auto colon = text.find(": ");
-  if (colon == std::string::npos) return {"?", what};
-  std::string field = text.substr(0, colon);
-  const auto it = field_to_key().find(field);
-  if (it != field_to_key().end()) field = it->second;
-  return {field, text.substr(colon + 2)};
+// The link parameters (kind, UDP endpoints, serial line), a shell table over HostLinkConfig:
+// the ranges here, then what only the transport can judge (a dotted address, a termios rate),
+// each reported under its own key.
+const config::ParamTable<HostLinkConfig>& link_table() {
+  static const auto table =
+      config::ParamTable<HostLinkConfig>()
+          .add_enum("link", [](auto& c) -> auto& { return c.kind; },
+                    std::vector<std::pair<std::string, LinkKind>>{{"udp", LinkKind::udp}, {"serial", LinkKind::serial}},
+                    {"", "udp: PC104 over Ethernet; serial: the sensor PIC over RS232"})
+          .add("robot_address", [](auto& c) -> auto& { return c.udp.robot_address; },
+               {"", "dotted IPv4 address of the PC104 (udp)"})
+          .add("robot_port", [](auto& c) -> auto& { return c.udp.robot_port; }, {"", "UDP port of the PC104 (udp)", 1, 65535})
+          .add("local_address", [](auto& c) -> auto& { return c.udp.local_address; },
+               {"", "local dotted IPv4 address to bind (udp)"})
+          .add("local_port", [](auto& c) -> auto& { return c.udp.local_port; },
+               {"", "local UDP port, 0 = ephemeral (udp)", 0, 65535})
+          .add("device", [](auto& c) -> auto& { return c.serial.device; },
+               ParamInfo("", "tty device of the RS232 line (serial)").names(PathRole::kDevice))
+          .add("baud", [](auto& c) -> auto& { return c.serial.baud; },
+               {"Bd", "line rate, a standard termios rate (serial)", 1200, 230400})
+          .add("data_bits", [](auto& c) -> auto& { return c.serial.data_bits; },
+               {"bit", "data bits per character (serial)", 5, 8})
+          .add_enum("parity", [](auto& c) -> auto& { return c.serial.parity; },
+                    std::vector<std::pair<std::string, Parity>>{
+                        {"none", Parity::none}, {"even", Parity::even}, {"odd", Parity::odd}},
+                    {"", "parity bit (serial)"})
+          .add("stop_bits", [](auto& c) -> auto& { return c.serial.stop_bits; }, {"bit", "stop bits (serial)", 1, 2})
+          .add_enum("flow_control", [](auto& c) -> auto& { return c.serial.flow_control; },
+                    std::vector<std::pair<std::string, FlowControl>>{{"none", FlowControl::none},
+                                                                     {"rts_cts", FlowControl::rts_cts},
+                                                                     {"xon_xoff", FlowControl::xon_xoff}},
+                    {"", "flow control (serial)"})
+          .check([](const HostLinkConfig& c) {
+            if (c.kind == LinkKind::udp) {
+              for (const auto& [key, address, port] : {std::tuple{"robot_address", c.udp.robot_address, c.udp.robot_port},
+                                                       std::tuple{"local_address", c.udp.local_address, c.udp.local_port}}) {
+                try {
+                  parse_endpoint(address, port, key);
+                } catch (const TransportError&) {
+                  throw config::ConfigError(key, "'" + address + "' is not a dotted IPv4 address");
+                }
+              }
+              return;
+            }
+            if (c.serial.device.empty()) throw config::ConfigError("device", "empty path");
+            // The table holds data_bits and stop_bits to their ranges and the device is set:
+            // what SerialConfig::validate() can still refuse is a baud that is no termios rate.
+            try {
+              c.serial.validate();
+            } catch (const TransportError&) {
+              throw config::ConfigError("baud", std::to_string(c.serial.baud) + " is not a standard termios rate");
+            }
+          });
+  return table;
 }
 
 std::uint8_t event_code(DriverEventKind kind) {
@@ -97,7 +129,7 @@ class RobotIo : public Component {
   explicit RobotIo(Context& ctx) : ctx_(ctx), sim_time_(ctx.clock().use_sim_time()) {
     declare_link();
     declare_drive();
-    driver_ = std::make_unique<RobotDriver>(checked(drive_));  // validated above; no I/O
+    driver_ = std::make_unique<RobotDriver>(drive_);  // validated by declare_table; no I/O
     declare_outputs();
 
     cmd_sub_ = ctx.create_subscription<geometry_msgs::msg::Twist>(
@@ -145,104 +177,9 @@ class RobotIo : public Component {
  private:
   // ---- parameters ----------------------------------------------------------------------------
 
-  void declare_link() {
-    const std::string kind = ctx_.declare<std::string>(
-        "link", "udp", ParamInfo("", "udp: PC104 over Ethernet; serial: the sensor PIC over RS232").one_of({"udp", "serial"}));
-    link_config_.kind = kind == "serial" ? LinkKind::serial : LinkKind::udp;
-    UdpLinkConfig& u = link_config_.udp;
-    u.robot_address = ctx_.declare<std::string>("robot_address", u.robot_address, {"", "dotted IPv4 address of the PC104 (udp)"});
-    u.robot_port = ctx_.declare<int>("robot_port", u.robot_port, {"", "UDP port of the PC104 (udp)", 1, 65535});
-    u.local_address = ctx_.declare<std::string>("local_address", u.local_address, {"", "local dotted IPv4 address to bind (udp)"});
-    u.local_port = ctx_.declare<int>("local_port", u.local_port, {"", "local UDP port, 0 = ephemeral (udp)", 0, 65535});
-    SerialConfig& s = link_config_.serial;
-    s.device = ctx_.declare<std::string>("device", s.device, {"", "tty device of the RS232 line (serial)"});
-    s.baud = ctx_.declare<int>("baud", s.baud, {"Bd", "line rate, a standard termios rate (serial)", 1200, 230400});
-    s.data_bits = ctx_.declare<int>("data_bits", s.data_bits, {"bit", "data bits per character (serial)", 5, 8});
-    s.parity = parse_parity(ctx_.declare<std::string>(
-        "parity", "none", ParamInfo("", "parity bit (serial)").one_of({"none", "even", "odd"})));
-    s.stop_bits = ctx_.declare<int>("stop_bits", s.stop_bits, {"bit", "stop bits (serial)", 1, 2});
-    s.flow_control = parse_flow_control(ctx_.declare<std::string>(
-        "flow_control", "none", ParamInfo("", "flow control (serial)").one_of({"none", "rts_cts", "xon_xoff"})));
-    try {
-      if (link_config_.kind == LinkKind::udp) {
-        parse_endpoint(u.robot_address, u.robot_port, "robot_address");
-        parse_endpoint(u.local_address, u.local_port, "local_address");
-      }
-      link_config_.validate();
-    } catch (const TransportError& e) {
-      const std::string what = e.what();
-      const std::string key = what.substr(0, what.find(':'));
-      throw ParameterError(ctx_.name(), key.rfind("serial ", 0) == 0 ? key.substr(7) : key, what);
-    }
-  }
+  void declare_link() { link_config_ = ctx_.declare_table(link_table()); }
 
-  void declare_drive() {
-    DriveConfig& d = drive_;
-    d.meters_per_pulse = ctx_.declare<double>("meters_per_pulse", d.meters_per_pulse,
-                                              {"m", "caterpillar travel per encoder pulse (thesis 3.6)", 0, 0.01});
-    d.pid_period_s = ctx_.declare<double>("pid_period_s", d.pid_period_s, {"s", "firmware PID period (thesis 3.7.2)", 0, 0.1});
-    d.track_width_m = ctx_.declare<double>("track_width_m", d.track_width_m,
-                                           {"m", "distance between the caterpillar centres (calibrate)", 0.05, 1.0});
-    d.negative_speed_encoding =
-        ctx_.declare<std::string>("negative_speed_encoding", "twos_complement",
-                                  ParamInfo("", "how a negative motor speed is written (PROTOCOL.md)")
-                                      .one_of({"twos_complement", "ones_complement"})) == "ones_complement"
-            ? NegativeSpeedEncoding::ones_complement
-            : NegativeSpeedEncoding::twos_complement;
-    d.right_wheel_sign = ctx_.declare<int>("right_wheel_sign", d.right_wheel_sign,
-                                           {"", "motor byte sign that drives the right wheel forward (+1 or -1)", -1, 1});
-    d.left_wheel_sign = ctx_.declare<int>("left_wheel_sign", d.left_wheel_sign,
-                                          {"", "motor byte sign that drives the left wheel forward (+1 or -1)", -1, 1});
-    d.encoder_meaning =
-        ctx_.declare<std::string>("encoder_meaning", "delta_since_last_packet",
-                                  ParamInfo("", "telemetry encoder bytes: pulses since the previous packet, or a mod-256 counter")
-                                      .one_of({"delta_since_last_packet", "wrapping_counter"})) == "wrapping_counter"
-            ? EncoderMeaning::wrapping_counter
-            : EncoderMeaning::delta_since_last_packet;
-    d.max_linear_mps = ctx_.declare<double>("max_speed_m_s", d.max_linear_mps, {"m/s", "|linear| speed limit", 0, 1.4});
-    d.max_angular_radps =
-        ctx_.declare<double>("max_angular_speed_rad_s", d.max_angular_radps, {"rad/s", "|angular| speed limit", 0, 20});
-    d.max_linear_accel_mps2 =
-        ctx_.declare<double>("max_accel_m_s2", d.max_linear_accel_mps2, {"m/s^2", "linear acceleration limit", 0, 50});
-    d.max_angular_accel_radps2 = ctx_.declare<double>("max_angular_accel_rad_s2", d.max_angular_accel_radps2,
-                                                      {"rad/s^2", "angular acceleration limit", 0, 500});
-    d.max_wheel_pulses = ctx_.declare<int>("max_wheel_pulses", d.max_wheel_pulses,
-                                           {"pulses/period", "per-wheel speed limit; both wheels scaled together", 1, 30});
-    d.dead_band_pulses = ctx_.declare<int>("dead_band_pulses", d.dead_band_pulses,
-                                           {"pulses/period", "wheel speeds below this are unreliable on the motors", 0, 30});
-    const std::string mode = ctx_.declare<std::string>(
-        "dead_band_mode", "nearest",
-        ParamInfo("", "below the dead band: nearest of 0/band, zero, or lift to the minimum").one_of({"nearest", "zero", "minimum"}));
-    d.dead_band_mode = mode == "zero" ? DeadBandMode::zero : mode == "minimum" ? DeadBandMode::minimum : DeadBandMode::nearest;
-    d.cmd_timeout_ms = ctx_.declare<double>("cmd_timeout_ms", d.cmd_timeout_ms,
-                                            {"ms", "no /cmd_vel for this long -> zero speed", 0, 60000});
-    d.telemetry_timeout_ms = ctx_.declare<double>("telemetry_timeout_ms", d.telemetry_timeout_ms,
-                                                  {"ms", "no valid telemetry for this long -> zero speed", 0, 60000});
-    d.bumper_blocks_forward = ctx_.declare<bool>("bumper_blocks_forward", d.bumper_blocks_forward,
-                                                 {"", "a pressed bumper blocks forward motion until released"});
-    d.wheel_variance_per_m = ctx_.declare<double>("wheel_variance_per_m", d.wheel_variance_per_m,
-                                                  {"m^2/m", "odometry: variance of each wheel's travel per metre", 0, 1});
-    std::vector<int64_t> raw;
-    std::vector<double> dist;
-    for (const auto& p : d.ir_table) {
-      raw.push_back(p.raw);
-      dist.push_back(p.distance_m);
-    }
-    raw = ctx_.declare<std::vector<int64_t>>("ir_table_raw", raw,
-                                             {"", "IR linearisation table: raw readings, strictly increasing", 0, 255});
-    dist = ctx_.declare<std::vector<double>>("ir_table_distance_m", dist,
-                                             {"m", "IR linearisation table: distance of each raw reading, strictly decreasing", 0, 10});
-    if (raw.size() != dist.size()) {
-      throw ParameterError(ctx_.name(), "ir_table_distance_m",
-                           std::to_string(dist.size()) + " distances for " + std::to_string(raw.size()) + " raw values");
-    }
-    d.ir_table.clear();
-    for (std::size_t i = 0; i < raw.size(); ++i) d.ir_table.push_back({static_cast<int>(raw[i]), dist[i]});
-    d.ir_min_valid_raw = ctx_.declare<int>("ir_min_valid_raw", d.ir_min_valid_raw,
-                                           {"", "IR readings below are reported as nothing detected (+inf)", 0, 255});
-    d.ir_max_valid_raw = ctx_.declare<int>("ir_max_valid_raw", d.ir_max_valid_raw,
-                                           {"", "IR readings above are reported as too close (-inf)", 0, 255});
-  }
+  void declare_drive() { drive_ = ctx_.declare_table(drive_table()); }
 
   void declare_outputs() {
     command_rate_hz_ = ctx_.declare<double>("command_rate_hz", 20.0,
@@ -258,16 +195,6 @@ class RobotIo : public Component {
                                           {"rad", "full beam angle of the SRF05 (~30 deg)", 0, 3.2});
     line_tick_s_ = ctx_.declare<double>(
         "line_tick_s", 0.1, {"s", "time of one count of the line followers' 'time since seen' byte (undocumented)", 0, 10});
-  }
-
-  DriveConfig checked(const DriveConfig& d) {
-    try {
-      d.validate();
-    } catch (const ConfigError& e) {
-      const auto [key, reason] = split_config_error(e.what());
-      throw ParameterError(ctx_.name(), key, reason);
-    }
-    return d;
   }
 
   std::string describe_link() const {

@@ -34,57 +34,19 @@ class SimExaBot : public Component {
     bind_address_ = ctx.declare<std::string>("bind_address", "0.0.0.0", {"", "UDP bind address (udp)"});
     port_ = ctx.declare<int>("port", 7654, {"", "UDP port to listen on, 0 = ephemeral (udp)", 0, 65535});
     pty_link_ = ctx.declare<std::string>(
-        "pty_link", "", {"", "if set, a symlink at this path to the pty slave, for robot_io.device (pty)"});
-    world_path_ = ctx.declare<std::string>("world", "", {"", "obstacle map YAML (empty: open space)"});
+        "pty_link", "",
+        ParamInfo("", "if set, a symlink at this path to the pty slave, for robot_io.device (pty)").names(PathRole::kOutput));
+    world_path_ = ctx.declare<std::string>("world", "", ParamInfo("", "obstacle map YAML (empty: open space)").names(PathRole::kInputFile));
 
-    EmulatorConfig& e = config_;
-    e.start_x_m = ctx.declare<double>("start_x_m", e.start_x_m, {"m", "initial true x", -1e6, 1e6});
-    e.start_y_m = ctx.declare<double>("start_y_m", e.start_y_m, {"m", "initial true y", -1e6, 1e6});
-    e.start_theta_rad = ctx.declare<double>("start_theta_rad", e.start_theta_rad, {"rad", "initial true heading", -10, 10});
-    e.errors.right_wheel_scale = ctx.declare<double>(
-        "right_wheel_scale", e.errors.right_wheel_scale, {"", "true / nominal right wheel diameter (odometry error)", 0.5, 1.5});
-    e.errors.left_wheel_scale = ctx.declare<double>(
-        "left_wheel_scale", e.errors.left_wheel_scale, {"", "true / nominal left wheel diameter (odometry error)", 0.5, 1.5});
-    e.errors.track_width_scale = ctx.declare<double>(
-        "track_width_scale", e.errors.track_width_scale, {"", "true / nominal track width (odometry error)", 0.5, 1.5});
-    e.errors.slip_stddev = ctx.declare<double>("slip_stddev", e.errors.slip_stddev,
-                                               {"", "relative random slip per PID period and wheel", 0, 0.5});
-    e.errors.seed = static_cast<std::uint64_t>(ctx.declare<int64_t>("seed", 1, {"", "random slip seed", 0, 9.0e18}));
-    e.telemetry_period_s =
-        ctx.declare<double>("telemetry_period_s", e.telemetry_period_s, {"s", "telemetry interval (~10 Hz on the robot)", 0.03, 1});
-    e.drive.track_width_m =
-        ctx.declare<double>("track_width_m", e.drive.track_width_m, {"m", "nominal track width (as robot_io's)", 0.05, 1});
-    e.drive.negative_speed_encoding =
-        ctx.declare<std::string>("negative_speed_encoding", "twos_complement",
-                                 ParamInfo("", "wire choice, must match robot_io").one_of({"twos_complement", "ones_complement"})) ==
-                "ones_complement"
-            ? NegativeSpeedEncoding::ones_complement
-            : NegativeSpeedEncoding::twos_complement;
-    e.drive.encoder_meaning =
-        ctx.declare<std::string>("encoder_meaning", "delta_since_last_packet",
-                                 ParamInfo("", "wire choice, must match robot_io")
-                                     .one_of({"delta_since_last_packet", "wrapping_counter"})) == "wrapping_counter"
-            ? EncoderMeaning::wrapping_counter
-            : EncoderMeaning::delta_since_last_packet;
-    e.drive.right_wheel_sign = ctx.declare<int>("right_wheel_sign", e.drive.right_wheel_sign,
-                                                {"", "wire choice, must match robot_io (+1 or -1)", -1, 1});
-    e.drive.left_wheel_sign = ctx.declare<int>("left_wheel_sign", e.drive.left_wheel_sign,
-                                               {"", "wire choice, must match robot_io (+1 or -1)", -1, 1});
+    // The emulator's table: start pose, odometry errors, telemetry period, the robot facts
+    // (same keys as robot_io's: they must match), contact geometry, motor.* (emulator_table()).
+    config_ = ctx.declare_table(emulator_table());
     step_period_ms_ = ctx.declare<double>("step_period_ms", 4.0,
                                           {"ms", "timer period (context clock) that catches the emulator up", 1, 50});
     max_catch_up_s_ = ctx.declare<double>("max_catch_up_s", 0.25,
                                           {"s", "most simulated time stepped in one callback", 0.01, 10});
     const double truth_hz = ctx.declare<double>("ground_truth_rate_hz", 30.0, {"Hz", "rate of /sim/ground_truth", 1, 200});
     frame_id_ = ctx.declare<std::string>("frame_id", "sim_world", {"", "header.frame_id of the true pose"});
-    try {
-      config_.validate();
-    } catch (const ConfigError& err) {
-      // "sim.errors.right_wheel_scale: ..." -> key "right_wheel_scale"
-      std::string what = err.what();
-      std::string key = what.substr(0, what.find(':'));
-      key = key.substr(key.rfind('.') + 1);
-      throw ParameterError(ctx.name(), key, what);
-    }
 
     truth_pub_ = ctx.create_publisher<geometry_msgs::msg::PoseStamped>("sim/ground_truth", QoS::default_profile());
     step_timer_ = ctx.create_timer(std::chrono::microseconds(static_cast<int64_t>(step_period_ms_ * 1000)), [this] { step(); });

@@ -6,12 +6,13 @@
 namespace exabot::robot_io {
 
 IrLinearizer::IrLinearizer(const DriveConfig& config)
-    : count_(std::min(config.ir_table.size(), kMaxPoints)),
+    : count_(std::min(config.ir_table().size(), kMaxPoints)),
       min_valid_raw_(config.ir_min_valid_raw),
       max_valid_raw_(config.ir_max_valid_raw),
       min_range_m_(0),
       max_range_m_(0) {
-  std::copy_n(config.ir_table.begin(), count_, points_.begin());
+  const std::vector<IrTablePoint> table = config.ir_table();
+  std::copy_n(table.begin(), count_, points_.begin());
   min_range_m_ = table_distance_m(max_valid_raw_);
   max_range_m_ = table_distance_m(min_valid_raw_);
 }

@@ -3,37 +3,57 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
 
 namespace exabot::robot_io {
 
 namespace {
-void check(const char* field, double value, double lo, double hi, bool lo_open = false) {
-  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
-  if (!ok) {
-    std::ostringstream s;
-    s << "sim." << field << ": " << value << " outside " << (lo_open ? "(" : "[") << lo << ", " << hi << "]";
-    throw ConfigError(s.str());
-  }
-}
 double wrap(double a) { return std::remainder(a, 2 * std::numbers::pi); }
+
+const config::ParamTable<OdometryErrors>& odometry_errors_table() {
+  static const auto table =
+      config::ParamTable<OdometryErrors>()
+          .add("right_wheel_scale", [](auto& c) -> auto& { return c.right_wheel_scale; },
+               {"", "true / nominal right wheel diameter (odometry error)", 0.5, 1.5})
+          .add("left_wheel_scale", [](auto& c) -> auto& { return c.left_wheel_scale; },
+               {"", "true / nominal left wheel diameter (odometry error)", 0.5, 1.5})
+          .add("track_width_scale", [](auto& c) -> auto& { return c.track_width_scale; },
+               {"", "true / nominal track width (odometry error)", 0.5, 1.5})
+          .add("slip_stddev", [](auto& c) -> auto& { return c.slip_stddev; },
+               {"", "relative random slip per PID period and wheel", 0.0, 0.5})
+          .add("slip_seed", [](auto& c) -> auto& { return c.seed; }, {"", "random slip seed", 0, 9.0e18});
+  return table;
+}
 }  // namespace
 
-void EmulatorConfig::validate() const {
-  drive.validate();
-  motor.validate();
-  check("errors.right_wheel_scale", errors.right_wheel_scale, 0.5, 1.5);
-  check("errors.left_wheel_scale", errors.left_wheel_scale, 0.5, 1.5);
-  check("errors.track_width_scale", errors.track_width_scale, 0.5, 1.5);
-  check("errors.slip_stddev", errors.slip_stddev, 0, 0.5);
-  check("telemetry_period_s", telemetry_period_s, 0.03, 1.0);
-  check("robot_radius_m", robot_radius_m, 0, 1, true);
-  check("bumper_reach_m", bumper_reach_m, 0, 0.1);
-  check("sonar_beam_half_angle_rad", sonar_beam_half_angle_rad, 0, 1);
-  check("start_x_m", start_x_m, -1e6, 1e6);
-  check("start_y_m", start_y_m, -1e6, 1e6);
-  check("start_theta_rad", start_theta_rad, -10, 10);
+const config::ParamTable<EmulatorConfig>& emulator_model_table() {
+  static const auto table =
+      config::ParamTable<EmulatorConfig>()
+          .include("", odometry_errors_table(), [](auto& c) -> auto& { return c.errors; })
+          .add("telemetry_period_s", [](auto& c) -> auto& { return c.telemetry_period_s; },
+               {"s", "telemetry interval (~10 Hz on the robot)", 0.03, 1.0})
+          .include("", robot_facts_table(), [](auto& c) -> auto& { return c.drive; })
+          .add("robot_radius_m", [](auto& c) -> auto& { return c.robot_radius_m; },
+               ParamInfo("m", "bumper/collision radius (half the 229x203 mm diagonal)").above(0.0).at_most(1.0))
+          .add("bumper_reach_m", [](auto& c) -> auto& { return c.bumper_reach_m; },
+               {"m", "contact distance beyond the radius that presses a bumper", 0.0, 0.1})
+          .add("sonar_beam_half_angle_rad", [](auto& c) -> auto& { return c.sonar_beam_half_angle_rad; },
+               {"rad", "sonar rays at 0 and +-this angle (SRF05 cone ~30 deg)", 0.0, 1.0})
+          .include("motor.", motor_table(), [](auto& c) -> auto& { return c.motor; });
+  return table;
 }
+
+const config::ParamTable<EmulatorConfig>& emulator_table() {
+  static const auto table =
+      config::ParamTable<EmulatorConfig>()
+          .add("start_x_m", [](auto& c) -> auto& { return c.start_x_m; }, {"m", "initial true x", -1e6, 1e6})
+          .add("start_y_m", [](auto& c) -> auto& { return c.start_y_m; }, {"m", "initial true y", -1e6, 1e6})
+          .add("start_theta_rad", [](auto& c) -> auto& { return c.start_theta_rad; },
+               {"rad", "initial true heading", -10.0, 10.0})
+          .include("", emulator_model_table(), [](auto& c) -> auto& { return c; });
+  return table;
+}
+
+void EmulatorConfig::validate() const { emulator_table().validate(*this); }
 
 namespace {
 EmulatorConfig validated(EmulatorConfig c) {

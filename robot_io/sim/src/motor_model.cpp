@@ -2,32 +2,31 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace exabot::robot_io {
 
-namespace {
-void check(const char* field, double value, double lo, double hi, bool lo_open, bool hi_open) {
-  const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && (hi_open ? value < hi : value <= hi);
-  if (!ok) {
-    std::ostringstream s;
-    s << "motor." << field << ": " << value << " outside " << (lo_open ? "(" : "[") << lo << ", " << hi
-      << (hi_open ? ")" : "]");
-    throw ConfigError(s.str());
-  }
+const config::ParamTable<MotorConfig>& motor_table() {
+  static const auto table =
+      config::ParamTable<MotorConfig>()
+          .add("kp", [](auto& c) -> auto& { return c.kp; }, {"", "PID proportional gain (thesis 3.7.2)", 0.0, 1e4})
+          .add("ki", [](auto& c) -> auto& { return c.ki; }, {"", "PID integral gain (thesis 3.7.2)", 0.0, 1e4})
+          .add("kd", [](auto& c) -> auto& { return c.kd; }, {"", "PID derivative gain (thesis 3.7.2)", 0.0, 1e5})
+          .add("pole", [](auto& c) -> auto& { return c.pole; },
+               ParamInfo("", "motor model: per-period speed retention").at_least(0.0).below(1.0))
+          .add("gain", [](auto& c) -> auto& { return c.gain; },
+               ParamInfo("pulses/period per duty unit", "motor model: speed gained per duty unit and period")
+                   .above(0.0)
+                   .at_most(1.0))
+          .add("duty_limit", [](auto& c) -> auto& { return c.duty_limit; },
+               ParamInfo("duty units", "|PWM duty| limit").above(0.0).at_most(1e6))
+          .add("setpoint_slew_pulses", [](auto& c) -> auto& { return c.setpoint_slew_pulses; },
+               ParamInfo("pulses/period per period", "most change of the PID set-point per period").above(0.0).at_most(60.0))
+          .add("measurement_resolution_pulses", [](auto& c) -> auto& { return c.measurement_resolution_pulses; },
+               {"pulses/period", "QEI velocity measurement resolution (0 = exact)", 0.0, 1.0});
+  return table;
 }
-}  // namespace
 
-void MotorConfig::validate() const {
-  check("kp", kp, 0, 1e4, false, false);
-  check("ki", ki, 0, 1e4, false, false);
-  check("kd", kd, 0, 1e5, false, false);
-  check("pole", pole, 0, 1, false, true);
-  check("gain", gain, 0, 1, true, false);
-  check("duty_limit", duty_limit, 0, 1e6, true, false);
-  check("setpoint_slew_pulses", setpoint_slew_pulses, 0, 60, true, false);
-  check("measurement_resolution_pulses", measurement_resolution_pulses, 0, 1, false, false);
-}
+void MotorConfig::validate() const { motor_table().validate(*this); }
 
 double MotorPid::step() noexcept {
   const MotorConfig& c = *config_;

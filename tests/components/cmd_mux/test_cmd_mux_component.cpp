@@ -4,8 +4,9 @@
 #include <atomic>
 #include <thread>
 
-#include "dds_probe.hpp"
 #include "../../executor/test_support.hpp"
+#include "../../support/dds_probe.hpp"
+#include "../../support/test_domain.hpp"
 
 using namespace exabot;
 using namespace std::chrono_literals;
@@ -23,18 +24,18 @@ geometry_msgs::msg::Twist twist(double v, double w) {
 }  // namespace
 
 TEST(CmdMuxComponent, GivenTeleopAndPrimitives_ThenTeleopWinsTheActivePrimitiveFollowsAndStaleGivesZero) {
-  setenv("ROS_DOMAIN_ID", "82", 1);
+  exabot::testing::claim_domain();
   Executor mux(exabot::testing::one_component("cmd_mux", kLib, "exabot::cmd_mux::CmdMuxComponent",
                                               "{teleop_timeout_s: 0.4, primitive_timeout_s: 0.4, rate_hz: 50, "
                                               "initial_primitive: landmark_navigator}",
                                               "{cmd_vel: /cmd_vel}"));
   Executor probe_ex(exabot::testing::one_component(
-      "probe", kLib, "exabot::testing::DdsProbe",
+      "probe", "builtin", "exabot::testing::DdsProbe",
       "{twist_pub: [/teleop/cmd_vel, /landmark_navigator/cmd_vel, /path_follower/cmd_vel], "
       "latched_string_pub: [/mission/active_primitive], twist_sub: [/cmd_vel], latched_string_sub: [/cmd_mux/selected]}"));
   mux.start();
   probe_ex.start();
-  auto& probe = *dynamic_cast<exabot::testing::DdsProbe*>(probe_ex.component("probe"));
+  auto& probe = exabot::testing::probe_of(probe_ex);
   ASSERT_TRUE(eventually([&] {
     return probe.twist_pub["/teleop/cmd_vel"]->subscription_count() > 0 &&
            probe.twist_pub["/landmark_navigator/cmd_vel"]->subscription_count() > 0 &&
@@ -100,7 +101,7 @@ TEST(CmdMuxComponent, GivenTeleopAndPrimitives_ThenTeleopWinsTheActivePrimitiveF
 }
 
 TEST(CmdMuxComponent, GivenAnUnknownInitialPrimitive_ThenLoadingFails) {
-  setenv("ROS_DOMAIN_ID", "87", 1);
+  exabot::testing::claim_domain();
   Executor ex(exabot::testing::one_component("cmd_mux", kLib, "exabot::cmd_mux::CmdMuxComponent",
                                              "{initial_primitive: bogus}"));
   EXPECT_THROW(ex.load(), ParameterError);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "exabot/cmd_mux/cmd_mux.hpp"
+#include "../../support/param_table_sweep.hpp"
 
 using namespace exabot::cmd_mux;
 
@@ -67,27 +68,27 @@ TEST(CmdMux, GivenUnknownNames_ThenTheyAreRejected) {
   EXPECT_FALSE(mux.primitive("bogus", {1.0, 1.0}, 0.0));
 }
 
-TEST(CmdMux, GivenInvalidConfig_ThenConfigErrorNamesTheField) {
-  auto expect_field = [](MuxConfig c, const std::string& field) {
+TEST(CmdMux, GivenTheDefaults_WhenEachTableEntryLeavesItsRange_ThenConfigErrorNamesTheKey) {
+  EXPECT_NO_THROW(MuxConfig{}.validate());
+  EXPECT_GE(exabot::testing::expect_table_rejects_out_of_range(mux_table()), 4U);
+  EXPECT_EQ(mux_table().entries().size(), 3U) << "every MuxConfig field has an entry";
+}
+
+TEST(CmdMux, GivenInvalidPrimitiveNames_ThenConfigErrorNamesPrimitives) {
+  auto field_of = [](MuxConfig c) -> std::string {
     try {
       CmdMux mux(c);
-      ADD_FAILURE() << field << " accepted";
     } catch (const ConfigError& e) {
-      EXPECT_EQ(std::string(e.what()).rfind(field, 0), 0u) << e.what();
+      return e.field();
     }
+    return "accepted";
   };
+  for (const auto& names : std::vector<std::vector<std::string>>{{"a", "a"}, {"teleop"}, {"none"}, {""}}) {
+    MuxConfig c = config();
+    c.primitives = names;
+    EXPECT_EQ(field_of(c), "primitives") << names.size();
+  }
   MuxConfig c = config();
   c.teleop_timeout_s = 0.0;
-  expect_field(c, "teleop_timeout_s");
-  c = config();
-  c.primitive_timeout_s = 61.0;
-  expect_field(c, "primitive_timeout_s");
-  c = config();
-  c.primitives = {"a", "a"};
-  expect_field(c, "primitives");
-  c.primitives = {"teleop"};
-  expect_field(c, "primitives");
-  c.primitives = {""};
-  expect_field(c, "primitives");
-  EXPECT_THROW(CmdMux{c}, ConfigError);
+  EXPECT_EQ(field_of(c), "teleop_timeout_s");
 }

@@ -4,7 +4,9 @@ exabot_add_gtest(test_features
     test_brief.cpp
     test_matching_heading.cpp
     test_factory.cpp
-  LIBS exabot_features
+    test_hamming.cpp
+    test_frame_pipeline.cpp
+  LIBS exabot_features opencv_imgproc
   TIMEOUT 120)
 # White-box access to the STAR detector's integral-image sums.
 target_include_directories(test_features PRIVATE ${PROJECT_SOURCE_DIR}/components/features/src)

@@ -1,4 +1,5 @@
-# Component tests over real Fast DDS (ROS_DOMAIN_ID 80). The probe lives in dds_probe.hpp.
+# Component tests over real Fast DDS (a claimed domain: tests/support/test_domain.hpp; the probe:
+# tests/support/dds_probe.hpp).
 exabot_add_gtest(test_landmark_mapper_component SOURCES test_landmark_mapper_component.cpp
   LIBS exabot_runtime exabot_teach_replay exabot_maps exabot_features opencv_imgcodecs opencv_imgproc
   TIMEOUT 90)

@@ -8,7 +8,8 @@
 #include <set>
 #include <sstream>
 
-#include "dds_probe.hpp"
+#include "../../support/dds_probe.hpp"
+#include "../../support/test_domain.hpp"
 #include "exabot/features/features.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/teach_replay/odometry_history.hpp"
@@ -106,7 +107,7 @@ struct Pose {
 }  // namespace
 
 TEST(LandmarkMapperComponent, GivenFramesOdometryAndCommands_WhenSaved_ThenTheMapLoadsAndEqualsTheCoresMap) {
-  setenv("ROS_DOMAIN_ID", "80", 1);
+  exabot::testing::claim_domain();
   const std::string map_dir = exabot::testing::temp_dir() + "/mapper_map";
   std::filesystem::remove_all(map_dir);
   Rig rig("{map_path: " + map_dir + ", max_features: " + std::to_string(kMaxFeatures) + ", odom_wait_ms: 2000}");
@@ -244,7 +245,7 @@ TEST(LandmarkMapperComponent, GivenFramesOdometryAndCommands_WhenSaved_ThenTheMa
 }
 
 TEST(LandmarkMapperComponent, GivenAKeyframeMapWithClahe_ThenNearFramesAreSkippedAndEveryLandmarkIsOneSighting) {
-  setenv("ROS_DOMAIN_ID", "87", 1);
+  exabot::testing::claim_domain();
   const std::string map_dir = exabot::testing::temp_dir() + "/mapper_keyframe_map";
   std::filesystem::remove_all(map_dir);
   Rig rig("{map_path: " + map_dir + ", max_features: " + std::to_string(kMaxFeatures) +
@@ -295,10 +296,50 @@ TEST(LandmarkMapperComponent, GivenAKeyframeMapWithClahe_ThenNearFramesAreSkippe
   EXPECT_EQ(distances, (std::set<double>{0.0, 0.4, 0.8}));
 }
 
+// The seasonal profile's two channels: BRIEF and grief_vote at the same keypoints, one map.
+TEST(LandmarkMapperComponent, GivenASecondExtractor_ThenTheMapHoldsBothChannelsAtTheSameKeypoints) {
+  exabot::testing::claim_domain();
+  const std::string map_dir = exabot::testing::temp_dir() + "/mapper_two_channel_map";
+  std::filesystem::remove_all(map_dir);
+  Rig rig("{map_path: " + map_dir + ", max_features: " + std::to_string(kMaxFeatures) +
+          ", odom_wait_ms: 2000, track_landmarks: false, extractor2: grief_vote}");
+  ASSERT_TRUE(rig.matched());
+  auto& probe = *rig.probe;
+  auto stamp = [](int step) { return int64_t{1000000000} + int64_t{100000000} * step; };
+  int step = 0;
+  probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step++), 0.0, 0.0, 0.0));
+  probe.teach_pub["/teach/command"]->publish(exabot::testing::teach_message(TC::START_SEGMENT));
+  ASSERT_FALSE(rig.wait_status("event", "started").empty());
+  for (int i = 0; i < 2; ++i) {
+    probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step), kStepM * i, 0.0, 0.0));
+    probe.image_pub["/camera/image_raw"]->publish(
+        exabot::testing::image_message(exabot::testing::season_frame("season_00", i, kScale), stamp(step)));
+    ++step;
+    ASSERT_FALSE(rig.wait_status("frames", std::to_string(i + 1)).empty()) << "frame " << i;
+  }
+  probe.teach_pub["/teach/command"]->publish(exabot::testing::teach_message(TC::SAVE_MAP));
+  ASSERT_FALSE(rig.wait_status("event", "saved").empty());
+  const maps::TopologicalMap map = maps::load_map(map_dir);
+  EXPECT_EQ(map.descriptor_types(), (std::vector<std::string>{"star_brief32", "star_grief_vote32"}));
+  const auto& segment = std::get<maps::LandmarkSegment>(map.edge(map.chain()[0]).kind);
+  ASSERT_EQ(segment.extra_channels.size(), 1u);
+  const auto& brief = segment.landmarks;
+  const auto& grief = segment.extra_channels[0];
+  ASSERT_EQ(brief.size(), grief.size()) << "one detection, both descriptors";
+  ASSERT_GT(brief.size(), 100u);
+  int differ = 0;
+  for (std::size_t i = 0; i < brief.size(); ++i) {
+    EXPECT_EQ(brief[i].first_position, grief[i].first_position);
+    differ += brief[i].descriptor != grief[i].descriptor ? 1 : 0;
+  }
+  EXPECT_GT(differ, static_cast<int>(brief.size()) / 2) << "two pair sets";
+}
+
 TEST(LandmarkMapperComponent, GivenInvalidParameters_ThenLoadingNamesTheParameter) {
-  setenv("ROS_DOMAIN_ID", "84", 1);
+  exabot::testing::claim_domain();
   for (const std::string params : {"{extractor: usurf}", "{max_features: 0}", "{ratio: 1.5}", "{detector: nope}",
-                                   "{keyframe_spacing_m: -0.1}", "{clahe_clip: -1}", "{clahe_tiles: 0}"}) {
+                                   "{keyframe_spacing_m: -0.1}", "{clahe_clip: -1}", "{clahe_tiles: 0}",
+                                   "{extractor2: usurf}", "{extractor2: brief}"}) {
     Executor ex(exabot::testing::one_component("landmark_mapper", kLib, "exabot::landmark_mapper::LandmarkMapper", params));
     EXPECT_THROW(ex.load(), ParameterError) << params;
   }

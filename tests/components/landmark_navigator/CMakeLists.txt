@@ -1,4 +1,5 @@
-# Component tests over real Fast DDS (ROS_DOMAIN_ID 81, 85).
+# Component tests over real Fast DDS (a claimed domain: tests/support/test_domain.hpp; the probe:
+# tests/support/dds_probe.hpp; test_frames.hpp from tests/components/landmark_mapper).
 exabot_add_gtest(test_landmark_navigator_component SOURCES test_landmark_navigator_component.cpp
   LIBS exabot_runtime exabot_teach_replay exabot_maps exabot_features opencv_imgcodecs opencv_imgproc
   TIMEOUT 90)

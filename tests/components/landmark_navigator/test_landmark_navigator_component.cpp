@@ -9,7 +9,8 @@
 #include <fstream>
 #include <numeric>
 
-#include "dds_probe.hpp"
+#include "../../support/dds_probe.hpp"
+#include "../../support/test_domain.hpp"
 #include "exabot/features/features.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/teach_replay/navigator.hpp"
@@ -127,7 +128,7 @@ int64_t stamp(int step) { return int64_t{1000000000} + int64_t{50000000} * step;
 }  // namespace
 
 TEST(LandmarkNavigatorComponent, GivenATaughtMap_WhenReplayingSeason01_ThenItTurnsByOdometryAndSteersWithCTimesTheMode) {
-  setenv("ROS_DOMAIN_ID", "81", 1);
+  exabot::testing::claim_domain();
   Rig rig("{map_path: " + taught_map() + ", max_features: " + std::to_string(kMaxFeatures) + ", odom_wait_ms: 2000}");
   ASSERT_TRUE(rig.matched());
   auto& probe = *rig.probe;
@@ -250,7 +251,7 @@ TEST(LandmarkNavigatorComponent, GivenATaughtMap_WhenReplayingSeason01_ThenItTur
 }
 
 TEST(LandmarkNavigatorComponent, GivenTheTaughtFramesShiftedSideways_ThenOmegaTurnsBackTowardsTheTaughtView) {
-  setenv("ROS_DOMAIN_ID", "89", 1);
+  exabot::testing::claim_domain();
   Rig rig("{map_path: " + taught_map() + ", max_features: " + std::to_string(kMaxFeatures) + ", odom_wait_ms: 2000}");
   ASSERT_TRUE(rig.matched());
   auto& probe = *rig.probe;
@@ -278,7 +279,7 @@ TEST(LandmarkNavigatorComponent, GivenTheTaughtFramesShiftedSideways_ThenOmegaTu
 }
 
 TEST(LandmarkNavigatorComponent, GivenATinyFrameDeadline_ThenLandmarksAreCutShortButAModeIsStillGiven) {
-  setenv("ROS_DOMAIN_ID", "85", 1);
+  exabot::testing::claim_domain();
   Rig rig("{map_path: " + taught_map() + ", max_features: " + std::to_string(kMaxFeatures) +
           ", odom_wait_ms: 2000, frame_deadline_ms: 0.001}");
   ASSERT_TRUE(rig.matched());
@@ -304,7 +305,7 @@ TEST(LandmarkNavigatorComponent, GivenATinyFrameDeadline_ThenLandmarksAreCutShor
 }
 
 TEST(LandmarkNavigatorComponent, GivenNoUsableMap_ThenStartFailsNamingTheReason) {
-  setenv("ROS_DOMAIN_ID", "86", 1);
+  exabot::testing::claim_domain();
   {
     Executor ex(exabot::testing::one_component("landmark_navigator", kLib, "exabot::landmark_navigator::LandmarkNavigator",
                                                "{map_path: " + exabot::testing::temp_dir() + "/no_such_map}"));
@@ -314,7 +315,19 @@ TEST(LandmarkNavigatorComponent, GivenNoUsableMap_ThenStartFailsNamingTheReason)
     Executor ex(exabot::testing::one_component("landmark_navigator", kLib, "exabot::landmark_navigator::LandmarkNavigator", "{}"));
     EXPECT_THROW(ex.start(), ParameterError) << "autostart without map_path";
   }
-  for (const std::string params : {"{histogram_bins: 2}", "{vote_weight: soft}", "{weight_exponent: 0}",
+  {
+    // A one-channel (BRIEF) map replayed with two channels: refused, naming both.
+    Executor ex(exabot::testing::one_component("landmark_navigator", kLib, "exabot::landmark_navigator::LandmarkNavigator",
+                                               "{map_path: " + taught_map() + ", extractor2: grief_vote}"));
+    try {
+      ex.start();
+      ADD_FAILURE() << "a map of other descriptors was accepted";
+    } catch (const ComponentError& e) {
+      EXPECT_NE(std::string(e.what()).find("star_brief32+star_grief_vote32"), std::string::npos) << e.what();
+    }
+  }
+  for (const std::string params : {"{histogram_bins: 2}", "{vote_weight: soft}", "{vote_weight: distance}",
+                                   "{weight_exponent: 0}", "{extractor2: usurf}",
                                    "{visibility_margin_m: -1}", "{clahe_clip: 200}"}) {
     Executor ex(exabot::testing::one_component("landmark_navigator", kLib, "exabot::landmark_navigator::LandmarkNavigator",
                                                params));

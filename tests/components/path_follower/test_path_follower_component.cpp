@@ -8,96 +8,65 @@
 #include <opencv2/imgproc.hpp>
 
 #include "../../executor/test_support.hpp"
-#include "exabot/executor/component.hpp"
-#include "exabot/executor/executor.hpp"
+#include "../../support/dds_probe.hpp"
+#include "../../support/test_domain.hpp"
+#include "exabot/path_follower/config.hpp"
 #include "synthetic_scene.hpp"
 
 using namespace exabot;
 using namespace std::chrono_literals;
 
-namespace exabot::testing {
-
-// Publishes frames handed to it by the test and records what path_follower answers.
-class PathProbe : public Component {
- public:
-  explicit PathProbe(Context& ctx) {
-    image_pub_ = ctx.create_publisher<sensor_msgs::msg::Image>("/camera/image_raw", QoS::camera());
-    cmd_sub_ = ctx.create_subscription<geometry_msgs::msg::Twist>(
-        "/cmd_vel", QoS::default_profile(), [this](std::shared_ptr<const geometry_msgs::msg::Twist> m) {
-          std::lock_guard<std::mutex> lock(mutex);
-          cmds.push_back(*m);
-        });
-    det_sub_ = ctx.create_subscription<exabot_msgs::msg::PathDetection>(
-        "/path_follower/detection", QoS::default_profile(), [this](std::shared_ptr<const exabot_msgs::msg::PathDetection> m) {
-          std::lock_guard<std::mutex> lock(mutex);
-          detections.push_back(*m);
-        });
-    debug_sub_ = ctx.create_subscription<sensor_msgs::msg::Image>(
-        "/path_follower/debug_image", QoS::camera(), [this](std::shared_ptr<const sensor_msgs::msg::Image>) { ++debug_images; });
-  }
-  void send(const cv::Mat& bgr, const std::string& encoding = "rgb8") {
-    auto m = std::make_shared<sensor_msgs::msg::Image>();
-    m->width(static_cast<uint32_t>(bgr.cols));
-    m->height(static_cast<uint32_t>(bgr.rows));
-    m->encoding(encoding);
-    m->step(static_cast<uint32_t>(bgr.cols * 3));
-    cv::Mat rgb;
-    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-    m->data().assign(rgb.data, rgb.data + rgb.total() * 3);
-    image_pub_->publish(std::shared_ptr<const sensor_msgs::msg::Image>(m));
-  }
-  std::size_t detection_count() {
-    std::lock_guard<std::mutex> lock(mutex);
-    return detections.size();
-  }
-  std::mutex mutex;
-  std::vector<geometry_msgs::msg::Twist> cmds;
-  std::vector<exabot_msgs::msg::PathDetection> detections;
-  std::atomic<int> debug_images{0};
-
- private:
-  Publisher<sensor_msgs::msg::Image>::SharedPtr image_pub_;
-  Subscription<geometry_msgs::msg::Twist>::SharedPtr cmd_sub_;
-  Subscription<exabot_msgs::msg::PathDetection>::SharedPtr det_sub_;
-  Subscription<sensor_msgs::msg::Image>::SharedPtr debug_sub_;
-};
-
-}  // namespace exabot::testing
-
-EXABOT_REGISTER_COMPONENT(exabot::testing::PathProbe)
-
 namespace {
+
+// The probe beside path_follower: publishes the test's frames, records what path_follower answers.
+const std::string kProbe =
+    "  - name: probe\n    plugin: {library: builtin, class: exabot::testing::DdsProbe}\n"
+    "    parameters: {image_pub: [/camera/image_raw], twist_sub: [/cmd_vel], "
+    "path_detection_sub: [/path_follower/detection], image_sub: [/path_follower/debug_image]}\n";
+
+// `bgr` as an Image of `encoding` carrying RGB bytes.
+void send(exabot::testing::DdsProbe& probe, const cv::Mat& bgr, const std::string& encoding = "rgb8") {
+  auto m = std::make_shared<sensor_msgs::msg::Image>();
+  m->width(static_cast<uint32_t>(bgr.cols));
+  m->height(static_cast<uint32_t>(bgr.rows));
+  m->encoding(encoding);
+  m->step(static_cast<uint32_t>(bgr.cols * 3));
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  m->data().assign(rgb.data, rgb.data + rgb.total() * 3);
+  probe.image_pub["/camera/image_raw"]->publish(std::shared_ptr<const sensor_msgs::msg::Image>(m));
+}
 
 class PathFollowerComponent : public ::testing::Test {
  protected:
   void SetUp() override {
-    setenv("ROS_DOMAIN_ID", "59", 1);
+    exabot::testing::claim_domain();
     ex_ = std::make_unique<Executor>(parse_composition(
         std::string("components:\n") +
             "  - name: path_follower\n    plugin: {library: " + EXABOT_PATH_FOLLOWER_LIB +
             ", class: exabot::path_follower::PathFollower}\n"
             "    parameters: {max_linear_m_s: 0.3, max_angular_rad_s: 0.8}\n"
-            "    remappings: {image_raw: /camera/image_raw, cmd_vel: /cmd_vel}\n"
-            "  - name: probe\n    plugin: {library: builtin, class: exabot::testing::PathProbe}\n",
+            "    remappings: {image_raw: /camera/image_raw, cmd_vel: /cmd_vel}\n" + kProbe,
         "path.yaml"));
     ex_->start();
-    probe_ = dynamic_cast<exabot::testing::PathProbe*>(ex_->component("probe"));
+    probe_ = &exabot::testing::probe_of(*ex_);
   }
   void TearDown() override { ex_->shutdown(); }
   // Sends one frame and waits for its detection.
   exabot_msgs::msg::PathDetection roundtrip(const cv::Mat& bgr, const std::string& enc = "rgb8") {
-    std::size_t before = probe_->detection_count();
-    probe_->send(bgr, enc);
-    EXPECT_TRUE(exabot::testing::eventually([&] { return probe_->detection_count() > before; }, 5000ms));
-    std::lock_guard<std::mutex> lock(probe_->mutex);
-    return probe_->detections.back();
+    auto& detections = probe_->path_detections["/path_follower/detection"];
+    const std::size_t before = detections.size();
+    send(*probe_, bgr, enc);
+    EXPECT_TRUE(detections.wait_for(before + 1, 5000ms));
+    auto last = detections.last();
+    return last ? *last : exabot_msgs::msg::PathDetection{};
   }
   geometry_msgs::msg::Twist last_cmd() {
-    std::lock_guard<std::mutex> lock(probe_->mutex);
-    return probe_->cmds.back();
+    auto last = probe_->twists["/cmd_vel"].last();
+    return last ? *last : geometry_msgs::msg::Twist{};
   }
   std::unique_ptr<Executor> ex_;
-  exabot::testing::PathProbe* probe_ = nullptr;
+  exabot::testing::DdsProbe* probe_ = nullptr;
 };
 
 TEST_F(PathFollowerComponent, GivenPathBendingRight_ThenForwardAndClockwiseCommand) {
@@ -111,7 +80,7 @@ TEST_F(PathFollowerComponent, GivenPathBendingRight_ThenForwardAndClockwiseComma
   EXPECT_GT(cmd.linear().x(), 0.0);
   EXPECT_LE(cmd.linear().x(), 0.3);
   EXPECT_LT(cmd.angular().z(), 0.0) << "path on the right: turn clockwise";
-  EXPECT_TRUE(exabot::testing::eventually([&] { return probe_->debug_images.load() > 0; }, 10000ms))
+  EXPECT_TRUE(probe_->images["/path_follower/debug_image"].wait_for(1, 10000ms))
       << "someone subscribes to the overlay, so it is published";
 }
 
@@ -163,22 +132,18 @@ int farthest_middle_row(const cv::Mat& bgr, const std::string& params) {
   Executor ex(parse_composition(
       std::string("components:\n  - name: path_follower\n    plugin: {library: ") + EXABOT_PATH_FOLLOWER_LIB +
           ", class: exabot::path_follower::PathFollower}\n    parameters: " + params +
-          "\n    remappings: {image_raw: /camera/image_raw, cmd_vel: /cmd_vel}\n"
-          "  - name: probe\n    plugin: {library: builtin, class: exabot::testing::PathProbe}\n",
+          "\n    remappings: {image_raw: /camera/image_raw, cmd_vel: /cmd_vel}\n" + kProbe,
       "shadow.yaml"));
   ex.start();
-  auto* probe = dynamic_cast<exabot::testing::PathProbe*>(ex.component("probe"));
-  EXPECT_NE(probe, nullptr);
-  if (probe == nullptr) return -1;
-  probe->send(bgr);
-  EXPECT_TRUE(exabot::testing::eventually([&] { return probe->detection_count() > 0; }, 5000ms));
+  auto& probe = exabot::testing::probe_of(ex);
+  auto& detections = probe.path_detections["/path_follower/detection"];
+  send(probe, bgr);
+  EXPECT_TRUE(detections.wait_for(1, 5000ms));
   int row = -1;
-  {
-    std::lock_guard<std::mutex> lock(probe->mutex);
-    if (!probe->detections.empty() && probe->detections.back().found()) {
-      const auto& ys = probe->detections.back().middle_y();
-      if (!ys.empty()) row = static_cast<int>(*std::min_element(ys.begin(), ys.end()));
-    }
+  const auto last = detections.last();
+  if (last && last->found()) {
+    const auto& ys = last->middle_y();
+    if (!ys.empty()) row = static_cast<int>(*std::min_element(ys.begin(), ys.end()));
   }
   ex.shutdown();
   return row;
@@ -190,7 +155,7 @@ int farthest_middle_row(const cv::Mat& bgr, const std::string& params) {
 // THEN with the default the shaded path is not path: the middle points end at the shadow;
 //      with the large V floor they reach into the shadow towards the horizon.
 TEST(PathFollowerParams, GivenShadowOverTheFarPath_WhenTheVFloorIsLarge_ThenTheShadedPathIsFollowed) {
-  setenv("ROS_DOMAIN_ID", "59", 1);
+  exabot::testing::claim_domain();
   int shadow_bottom = 0;
   const auto scene = shadowed_far_path(shadow_bottom);
   const int tight = farthest_middle_row(scene.bgr, "{}");
@@ -204,7 +169,7 @@ TEST(PathFollowerParams, GivenShadowOverTheFarPath_WhenTheVFloorIsLarge_ThenTheS
 }
 
 TEST(PathFollowerParams, GivenClassifyMinVarianceNotThreeValues_ThenRejectedWithItsName) {
-  setenv("ROS_DOMAIN_ID", "59", 1);
+  exabot::testing::claim_domain();
   Executor ex(parse_composition(std::string("components:\n  - name: pf\n    plugin: {library: ") + EXABOT_PATH_FOLLOWER_LIB +
                                     ", class: exabot::path_follower::PathFollower}\n"
                                     "    parameters: {model.classify_min_variance: [400.0, 800.0]}\n",
@@ -218,7 +183,7 @@ TEST(PathFollowerParams, GivenClassifyMinVarianceNotThreeValues_ThenRejectedWith
 }
 
 TEST(PathFollowerParams, GivenOutOfRangeCoreParameter_ThenRejectedWithItsName) {
-  setenv("ROS_DOMAIN_ID", "59", 1);
+  exabot::testing::claim_domain();
   Executor ex(parse_composition(std::string("components:\n  - name: pf\n    plugin: {library: ") + EXABOT_PATH_FOLLOWER_LIB +
                                     ", class: exabot::path_follower::PathFollower}\n    parameters: {blur.median_kernel_px: 4}\n",
                                 "bad.yaml"));
@@ -227,6 +192,66 @@ TEST(PathFollowerParams, GivenOutOfRangeCoreParameter_ThenRejectedWithItsName) {
     FAIL() << "an even median kernel must be rejected";
   } catch (const ParameterError& e) {
     EXPECT_NE(std::string(e.what()).find("median_kernel"), std::string::npos) << e.what();
+  }
+}
+
+// A path_follower composition with `params` (YAML flow map), loaded, not started.
+std::unique_ptr<Executor> load_with(const std::string& params) {
+  auto ex = std::make_unique<Executor>(parse_composition(
+      std::string("components:\n  - name: pf\n    plugin: {library: ") + EXABOT_PATH_FOLLOWER_LIB +
+          ", class: exabot::path_follower::PathFollower}\n    parameters: " + params + "\n",
+      "params.yaml"));
+  ex->load();
+  return ex;
+}
+
+// GIVEN the core's parameter table WHEN the component is loaded THEN it declares every table
+// entry (same key, default, range) in table order, then its own three parameters.
+TEST(PathFollowerParams, GivenTheCoreTable_ThenEveryFieldIsAComponentParameter) {
+  exabot::testing::claim_domain();
+  const auto ex = load_with("{}");
+  const auto params = ex->parameters();
+  ASSERT_EQ(params.size(), 1u);
+  const auto& declared = params.front().second;
+  const auto& table = path_follower::path_follower_table().entries();
+  ASSERT_EQ(declared.size(), table.size() + 3);
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    EXPECT_EQ(declared[i].name, table[i].key);
+    EXPECT_EQ(declared[i].default_value, table[i].get(path_follower::PathFollowerConfig{})) << table[i].key;
+    EXPECT_EQ(declared[i].info.min, table[i].info.min) << table[i].key;
+    EXPECT_EQ(declared[i].info.max, table[i].info.max) << table[i].key;
+  }
+  EXPECT_EQ(declared[table.size()].name, "max_linear_m_s");
+  EXPECT_EQ(declared[table.size() + 1].name, "max_angular_rad_s");
+  EXPECT_EQ(declared[table.size() + 2].name, "min_width_px");
+}
+
+// GIVEN a field that had no component parameter before the table (horizon.erosion_size_px)
+// WHEN set in a composition THEN it is taken; WHEN out of its range [1, 15] THEN the load is
+// refused naming the key.
+TEST(PathFollowerParams, GivenAConfigOnlyField_ThenSettableAndOutOfRangeRefusedWithItsKey) {
+  exabot::testing::claim_domain();
+  const auto ex = load_with("{horizon.erosion_size_px: 7, segmentation.method: quickshift}");
+  int found = 0;
+  const auto params = ex->parameters();
+  for (const auto& d : params.front().second) {
+    if (d.name == "horizon.erosion_size_px") {
+      EXPECT_EQ(d.value, ParamValue(int64_t{7}));
+      ++found;
+    }
+    if (d.name == "segmentation.method") {
+      EXPECT_EQ(d.value, ParamValue(std::string("quickshift")));
+      ++found;
+    }
+  }
+  EXPECT_EQ(found, 2);
+  for (const std::string bad : {"{horizon.erosion_size_px: 16}", "{horizon.erosion_size_px: 0}"}) {
+    try {
+      load_with(bad);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.key(), "horizon.erosion_size_px") << e.what();
+    }
   }
 }
 

@@ -47,7 +47,7 @@ TEST(Config, GivenEachBadField_WhenValidated_ThenConfigErrorNamesIt) {
       {"segmentation.quickshift_tau", [](PathFollowerConfig& c) { c.segmentation.quickshift_tau = 0.0; }},
       {"model.roi_width_fraction", [](PathFollowerConfig& c) { c.model.roi_width_fraction = 1.5; }},
       {"model.coverage_fraction", [](PathFollowerConfig& c) { c.model.coverage_fraction = 1.0; }},
-      {"model.classify_min_variance.s", [](PathFollowerConfig& c) { c.model.classify_min_variance[1] = -1; }},
+      {"model.classify_min_variance", [](PathFollowerConfig& c) { c.model.classify_min_variance[1] = -1; }},
       {"model.group_threshold", [](PathFollowerConfig& c) { c.model.group_threshold = NAN; }},
       {"contour.opening_diameter_fraction",
        [](PathFollowerConfig& c) { c.contour.opening_diameter_fraction = 0.5; }},

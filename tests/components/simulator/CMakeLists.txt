@@ -5,6 +5,6 @@ exabot_add_gtest(test_sim_world SOURCES test_world.cpp
 exabot_add_gtest(test_sim_renderer SOURCES test_renderer.cpp
   LIBS exabot_sim_core ${OpenCV_LIBS} TIMEOUT 120)
 # The simulator component (lock-step time, camera, embedded ExaBot firmware) with robot_io.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/component/CMakeLists.txt AND TARGET exabot_simulator_component)
-  add_subdirectory(component)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/shell/CMakeLists.txt AND TARGET exabot_simulator_component)
+  add_subdirectory(shell)
 endif()

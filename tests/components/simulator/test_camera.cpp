@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "exabot/sim/camera.hpp"
+#include "../../support/param_table_sweep.hpp"
 
 namespace exabot::sim {
 namespace {
@@ -100,7 +101,7 @@ TEST(PinholeCamera, PointsBehindAreRejected) {
   EXPECT_FALSE(cam.project(Pose2D{0, 0, M_PI}, cv::Point3d(2.0, 0.0, 0.0), px));
 }
 
-// GIVEN an invalid field WHEN validating THEN CameraConfigError names that field.
+// GIVEN an invalid field WHEN validating THEN ConfigError names that field's parameter key.
 TEST(CameraConfig, InvalidFieldsAreRejectedByName) {
   struct Case {
     const char* field;
@@ -111,22 +112,29 @@ TEST(CameraConfig, InvalidFieldsAreRejectedByName) {
       {"height_px", [](CameraConfig& c) { c.height_px = 5000; }},
       {"hfov_deg", [](CameraConfig& c) { c.hfov_deg = 179.0; }},
       {"hfov_deg", [](CameraConfig& c) { c.hfov_deg = std::nan(""); }},
-      {"height_m", [](CameraConfig& c) { c.height_m = 0.0; }},
+      {"camera_height_m", [](CameraConfig& c) { c.height_m = 0.0; }},
       {"tilt_deg", [](CameraConfig& c) { c.tilt_deg = 95.0; }},
-      {"forward_offset_m", [](CameraConfig& c) { c.forward_offset_m = 2.0; }},
+      {"camera_forward_offset_m", [](CameraConfig& c) { c.forward_offset_m = 2.0; }},
   };
   EXPECT_NO_THROW(CameraConfig{}.validate());
   for (const Case& k : cases) {
     CameraConfig c;
     k.spoil(c);
-    EXPECT_THROW(c.validate(), CameraConfigError) << k.field;
-    EXPECT_THROW(PinholeCamera{c}, CameraConfigError) << k.field;
+    EXPECT_THROW(c.validate(), ConfigError) << k.field;
+    EXPECT_THROW(PinholeCamera{c}, ConfigError) << k.field;
     try {
       c.validate();
-    } catch (const CameraConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find(k.field), std::string::npos) << e.what();
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field(), k.field) << e.what();
     }
   }
+}
+
+// GIVEN the defaults WHEN each entry of the camera table takes a value just outside its range
+// THEN validate() throws ConfigError naming that entry's key.
+TEST(CameraConfig, GivenTheDefaults_WhenEachTableEntryLeavesItsRange_ThenConfigErrorNamesTheKey) {
+  EXPECT_EQ(exabot::testing::expect_table_rejects_out_of_range(camera_table()), 12U);
+  EXPECT_EQ(camera_table().entries().size(), 6U) << "every CameraConfig field has an entry";
 }
 
 }  // namespace

@@ -1,6 +1,5 @@
 #pragma once
-// Real-image fixtures for the teach/replay tests: STAR + BRIEF-32 from exabot_features (ORB
-// only if that library is not part of the build).
+// Real-image fixtures for the teach/replay tests: STAR + BRIEF-32 from exabot_features.
 
 #include <gtest/gtest.h>
 
@@ -10,11 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#if EXABOT_HAVE_FEATURES
 #include "exabot/features/features.hpp"
-#else
-#include <opencv2/features2d.hpp>
-#endif
 
 namespace exabot::teach_replay::testing {
 
@@ -34,14 +29,10 @@ inline cv::Mat load_gray(const std::string& relative) {
 inline Frame extract(const cv::Mat& gray, int max_features = 1000) {
   Frame f;
   f.gray = gray;
-#if EXABOT_HAVE_FEATURES
   static auto detector = features::make_detector("star");
   static auto extractor = features::make_extractor("brief");
   detector->detect(gray, f.keypoints, max_features);
   extractor->compute(gray, f.keypoints, f.descriptors);
-#else
-  cv::ORB::create(max_features)->detectAndCompute(gray, cv::noArray(), f.keypoints, f.descriptors);
-#endif
   return f;
 }
 

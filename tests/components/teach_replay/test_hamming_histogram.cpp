@@ -6,12 +6,18 @@
 #include <random>
 
 #include "exabot/teach_replay/config.hpp"
-#include "exabot/teach_replay/hamming.hpp"
+#include "exabot/features/hamming.hpp"
 #include "exabot/teach_replay/histogram.hpp"
 #include "exabot/teach_replay/replayer.hpp"
 
 namespace exabot::teach_replay {
 namespace {
+
+using features::best_two;
+using features::BestTwo;
+using features::hamming32;
+using features::passes_ratio;
+constexpr std::size_t kDescriptorBytes = features::kBinaryDescriptorBytes;
 
 int reference_distance(const std::uint8_t* a, const std::uint8_t* b) {
   int bits = 0;
@@ -209,105 +215,6 @@ TEST(Histogram, GivenOnlyZeroOrInvalidWeightsThenThereIsNoMode) {
   EXPECT_FLOAT_EQ(h.estimate().mode_px, -50.0F);
 }
 
-std::vector<cv::KeyPoint> row_of_keypoints(int x_begin, int x_end, float y) {
-  std::vector<cv::KeyPoint> k;
-  for (int x = x_begin; x < x_end; ++x) k.emplace_back(static_cast<float>(x), y, 7.0F);
-  return k;
-}
-
-TEST(ChanceVotes, GivenUniformCandidatesAroundTheAnchorThenEveryBinExpectsTheSameShare) {
-  ReplayConfig c;  // 1-D, 31 bins of 20 px: [-310, 310)
-  ChanceVotes chance(c);
-  chance.set_candidates(row_of_keypoints(0, 1000, 100.0F), +1);
-  chance.add(500.0F, 100.0F, 0.0F, 0.0F, 3.1F);  // candidates at dx -500..499 cover every bin
-  ASSERT_EQ(chance.expected().size(), 31U);
-  for (const float e : chance.expected()) EXPECT_NEAR(e, 0.1F, 1e-5F);
-}
-
-TEST(ChanceVotes, GivenAnAnchorNearTheImageEdgeThenBinsWithoutCandidatesExpectNothing) {
-  ReplayConfig c;
-  ChanceVotes chance(c);
-  chance.set_candidates(row_of_keypoints(0, 1000, 100.0F), +1);
-  chance.add(100.0F, 100.0F, 0.0F, 0.0F, 1.0F);
-  // dx = x - 100 >= -100: bins below [-110, -90) are empty, that bin holds x = 0..9 (10), the
-  // rest 20 each: 10 + 20 * 20 = 410 candidates in range.
-  const auto& e = chance.expected();
-  for (int b = 0; b < 10; ++b) EXPECT_FLOAT_EQ(e[static_cast<std::size_t>(b)], 0.0F) << b;
-  EXPECT_NEAR(e[10], 10.0F / 410.0F, 1e-6F);
-  EXPECT_NEAR(e[15], 20.0F / 410.0F, 1e-6F);
-  EXPECT_NEAR(e[30], 20.0F / 410.0F, 1e-6F);
-  // The replayer's sign (difference = anchor - candidate) mirrors it.
-  ChanceVotes mirrored(c);
-  mirrored.set_candidates(row_of_keypoints(0, 1000, 100.0F), -1);
-  mirrored.add(100.0F, 100.0F, 0.0F, 0.0F, 1.0F);
-  for (int b = 0; b < 31; ++b) {
-    EXPECT_NEAR(mirrored.expected()[static_cast<std::size_t>(b)], e[static_cast<std::size_t>(30 - b)], 2e-3F) << b;
-  }
-}
-
-TEST(ChanceVotes, GivenManyAnchorsOverTheImageThenChanceVotesPileUpNearZero) {
-  ReplayConfig c;
-  c.vertical_bin_width_px = 20.0F;  // 2-D: 31 x 15 cells
-  ChanceVotes chance(c);
-  std::vector<cv::KeyPoint> grid;
-  for (int y = 0; y < 384; y += 8) {
-    for (int x = 0; x < 1024; x += 8) grid.emplace_back(static_cast<float>(x), static_cast<float>(y), 7.0F);
-  }
-  chance.set_candidates(grid, -1);
-  float total = 0.0F;
-  for (const auto& k : grid) chance.add(k.pt.x, k.pt.y, 0.0F, 0.0F, 1.0F);
-  for (const float e : chance.expected()) total += e;
-  EXPECT_NEAR(total, static_cast<float>(grid.size()), 1e-3F * static_cast<float>(grid.size()));  // every vote in range
-  const auto cell = [&](int b, int vb) { return chance.expected()[static_cast<std::size_t>(vb * 31 + b)]; };
-  // The difference of two uniform positions is a triangle: most at (0, 0), less further out.
-  EXPECT_GT(cell(15, 7), cell(25, 7));
-  EXPECT_GT(cell(25, 7), cell(30, 7));
-  EXPECT_GT(cell(15, 7), cell(15, 13));
-  EXPECT_NEAR(cell(10, 7), cell(20, 7), 0.02F * cell(10, 7));  // symmetric
-}
-
-TEST(ChanceVotes, GivenVotesOutOfRangeOrWithoutWeightThenNothingIsExpected) {
-  ReplayConfig c;
-  c.vertical_bin_width_px = 20.0F;
-  ChanceVotes chance(c);
-  chance.add(500.0F, 100.0F, 0.0F, 0.0F, 1.0F);  // no candidates yet
-  chance.set_candidates(row_of_keypoints(0, 1000, 100.0F), +1);
-  chance.add(500.0F, 100.0F, 400.0F, 0.0F, 1.0F);  // dx beyond +-310
-  chance.add(500.0F, 100.0F, 0.0F, 200.0F, 1.0F);  // dy beyond +-150
-  chance.add(500.0F, 100.0F, 0.0F, 0.0F, 0.0F);
-  chance.add(500.0F, 100.0F, 0.0F, 0.0F, std::numeric_limits<float>::quiet_NaN());
-  for (const float e : chance.expected()) EXPECT_EQ(e, 0.0F);
-  chance.add(500.0F, 100.0F, 0.0F, 0.0F, 1.0F);
-  float total = 0.0F;
-  for (const float e : chance.expected()) total += e;
-  EXPECT_NEAR(total, 1.0F, 1e-5F);
-  chance.reset();
-  for (const float e : chance.expected()) EXPECT_EQ(e, 0.0F);
-}
-
-TEST(Histogram, GivenChanceVotesThenThePeakIsTheLargestExcessNotTheMostVotes) {
-  ReplayConfig c;
-  DisplacementHistogram h(c);
-  for (int i = 0; i < 12; ++i) h.add(0.0F);
-  for (int i = 0; i < 10; ++i) h.add(200.0F);
-  EXPECT_NEAR(h.estimate().mode_px, 0.0F, 1e-4F);  // raw votes: 12 > 10
-  std::vector<float> chance(31, 0.0F);
-  chance[15] = 5.0F;  // 5 of the 12 at 0 are expected by chance, none at +200
-  h.set_chance(chance);
-  const ModeEstimate m = h.estimate();
-  EXPECT_NEAR(m.mode_px, 200.0F, 1e-4F);
-  EXPECT_FLOAT_EQ(m.chance_weight, 0.0F);
-  chance[25] = 4.0F;  // now 10 - 4 < 12 - 5
-  h.set_chance(chance);
-  EXPECT_NEAR(h.estimate().mode_px, 0.0F, 1e-4F);
-  EXPECT_FLOAT_EQ(h.estimate().chance_weight, 5.0F);
-  EXPECT_THROW(h.set_chance(std::vector<float>(30, 0.0F)), std::invalid_argument);
-  h.reset();  // clears the chance votes too
-  for (int i = 0; i < 3; ++i) h.add(200.0F);
-  h.add(0.0F);
-  EXPECT_NEAR(h.estimate().mode_px, 200.0F, 1e-4F);
-  EXPECT_FLOAT_EQ(h.estimate().chance_weight, 0.0F);
-}
 
 TEST(VoteWeight, GivenDistancesThenEachRuleGivesItsWeight) {
   ReplayConfig c;
@@ -319,12 +226,37 @@ TEST(VoteWeight, GivenDistancesThenEachRuleGivesItsWeight) {
   EXPECT_FLOAT_EQ(vote_weight(c, 10, 257), 0.0F) << "no second row";
   c.weight_exponent = 2.0F;
   EXPECT_FLOAT_EQ(vote_weight(c, 30, 60), 0.25F);
-  c = ReplayConfig{};
-  c.vote_weight = VoteWeight::kDistance;
-  EXPECT_FLOAT_EQ(vote_weight(c, 64, 70), 0.5F);
-  EXPECT_FLOAT_EQ(vote_weight(c, 200, 210), 0.0F);
-  c.weight_distance_scale_bits = 80.0F;
-  EXPECT_FLOAT_EQ(vote_weight(c, 20, 70), 0.75F);
+}
+
+TEST(VoteWeight, GivenTheRemovedDistanceRuleThenItsNameIsNoLongerAccepted) {
+  VoteWeight w = VoteWeight::kRatio;
+  EXPECT_FALSE(parse_vote_weight("distance", &w)) << "measured, did not help, removed after 923cdb5";
+  EXPECT_EQ(w, VoteWeight::kRatio) << "unchanged on failure";
+  EXPECT_EQ(vote_weight_names(), (std::vector<std::string>{"none", "ratio"}));
+  ReplayConfig c;
+  c.vote_weight = static_cast<VoteWeight>(2);  // the old kDistance value
+  EXPECT_THROW(c.validate(), ConfigError);
+}
+
+TEST(Histogram, GivenTwoSeparatedPeaksThenSecondWeightAndTheConfidenceScoresFollow) {
+  ReplayConfig c;
+  c.peak_by_window = true;
+  DisplacementHistogram h(c);
+  for (int i = 0; i < 5; ++i) h.add(100.0F);
+  for (int i = 0; i < 2; ++i) h.add(-100.0F);
+  h.add(80.0F);  // within 60 px of the peak: not the second peak
+  const ModeEstimate m = h.estimate();
+  ASSERT_TRUE(m.valid);
+  EXPECT_FLOAT_EQ(m.window_weight, 6.0F);
+  EXPECT_FLOAT_EQ(m.second_weight, 2.0F);
+  EXPECT_DOUBLE_EQ(confidence_score(m, Confidence::kMargin), 4.0);
+  EXPECT_DOUBLE_EQ(confidence_score(m, Confidence::kRelMargin), 1.0 - 2.0 / 6.0);
+  EXPECT_DOUBLE_EQ(confidence_score(m, Confidence::kShare), 6.0 / 8.0);
+  EXPECT_DOUBLE_EQ(confidence_score(ModeEstimate{}, Confidence::kShare), -1.0) << "no mode";
+  Confidence k;
+  ASSERT_TRUE(parse_confidence("relmargin", &k));
+  EXPECT_EQ(k, Confidence::kRelMargin);
+  EXPECT_FALSE(parse_confidence("chance", &k));
 }
 
 TEST(Config, GivenEachInvalidFieldThenValidateThrowsNamingIt) {
@@ -341,11 +273,8 @@ TEST(Config, GivenEachInvalidFieldThenValidateThrowsNamingIt) {
       {"replay.max_vertical_difference_px", [](ReplayConfig& c) { c.max_vertical_difference_px = 1e6F; }},
       {"replay.visibility_margin_m", [](ReplayConfig& c) { c.visibility_margin_m = -0.1; }},
       {"replay.vote_weight", [](ReplayConfig& c) { c.vote_weight = static_cast<VoteWeight>(7); }},
-      {"replay.weight_distance_scale_bits", [](ReplayConfig& c) { c.weight_distance_scale_bits = 0.0F; }},
-      {"replay.weight_distance_scale_bits", [](ReplayConfig& c) { c.weight_distance_scale_bits = 300.0F; }},
       {"replay.weight_exponent", [](ReplayConfig& c) { c.weight_exponent = 0.0F; }},
-      {"replay.lower_rows_from_px", [](ReplayConfig& c) { c.lower_rows_from_px = std::nanf(""); }},
-      {"replay.lower_rows_weight", [](ReplayConfig& c) { c.lower_rows_weight = 1.5F; }},
+      {"replay.second_peak_separation_px", [](ReplayConfig& c) { c.second_peak_separation_px = -1.0F; }},
       {"replay.frame_budget_ms", [](ReplayConfig& c) { c.frame_budget_ms = -1.0; }},
       {"replay.deadline_check_interval", [](ReplayConfig& c) { c.deadline_check_interval = 0; }},
   };

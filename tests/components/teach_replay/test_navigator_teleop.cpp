@@ -82,6 +82,27 @@ TEST(Navigator, GivenAHugeModeThenSteeringIsLimitedAndHeadingWrapsAcrossPi) {
   EXPECT_DOUBLE_EQ(out.angular_radps, c.max_angular_speed_radps);
 }
 
+// The ExaBot drive with a 1-pulse dead band moves the wheels from 0.219 rad/s on (robot_io:
+// whole pulses per 8.1 ms); the thesis' turn gain 1.5/s commands 0.045 rad/s at the 0.03 rad
+// tolerance, so a turn would stall short of the azimuth: refused at construction, by field.
+TEST(Navigator, GivenATurnGainBelowTheDrivesSmallestTurn_WhenConstructed_ThenItIsRefusedNamingTheField) {
+  NavigatorConfig c;
+  c.min_turn_speed_radps = 0.22;
+  c.turn_gain_per_s = 1.5;
+  try {
+    Navigator nav(c);
+    FAIL() << "a turn gain that cannot move the robot was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("turn_gain_per_s", 0), 0u) << e.what();
+  }
+  c.turn_gain_per_s = 10.0;  // 0.3 rad/s at the tolerance: moves
+  EXPECT_NO_THROW(Navigator{c});
+  c.max_turn_speed_radps = 0.2;  // the turn limit itself below what moves the wheels
+  EXPECT_THROW(Navigator{c}, ConfigError);
+  c = NavigatorConfig{};  // drive unknown (0): the thesis defaults are not checked
+  EXPECT_NO_THROW(Navigator{c});
+}
+
 TEST(Navigator, GivenAMapWithAPathEdgeThenLandmarkSegmentsThrows) {
   maps::TopologicalMap map;
   map.append_edge(segment(0.0, 1.0));
@@ -177,7 +198,7 @@ TEST(TurnMoveTeleop, GivenSpeedStepsAndTimeoutThenSpeedStaysInRangeAndTurnsStop)
   t.handle(TeleopInput::kForward, 2.0);
   EXPECT_EQ(t.tick(10.0).motion, TeleopMotion::kForward) << "forward is not dead-man controlled";
   c.forward_speed_mps = 0.5;
-  EXPECT_THROW(TurnMoveTeleop{c}, ConfigError);
+  EXPECT_THROW(TurnMoveTeleop{c}, exabot::config::ConfigError);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/teach_replay/debug_view.hpp"
+#include "exabot/teach_replay/navigator.hpp"
 #include "exabot/teach_replay/replayer.hpp"
 #include "exabot/teach_replay/teacher.hpp"
 #include "test_features.hpp"
@@ -202,25 +203,6 @@ TEST_F(ReplayOnRealImage, GivenSoftRatioWeightsWithoutAHardTestThenTheShiftIsSti
   }
 }
 
-TEST_F(ReplayOnRealImage, GivenChanceVotesThenTheShiftIsRecoveredAndTheExpectedChanceIsAccounted) {
-  ReplayConfig c;
-  c.ratio = 1.0F;  // every landmark votes: most votes are then chance votes
-  c.vote_weight = VoteWeight::kRatio;
-  c.vertical_bin_width_px = 20.0F;
-  c.peak_by_window = true;
-  c.subtract_chance_votes = true;
-  SegmentReplayer replayer(c);
-  replayer.set_segment(segment_);
-  for (double dx : {-120.0, 200.0}) {
-    const auto f = extract(shifted(gray_, dx, -5.0));
-    const ReplayResult r = replayer.process(f.keypoints, f.descriptors, 0.5);
-    ASSERT_EQ(r.status, ReplayStatus::kOk) << "dx " << dx;
-    EXPECT_NEAR(-r.mode.mode_px, dx, 3.0) << "dx " << dx;
-    EXPECT_GT(r.mode.chance_weight, 0.0F) << "dx " << dx;
-    EXPECT_LT(r.mode.chance_weight, 0.5F * r.mode.window_weight) << "dx " << dx;
-  }
-}
-
 TEST(ReplayKeyframeMap, GivenAVisibilityMarginThenBetweenKeyframesTheNearestOneIsReplayed) {
   const cv::Mat gray = load_gray(kTeachFrame);
   const auto near_view = extract(gray);
@@ -318,51 +300,96 @@ TEST(SegmentReplayer, GivenALandmarkBetweenSightingsThenItsPositionIsInterpolate
   EXPECT_FLOAT_EQ(wide.predictions()[0].x, 200.0F) << "prediction clamped to v beyond g";
 }
 
-TEST(SegmentReplayer, GivenLowerRowsWeightThenVotesOfLowFeaturesCountLess) {
-  // Three landmarks, each matched exactly by one feature: one high in the image votes +10, two
-  // low ones vote -40 and -38. Unweighted the two low votes win; with the lower rows weighted
-  // below 0.5 the single high vote wins.
+
+// Two descriptor channels (e.g. BRIEF and GRIEF of the same keypoints): each landmark is
+// matched against its own channel's features and every vote lands in one histogram.
+TEST(ReplayTwoChannels, GivenLandmarksOfTwoChannelsThenEachMatchesItsOwnChannelAndAllVoteTogether) {
+  auto landmark = [](float x, float y, std::uint8_t byte) {
+    maps::Landmark l;
+    l.descriptor.fill(byte);
+    l.first_position = l.last_position = {x, y};
+    l.first_distance_m = 0.0;
+    l.last_distance_m = 1.0;
+    return l;
+  };
   maps::LandmarkSegment s;
   s.length_m = 1.0;
-  maps::Landmark high, low1, low2;
-  high.descriptor.fill(0x0F);
-  low1.descriptor.fill(0xF0);
-  low2.descriptor.fill(0xCC);
-  for (maps::Landmark* l : {&high, &low1, &low2}) {
-    l->first_distance_m = 0.0;
-    l->last_distance_m = 1.0;
-  }
-  high.first_position = high.last_position = {110.0F, 50.0F};
-  low1.first_position = low1.last_position = {260.0F, 300.0F};
-  low2.first_position = low2.last_position = {362.0F, 320.0F};
-  s.landmarks = {high, low1, low2};
-  const std::vector<cv::KeyPoint> kps = {cv::KeyPoint(100.0F, 50.0F, 7.0F), cv::KeyPoint(300.0F, 300.0F, 7.0F),
-                                         cv::KeyPoint(400.0F, 320.0F, 7.0F), cv::KeyPoint(600.0F, 10.0F, 7.0F)};
-  cv::Mat desc(4, 32, CV_8U, cv::Scalar(0x0F));
-  desc.row(1).setTo(cv::Scalar(0xF0));
-  desc.row(2).setTo(cv::Scalar(0xCC));
-  desc.row(3).setTo(cv::Scalar(0x33));  // 128 bits from every landmark: a second candidate
+  s.landmarks = {landmark(110.0F, 50.0F, 0x0F), landmark(210.0F, 80.0F, 0xF0)};  // channel 0
+  s.extra_channels = {{landmark(330.0F, 120.0F, 0x0F)}};                          // channel 1
+  // Channel 0's frame: 0x0F at x 100, 0xF0 at x 200 (dx +10 each), plus a far row.
+  const std::vector<cv::KeyPoint> k0 = {cv::KeyPoint(100.0F, 50.0F, 7.0F), cv::KeyPoint(200.0F, 80.0F, 7.0F),
+                                        cv::KeyPoint(600.0F, 10.0F, 7.0F)};
+  cv::Mat d0(3, 32, CV_8U, cv::Scalar(0x0F));
+  d0.row(1).setTo(cv::Scalar(0xF0));
+  d0.row(2).setTo(cv::Scalar(0x33));
+  // Channel 1's frame: the same byte 0x0F at x 318 (dx +12), but at x 900 in channel 0's
+  // coordinates would be wrong: each channel has its own rows.
+  const std::vector<cv::KeyPoint> k1 = {cv::KeyPoint(318.0F, 121.0F, 7.0F), cv::KeyPoint(700.0F, 10.0F, 7.0F)};
+  cv::Mat d1(2, 32, CV_8U, cv::Scalar(0x0F));
+  d1.row(1).setTo(cv::Scalar(0x33));
   ReplayConfig c;
-  c.lower_rows_from_px = 200.0F;
-  for (const auto& [w, expected] : std::vector<std::pair<float, float>>{{1.0F, -39.0F}, {0.6F, -39.0F},
-                                                                       {0.4F, 10.0F}, {0.0F, 10.0F}}) {
-    c.lower_rows_weight = w;
-    SegmentReplayer replayer(c);
-    replayer.set_segment(s);
-    const ReplayResult r = replayer.process(kps, desc, 0.5);
-    ASSERT_EQ(r.status, ReplayStatus::kOk) << "w " << w;
-    ASSERT_EQ(replayer.correspondences().size(), 3U);
-    for (const Correspondence& corr : replayer.correspondences()) {
-      EXPECT_FLOAT_EQ(corr.weight, corr.feature == 0 ? 1.0F : w);
-    }
-    EXPECT_FLOAT_EQ(r.mode.mode_px, expected) << "w " << w;
-    EXPECT_FLOAT_EQ(r.mode.total_weight, 1.0F + 2.0F * w);
-  }
-  c.lower_rows_from_px = 0.0F;  // every feature is "low": the same factor everywhere
-  c.lower_rows_weight = 0.4F;
-  SegmentReplayer all_low(c);
-  all_low.set_segment(s);
-  EXPECT_FLOAT_EQ(all_low.process(kps, desc, 0.5).mode.mode_px, -39.0F);
+  c.vertical_bin_width_px = 20.0F;
+  SegmentReplayer replayer(c);
+  replayer.set_segment(s);
+  ASSERT_EQ(replayer.channel_count(), 2U);
+  ASSERT_EQ(replayer.landmark_count(), 3U);
+  const FrameChannel frame[2] = {{&k0, &d0}, {&k1, &d1}};
+  const ReplayResult r = replayer.process(std::span<const FrameChannel>(frame, 2), 0.5);
+  ASSERT_EQ(r.status, ReplayStatus::kOk);
+  EXPECT_EQ(r.active_landmarks, 3);
+  EXPECT_EQ(r.matched_landmarks, 3);
+  ASSERT_EQ(replayer.correspondences().size(), 3U);
+  const Correspondence& a = replayer.correspondences()[0];
+  const Correspondence& b = replayer.correspondences()[1];
+  const Correspondence& e = replayer.correspondences()[2];
+  EXPECT_EQ(a.channel, 0U);
+  EXPECT_EQ(a.feature, 0U);
+  EXPECT_FLOAT_EQ(a.difference_px, 10.0F);
+  EXPECT_EQ(b.channel, 0U);
+  EXPECT_EQ(b.feature, 1U);
+  EXPECT_FLOAT_EQ(b.difference_px, 10.0F);
+  EXPECT_EQ(e.channel, 1U);
+  EXPECT_EQ(e.landmark, 0U) << "index within its channel";
+  EXPECT_EQ(e.feature, 0U);
+  EXPECT_FLOAT_EQ(e.difference_px, 12.0F);
+  EXPECT_EQ(r.mode.total_votes, 3) << "both channels in one histogram";
+  EXPECT_EQ(r.mode.window_votes, 3);
+  EXPECT_FLOAT_EQ(r.mode.mode_px, 32.0F / 3.0F);
+  // The same segment with a frame of only one channel is refused.
+  EXPECT_EQ(replayer.process(k0, d0, 0.5).status, ReplayStatus::kBadFeatures);
+}
+
+TEST(ReplayTwoChannels, GivenAMapperWithTwoChannelsThenTheSegmentAndTheSavedMapHoldBoth) {
+  TeachConfig t;
+  t.track_landmarks = false;  // keyframe map
+  Mapper mapper(t, std::vector<std::string>{"star_brief32", "star_grief_vote32"});
+  const std::vector<cv::KeyPoint> k = {cv::KeyPoint(100.0F, 50.0F, 7.0F), cv::KeyPoint(200.0F, 80.0F, 7.0F)};
+  cv::Mat d0(2, 32, CV_8U, cv::Scalar(0x0F)), d1(2, 32, CV_8U, cv::Scalar(0x55));
+  d0.row(1).setTo(cv::Scalar(0xF0));
+  d1.row(1).setTo(cv::Scalar(0xAA));
+  const FrameChannel frame[2] = {{&k, &d0}, {&k, &d1}};
+  mapper.command(TeachCommand::kStartSegment, 0.0, 0.0);
+  EXPECT_EQ(mapper.process(std::span<const FrameChannel>(frame, 2), 0.0).status, TeachStatus::kOk);
+  EXPECT_EQ(mapper.process(std::span<const FrameChannel>(frame, 2), 0.2).started, 4) << "keyframe map: all new";
+  EXPECT_EQ(mapper.process(k, d0, 0.4).status, TeachStatus::kBadFeatures) << "one channel for a two-channel map";
+  mapper.command(TeachCommand::kEndSegment, 0.4, 0.0);
+  const auto segments = landmark_segments(mapper.map());
+  ASSERT_EQ(segments.size(), 1U);
+  ASSERT_EQ(segments[0].extra_channels.size(), 1U);
+  EXPECT_EQ(segments[0].landmarks.size(), 4U);
+  EXPECT_EQ(segments[0].extra_channels[0].size(), 4U);
+  EXPECT_EQ(segments[0].extra_channels[0][1].descriptor[0], 0xAA);
+  EXPECT_EQ(mapper.map().descriptor_types(), (std::vector<std::string>{"star_brief32", "star_grief_vote32"}));
+  // Replay the keyframe map at a taught distance: every landmark of that frame matches.
+  SegmentReplayer replayer(ReplayConfig{});
+  replayer.set_segment(segments[0]);
+  const ReplayResult r = replayer.process(std::span<const FrameChannel>(frame, 2), 0.2);
+  ASSERT_EQ(r.status, ReplayStatus::kOk);
+  EXPECT_EQ(r.active_landmarks, 4) << "the 2 + 2 landmarks taught at 0.2 m";
+  EXPECT_EQ(r.mode.total_votes, 4);
+  EXPECT_FLOAT_EQ(r.mode.mode_px, 0.0F);
+  // Between keyframes nothing is active without a visibility margin.
+  EXPECT_EQ(replayer.process(std::span<const FrameChannel>(frame, 2), 0.3).status, ReplayStatus::kNoActiveLandmarks);
 }
 
 }  // namespace

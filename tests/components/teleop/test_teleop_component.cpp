@@ -6,8 +6,9 @@
 #include <termios.h>
 #include <unistd.h>
 
-#include "dds_probe.hpp"
 #include "../../executor/test_support.hpp"
+#include "../../support/dds_probe.hpp"
+#include "../../support/test_domain.hpp"
 
 using namespace exabot;
 using namespace std::chrono_literals;
@@ -19,16 +20,16 @@ const std::string kLib = EXABOT_TELEOP_LIB;
 }
 
 TEST(TeleopComponent, GivenWordsOnTheKeyTopic_ThenTurnMoveCommandsAndTeachCommandsArePublished) {
-  setenv("ROS_DOMAIN_ID", "83", 1);
+  exabot::testing::claim_domain();
   Executor teleop(exabot::testing::one_component("teleop", kLib, "exabot::teleop::Teleop",
                                                  "{keyboard: true, forward_speed_mps: 0.2, speed_step_mps: 0.05, "
                                                  "turn_speed_radps: 0.5, publish_rate_hz: 20, map_path: /tmp/taught}"));
-  Executor probe_ex(exabot::testing::one_component("probe", kLib, "exabot::testing::DdsProbe",
+  Executor probe_ex(exabot::testing::one_component("probe", "builtin", "exabot::testing::DdsProbe",
                                                    "{string_pub: [/teleop/key], twist_sub: [/teleop/cmd_vel], "
                                                    "teach_sub: [/teach/command]}"));
   teleop.start();
   probe_ex.start();
-  auto& probe = *dynamic_cast<exabot::testing::DdsProbe*>(probe_ex.component("probe"));
+  auto& probe = exabot::testing::probe_of(probe_ex);
   ASSERT_TRUE(eventually([&] {
     return probe.string_pub["/teleop/key"]->subscription_count() > 0 && probe.publishers_of["/teleop/cmd_vel"]() > 0 &&
            probe.publishers_of["/teach/command"]() > 0;
@@ -101,23 +102,28 @@ TEST(TeleopComponent, GivenWordsOnTheKeyTopic_ThenTurnMoveCommandsAndTeachComman
 }
 
 TEST(TeleopComponent, GivenInvalidSpeeds_ThenLoadingFails) {
-  setenv("ROS_DOMAIN_ID", "88", 1);
+  exabot::testing::claim_domain();
   Executor ex(exabot::testing::one_component("teleop", kLib, "exabot::teleop::Teleop",
                                              "{forward_speed_mps: 0.8, max_forward_speed_mps: 0.6}"));
-  EXPECT_THROW(ex.load(), ComponentError);
+  try {
+    ex.load();
+    FAIL() << "a forward speed above its maximum must be rejected";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("forward_speed_mps"), std::string::npos) << e.what();
+  }
 }
 
 // The keyboard: an exabot_executor process whose stdin is a pseudo-terminal, as when a person
 // runs params/teach.yaml in a terminal.
 TEST(TeleopComponent, GivenAnExecutorInATerminal_WhenKeysAreTyped_ThenItDrivesAndCtrlCRestoresTheTerminal) {
-  setenv("ROS_DOMAIN_ID", "88", 1);
+  exabot::testing::claim_domain();
   const std::string composition = exabot::testing::write_file(
       "teleop_tty.yaml", "components:\n  - name: teleop\n    plugin: {library: " + kLib +
                              ", class: exabot::teleop::Teleop}\n    parameters: {keyboard: true, publish_rate_hz: 20}\n");
-  Executor probe_ex(exabot::testing::one_component("probe", kLib, "exabot::testing::DdsProbe",
+  Executor probe_ex(exabot::testing::one_component("probe", "builtin", "exabot::testing::DdsProbe",
                                                    "{twist_sub: [/teleop/cmd_vel], teach_sub: [/teach/command]}"));
   probe_ex.start();
-  auto& probe = *dynamic_cast<exabot::testing::DdsProbe*>(probe_ex.component("probe"));
+  auto& probe = exabot::testing::probe_of(probe_ex);
 
   int master = -1;
   const std::string err_path = exabot::testing::temp_dir() + "/teleop_tty.err";

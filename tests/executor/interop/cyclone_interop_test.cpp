@@ -65,8 +65,7 @@ std::unique_ptr<dds_qos_t, QosDeleter> reliable_qos(int32_t depth) {
 }
 
 // A domain id no other test process holds (ROS_DOMAIN_ID; tests/support/test_domain.hpp).
-// base + 0..29: the interop tests use 150..179, disjoint from the bag (100..139) and netns (180..219) tests.
-int unique_domain(int base) { return static_cast<int>(exabot::testing::claim_test_domain(static_cast<uint32_t>(base), 30)); }
+int unique_domain() { return static_cast<int>(exabot::testing::claim_domain().id); }
 
 struct ReceivedImage {
   uint32_t width = 0, height = 0, step = 0;
@@ -109,7 +108,7 @@ TEST(CycloneInterop, GivenExecutorWithImageSourceAndProbe_WhenCycloneReadsAndWri
     cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
     expected_rgb.push_back(rgb);
   }
-  const int domain = unique_domain(150);
+  const int domain = unique_domain();
   const fs::path composition = tmp.path() / "interop.yaml";
   {
     std::ofstream y(composition);

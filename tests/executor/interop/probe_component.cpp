@@ -19,7 +19,8 @@ namespace exabot::interop {
 class Probe : public Component {
  public:
   explicit Probe(Context& ctx) : ctx_(ctx) {
-    result_file_ = ctx.declare<std::string>("result_file", "", {"", "file the counts are written to (empty: none)"});
+    result_file_ = ctx.declare<std::string>(
+        "result_file", "", ParamInfo("", "file the counts are written to (empty: none)").names(PathRole::kOutput));
     write_period_ms_ = ctx.declare<int64_t>("write_period_ms", 200, {"ms", "how often result_file is rewritten", 10, 10000});
     image_reliable_ = ctx.declare<bool>("image_reliable", false,
                                         {"", "RELIABLE image reader (lost UDP fragments are resent) instead of the camera preset's BEST_EFFORT"});
@@ -86,4 +87,4 @@ class Probe : public Component {
 
 }  // namespace exabot::interop
 
-EXABOT_REGISTER_COMPONENT(exabot::interop::Probe)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::interop::Probe)

@@ -160,7 +160,7 @@ TEST(TwoHosts, GivenExecutorsInTwoNetworkNamespaces_WhenCameraPublishes_ThenFram
   std::ofstream(camera_yaml) << image_source_yaml(frames);
   std::ofstream(probe_yaml_file) << probe_yaml(result);
   const long long rx_before = net.rx_bytes_b();
-  const std::string domain = std::to_string(exabot::testing::claim_test_domain(180, 40));  // held, not pid % 40
+  const std::string domain = exabot::testing::claim_domain().text();  // held, not pid % n
   const std::string executor = (exabot::test::build_dir() / "bin/exabot_executor").string();
 
   // WHEN the camera runs in namespace a and the probe in namespace b (declared after `net`,
@@ -179,10 +179,11 @@ TEST(TwoHosts, GivenExecutorsInTwoNetworkNamespaces_WhenCameraPublishes_ThenFram
     if (exabot::test::value_or(kv, "images", 0) >= wanted) break;
     std::this_thread::sleep_for(100ms);
   }
-  const long long rx_after = net.rx_bytes_b();
   const int camera_code = camera.terminate();
   const int probe_code = probe.terminate();
   kv = exabot::test::read_key_values(result);  // the probe rewrites it at stop()
+  // Counted after both stopped: the final count includes frames that came in while they stopped.
+  const long long rx_after = net.rx_bytes_b();
 
   // THEN the probe counted at least 20 frames of the files' size and encoding, the bytes came in
   // through b's veth, and both executors shut down cleanly.

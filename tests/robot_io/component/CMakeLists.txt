@@ -1,6 +1,6 @@
 # Component tests: robot_io and sim_exabot loaded as real component libraries, talking to a
 # test Probe component over Fast DDS, to the simulator over UDP loopback and pseudo-terminals.
-# ROS_DOMAIN_ID 70..79 only.
+# Each test program claims its DDS domain (tests/support/test_domain.hpp).
 add_library(exabot_robot_io_probe_component SHARED probe_component.cpp)
 target_link_libraries(exabot_robot_io_probe_component PUBLIC exabot_runtime)
 target_include_directories(exabot_robot_io_probe_component PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -112,5 +112,5 @@ FastClock::FastClock(Context& ctx) {
 
 }  // namespace exabot::robot_io::testing
 
-EXABOT_REGISTER_COMPONENT(exabot::robot_io::testing::Probe)
-EXABOT_REGISTER_COMPONENT(exabot::robot_io::testing::FastClock)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::robot_io::testing::Probe)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::robot_io::testing::FastClock)

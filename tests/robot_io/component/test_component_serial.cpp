@@ -56,7 +56,7 @@ bool last_truth(const Child& sim, double& x_m, double& y_m, double& theta_rad) {
 // WHEN the probe publishes /cmd_vel 0.2 m/s for 3 s
 // THEN /odom's distance is within 2 % of the emulator's true distance.
 TEST(RobotIoComponentSerial, GivenPtyClosedLoop_WhenDriving_ThenOdomWithin2PercentOfTruth) {
-  setenv("ROS_DOMAIN_ID", "74", 1);
+  exabot::testing::claim_domain();
   Child sim = Child::spawn({EXABOT_SIM_ROBOT, "--pty", "--print-truth"});
   ASSERT_TRUE(eventually([&] { return !pty_path(sim).empty(); }, 5000ms)) << sim.err();
   const std::string pty = pty_path(sim);
@@ -65,7 +65,7 @@ TEST(RobotIoComponentSerial, GivenPtyClosedLoop_WhenDriving_ThenOdomWithin2Perce
   ex.start();
   Probe* probe = probe_of(ex);
   Child robot_io = Child::spawn({EXABOT_EXECUTOR, kSerialComposition, "--set", "robot_io.device=" + pty},
-                                {"ROS_DOMAIN_ID=74"});
+                                {exabot::testing::claim_domain().env()});
   ASSERT_TRUE(eventually([&] { return probe->odom_count() >= 5; }, 15000ms)) << robot_io.err();
   const PoseRecord odom0 = probe->last_odom();
   double x0 = 0, y0 = 0, th0 = 0;
@@ -102,7 +102,7 @@ TEST(RobotIoComponentSerial, GivenPtyClosedLoop_WhenDriving_ThenOdomWithin2Perce
 // THEN the bumper closes, BUMPER_BLOCKED is published once and the wheels stop (odometry
 // stands still although the command goes on); reversing releases it (BUMPER_RELEASED once).
 TEST(RobotIoComponentSerial, GivenWallAhead_WhenDrivingIntoIt_ThenBumperBlocksForwardUntilReleased) {
-  setenv("ROS_DOMAIN_ID", "75", 1);
+  exabot::testing::claim_domain();
   const std::string world = exabot::testing::write_file(
       "wall.yaml", "obstacles:\n  - {type: segment, x0: 0.6, y0: -1.0, x1: 0.6, y1: 1.0}\n");
   const std::string link = exabot::testing::temp_dir() + "/exabot_sim_pty";

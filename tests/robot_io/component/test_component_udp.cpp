@@ -33,7 +33,7 @@ double ms_between(SteadyClock::time_point a, SteadyClock::time_point b) {
 // THEN the distance on /odom is within 2 % of the true distance on /sim/ground_truth, and every
 // sensor topic is published.
 TEST(RobotIoComponentUdp, GivenNoOdometryError_WhenDriving5sAt02_ThenOdomWithin2PercentOfTruth) {
-  setenv("ROS_DOMAIN_ID", "70", 1);
+  exabot::testing::claim_domain();
   const int port = free_udp_port();
   Executor ex(parse_composition(
       composition(sim_entry("{bind_address: 127.0.0.1, port: " + std::to_string(port) + "}") + probe_entry()), "sim.yaml"));
@@ -42,7 +42,7 @@ TEST(RobotIoComponentUdp, GivenNoOdometryError_WhenDriving5sAt02_ThenOdomWithin2
   ASSERT_NE(probe, nullptr);
   Child robot_io = Child::spawn({EXABOT_EXECUTOR, kUdpComposition, "--set", "robot_io.robot_address=127.0.0.1", "--set",
                                  "robot_io.robot_port=" + std::to_string(port)},
-                                {"ROS_DOMAIN_ID=70"});
+                                {exabot::testing::claim_domain().env()});
   ASSERT_TRUE(eventually([&] { return probe->odom_count() >= 5 && probe->last_truth().received.time_since_epoch().count() != 0; },
                          15000ms))
       << "no /odom from the robot_io process; its stderr:\n" << robot_io.err();
@@ -94,7 +94,7 @@ TEST(RobotIoComponentUdp, GivenNoOdometryError_WhenDriving5sAt02_ThenOdomWithin2
 // non-zero packet follows, CMD_TIMEOUT is published once; on shutdown the robot is stopped
 // and every sensor group powered off (after having been powered on at start).
 TEST(RobotIoComponentUdp, GivenCmdVelStops_ThenZeroSpeedOnTheWireWithinTimeoutAndEventOnce) {
-  setenv("ROS_DOMAIN_ID", "71", 1);
+  exabot::testing::claim_domain();
   WireRecorderRobot robot;
   Executor ex(parse_composition(
       composition(robot_io_entry("{robot_address: 127.0.0.1, robot_port: " + std::to_string(robot.port()) + "}") +
@@ -166,7 +166,7 @@ TEST(RobotIoComponentUdp, GivenCmdVelStops_ThenZeroSpeedOnTheWireWithinTimeoutAn
 // WHEN the simulator is killed, THEN TELEMETRY_LOST is published once and robot_io keeps
 // running; WHEN it is restarted, THEN TELEMETRY_RECOVERED is published once and /odom resumes.
 TEST(RobotIoComponentUdp, GivenSimulatorKilledAndRestarted_ThenTelemetryLostOnceThenRecovered) {
-  setenv("ROS_DOMAIN_ID", "72", 1);
+  exabot::testing::claim_domain();
   const int port = free_udp_port();
   const std::vector<std::string> sim_argv = {EXABOT_SIM_ROBOT, "--udp", std::to_string(port), "--bind", "127.0.0.1"};
   auto sim = spawn_owned(sim_argv);
@@ -208,7 +208,7 @@ TEST(RobotIoComponentUdp, GivenSimulatorKilledAndRestarted_ThenTelemetryLostOnce
 // GIVEN invalid robot_io / sim_exabot parameters
 // THEN load() (or start(), for devices and files) throws an error naming the key.
 TEST(RobotIoComponentUdp, GivenInvalidParameters_ThenTheErrorNamesTheKey) {
-  setenv("ROS_DOMAIN_ID", "73", 1);
+  exabot::testing::claim_domain();
   struct Case {
     std::string params, key;
   };
@@ -255,7 +255,7 @@ TEST(RobotIoComponentUdp, GivenInvalidParameters_ThenTheErrorNamesTheKey) {
 // WHEN driving 0.2 m/s for 3 s
 // THEN /odom's position error exceeds 2 % of the distance: the 2 % check above can fail.
 TEST(RobotIoComponentUdp, GivenRightWheel3PercentLarger_WhenDriving_ThenOdomErrorExceeds2Percent) {
-  setenv("ROS_DOMAIN_ID", "76", 1);
+  exabot::testing::claim_domain();
   const int port = free_udp_port();
   Executor ex(parse_composition(
       composition(sim_entry("{bind_address: 127.0.0.1, right_wheel_scale: 1.03, port: " + std::to_string(port) + "}") +
@@ -283,7 +283,7 @@ TEST(RobotIoComponentUdp, GivenRightWheel3PercentLarger_WhenDriving_ThenOdomErro
 // THEN the emulator follows /clock: twice the telemetry packets per wall second (~20 instead
 // of ~10).
 TEST(RobotIoComponentUdp, GivenUseSimTimeAt2x_ThenTheEmulatorFollowsClock) {
-  setenv("ROS_DOMAIN_ID", "79", 1);
+  exabot::testing::claim_domain();
   const int port = free_udp_port();
   Executor sim(parse_composition("use_sim_time: true\n" +
                                      composition(sim_entry("{bind_address: 127.0.0.1, port: " + std::to_string(port) + "}")),
@@ -322,7 +322,7 @@ TEST(RobotIoComponentUdp, GivenUseSimTimeAt2x_ThenTheEmulatorFollowsClock) {
 // watchdogs follow the context clock (on the wall clock: ~20 commands and a timeout); while
 // the clock ran, 0.2 m/s reached the wire as 6 pulses.
 TEST(RobotIoComponentUdp, GivenUseSimTime_WhenSimulatedTimeStandsStill_ThenNoCommandsAndNoTimeout) {
-  setenv("ROS_DOMAIN_ID", "78", 1);
+  exabot::testing::claim_domain();
   WireRecorderRobot robot;
   Executor ex(parse_composition(
       "use_sim_time: true\n" +

@@ -13,8 +13,7 @@ namespace exabot::bag::test {
 inline std::string bin(const std::string& name) { return std::string(EXABOT_BUILD_DIR) + "/bin/" + name; }
 
 // A DDS domain no other test process holds (tests/support/test_domain.hpp).
-// 100..139: disjoint from the interop (150..179) and netns (180..219) tests run beside them.
-inline uint32_t test_domain() { return exabot::testing::claim_test_domain(100, 40); }
+inline uint32_t test_domain() { return exabot::testing::claim_domain().id; }
 
 using Child = exabot::testing::ChildProcess;  // tests/support/child_process.hpp
 

@@ -39,8 +39,7 @@ std::vector<std::vector<uint8_t>> recorded(const bag::mcap::Reader& r, const std
 }
 
 TEST(BagExecutorRoundTrip, GivenRecordedComposition_WhenPlayedIntoAnotherExecutor_ThenBytesMatch) {
-  const std::string domain = "67";
-  setenv("ROS_DOMAIN_ID", domain.c_str(), 1);
+  const std::string domain = exabot::testing::claim_domain().text();
   const std::string lib = EXABOT_TEST_COMPONENTS_LIB;
   const std::string file = exabot::testing::temp_dir() + "/composition.mcap";
   std::string talker_yaml = exabot::testing::write_file(

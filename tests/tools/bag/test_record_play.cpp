@@ -51,7 +51,7 @@ void record_publisher(const std::string& file, const std::vector<std::string>& e
   Child rec(rec_args, {.stdout_path = file + ".record.txt"});
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   Child pub({bin("exabot_bag_test_pub"), "--domain", domain_arg(), "--width", std::to_string(kWidth), "--height",
-             std::to_string(kHeight), "--count", std::to_string(kCount), "--hz", "30", "--string-topic",
+             std::to_string(kHeight), "--count", std::to_string(kCount), "--rate-hz", "30", "--string-topic",
              "/exabot/test_string"});
   ASSERT_EQ(pub.wait(std::chrono::seconds(30)), 0) << "test publisher failed";
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -222,7 +222,7 @@ TEST(RecordPlay, GivenARecordingKilledWithSigkillThenInfoReportsRecoveredAndTheC
              "--chunk-duration-ms", "50", "--compression", "lz4", "--all"});
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   Child pub({bin("exabot_bag_test_pub"), "--domain", domain_arg(), "--width", std::to_string(kWidth), "--height",
-             std::to_string(kHeight), "--count", "45", "--hz", "30"});
+             std::to_string(kHeight), "--count", "45", "--rate-hz", "30"});
   ASSERT_EQ(pub.wait(std::chrono::seconds(30)), 0);
   // WHEN the recorder is killed without a chance to finish the file
   rec.signal(SIGKILL);

@@ -1,5 +1,5 @@
 # exabot_experiment: its middleware-free core, and each scenario as a ctest of bounded size
-# (label `experiment`; ROS_DOMAIN_ID 95..98). The bounds test the thesis claims in a shorter
+# (label `experiment`; each in a claimed DDS domain). The bounds test the thesis claims in a shorter
 # form and can fail: see tools/experiment/README.md for the full-size numbers.
 exabot_add_gtest(test_experiment_core SOURCES test_scenario_core.cpp LIBS exabot_experiment_core TIMEOUT 30)
 
@@ -8,32 +8,33 @@ if(TARGET exabot_experiment)
   # 5.5.3 with one loop: started 1 m to the right, the replay must have removed at least half of
   # the offset at the first loop's end (no correction keeps ~1 m plus the odometry drift).
   add_test(NAME experiment_square_convergence
-    COMMAND exabot_experiment --scenario square_convergence --loops 1 --max-error 0.5
+    COMMAND exabot_with_test_domain $<TARGET_FILE:exabot_experiment> --scenario square_convergence --loops 1 --max-error 0.5
             --json ${_out}/square_convergence.json --out ${_out}/square_convergence)
   # 4.9.2 full size: 0.5 m off and 30 degrees away, path_follower driving for the whole 40 s;
   # the robot must come within 0.25 m of the centreline and then stay on the 1.6 m wide path
   # (|lateral| < 0.8 m) to the end; heading away without recovery never gets within 0.25 m,
   # and leaving the path at any time after recovering fails.
   add_test(NAME experiment_path_recovery
-    COMMAND exabot_experiment --scenario path_recovery --max-error 0.8
+    COMMAND exabot_with_test_domain $<TARGET_FILE:exabot_experiment> --scenario path_recovery --max-error 0.8
             --json ${_out}/path_recovery.json --out ${_out}/path_recovery)
   # 5.5.1 full size (32 m indoor route, teach + replays from the start and from 0.3 m right,
   # ~35 s wall): worst end error below the issue's 1 % target (0.32 m; thesis 1.4 % / 2.9 %).
   # (A scaled-down route would cut through the world's corridor walls.)
   add_test(NAME experiment_long_route
-    COMMAND exabot_experiment --scenario long_route --max-error 0.32
+    COMMAND exabot_with_test_domain $<TARGET_FILE:exabot_experiment> --scenario long_route --max-error 0.32
             --json ${_out}/long_route.json --out ${_out}/long_route)
   # Repeatability: lock-step simulated time (simulator gates, robot_io on the context clock)
   # makes two runs of one scenario identical; the square's teach (scripted driver +
   # landmark_mapper) and 1-loop replay (landmark_navigator) twice, every true and odometric
   # trajectory compared byte for byte (any wall-clock dependence shows as a difference).
   add_test(NAME experiment_repeatability
-    COMMAND exabot_experiment --scenario square_convergence --loops 1 --repeat 2
+    COMMAND exabot_with_test_domain $<TARGET_FILE:exabot_experiment> --scenario square_convergence --loops 1 --check-rerun
             --json ${_out}/repeatability.json --out ${_out}/repeatability)
-  set_tests_properties(experiment_repeatability PROPERTIES ENVIRONMENT ROS_DOMAIN_ID=98 TIMEOUT 240 LABELS experiment)
-  set_tests_properties(experiment_square_convergence PROPERTIES ENVIRONMENT ROS_DOMAIN_ID=95 TIMEOUT 240 LABELS experiment)
-  set_tests_properties(experiment_path_recovery PROPERTIES ENVIRONMENT ROS_DOMAIN_ID=96 TIMEOUT 240 LABELS experiment)
-  set_tests_properties(experiment_long_route PROPERTIES ENVIRONMENT ROS_DOMAIN_ID=97 TIMEOUT 240 LABELS experiment)
+  set_tests_properties(experiment_repeatability PROPERTIES TIMEOUT 240 LABELS experiment)
+  set_tests_properties(experiment_square_convergence PROPERTIES TIMEOUT 240 LABELS experiment)
+  set_tests_properties(experiment_path_recovery PROPERTIES TIMEOUT 240 LABELS experiment)
+  set_tests_properties(experiment_long_route PROPERTIES TIMEOUT 240 LABELS experiment)
   # The experiments must not share UDP ports or DDS traffic when ctest runs them in parallel:
-  # each has its own domain, and ports derive from the process id.
+  # each claims its own domain (exabot_with_test_domain, tests/support/test_domain.hpp), and
+  # ports derive from the process id.
 endif()

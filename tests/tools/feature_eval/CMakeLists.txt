@@ -2,12 +2,14 @@
 exabot_add_gtest(test_feature_eval_voting SOURCES test_voting.cpp LIBS exabot_feature_eval_voting TIMEOUT 60)
 
 # Options that only make sense in one protocol are refused with a message naming them.
-add_test(NAME feature_eval_nested_threshold_usage
-         COMMAND exabot_feature_eval --dataset ${PROJECT_SOURCE_DIR}/../shared/data/stromovka --method vote
-                 --cross-validate --descriptor brief --nested-threshold)
-set_tests_properties(feature_eval_nested_threshold_usage PROPERTIES
-                     PASS_REGULAR_EXPRESSION "--nested-threshold needs --method vote --cross-validate --descriptor grief"
-                     TIMEOUT 30)
+# Options measured and removed (923cdb5 had them; numbers in tools/feature_eval/README.md).
+foreach(_removed nested-threshold chance-votes)
+  add_test(NAME feature_eval_removed_${_removed}
+           COMMAND exabot_feature_eval --dataset ${PROJECT_SOURCE_DIR}/../shared/data/stromovka --method vote
+                   --cross-validate --descriptor brief --${_removed})
+  set_tests_properties(feature_eval_removed_${_removed} PROPERTIES
+                       PASS_REGULAR_EXPRESSION "unknown argument '--${_removed}'" TIMEOUT 30)
+endforeach()
 add_test(NAME feature_eval_two_way_usage
          COMMAND exabot_feature_eval --dataset ${PROJECT_SOURCE_DIR}/../shared/data/stromovka
                  --method histogram --descriptor brief --two-way 35)

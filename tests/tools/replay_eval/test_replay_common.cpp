@@ -1,133 +1,60 @@
-// replay_common: extraction options (STAR settings, CLAHE, descriptor blur) and the mode of
-// several feature channels voting into one histogram.
+// replay_common: the parameter profiles exabot_replay_eval reads (params/profiles/*.yaml, the
+// same files the executor loads for the landmark components).
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <string>
-#include <vector>
-
-#include <opencv2/imgcodecs.hpp>
 
 #include "replay_common.hpp"
 
 namespace exabot::replay_eval {
 namespace {
+namespace fs = std::filesystem;
 
-cv::Mat frame() {
-  const std::string path = std::string(EXABOT_SHARED_DIR) + "/data/season_pair/season_00/000000010.jpg";
-  cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  EXPECT_FALSE(img.empty()) << "cannot read " << path;
-  return img;
-}
+fs::path profile(const std::string& name) { return fs::path(EXABOT_PROFILE_DIR) / (name + ".yaml"); }
 
-#if EXABOT_HAVE_FEATURES
-TEST(FeatureExtractor, GivenAStarMaxSizeThenNoKeypointIsLarger) {
-  const cv::Mat img = frame();
-  FeatureExtractor plain("star", "brief", 3000);
-  ExtractOptions small;
-  small.star_max_size_px = 25;
-  FeatureExtractor limited("star", "brief", 3000, small);
-  const Features a = plain.extract(img);
-  const Features b = limited.extract(img);
-  ASSERT_GT(a.keypoints.size(), 500U);
-  ASSERT_GT(b.keypoints.size(), 500U);
-  const auto largest = [](const Features& f) {
-    float m = 0.0F;
-    for (const auto& k : f.keypoints) m = std::max(m, k.size);
-    return m;
-  };
-  EXPECT_GT(largest(a), 25.0F) << "the default (45 px) uses larger scales";
-  EXPECT_LE(largest(b), 25.0F);
-}
-
-TEST(FeatureExtractor, GivenALowContrastImageThenClaheRestoresKeypoints) {
-  cv::Mat dull;
-  frame().convertTo(dull, CV_8U, 0.2, 100.0);  // contrast / 5
-  FeatureExtractor plain("star", "brief", 5000);
-  ExtractOptions o;
-  o.clahe_clip = 4.0;
-  o.clahe_tiles = 4;
-  FeatureExtractor equalised("star", "brief", 5000, o);
-  const std::size_t n_plain = plain.extract(dull).keypoints.size();
-  const std::size_t n_clahe = equalised.extract(dull).keypoints.size();
-  EXPECT_GT(n_clahe, n_plain + n_plain / 2) << n_plain << " vs " << n_clahe;
-}
-
-TEST(FeatureExtractor, GivenDescriptorBlurThenKeypointsStayAndDescriptorsChange) {
-  const cv::Mat img = frame();
-  FeatureExtractor plain("star", "brief", 1000);
-  ExtractOptions o;
-  o.describe_blur_sigma = 1.5;
-  FeatureExtractor blurred("star", "brief", 1000, o);
-  const Features a = plain.extract(img);
-  const Features b = blurred.extract(img);
-  ASSERT_EQ(a.keypoints.size(), b.keypoints.size());
-  for (std::size_t i = 0; i < a.keypoints.size(); ++i) ASSERT_EQ(a.keypoints[i].pt, b.keypoints[i].pt);
-  int differing = 0;
-  for (int r = 0; r < a.descriptors.rows; ++r) differing += cv::norm(a.descriptors.row(r), b.descriptors.row(r), cv::NORM_HAMMING) > 0;
-  EXPECT_GT(differing, a.descriptors.rows / 2);
-}
-#endif
-
-TEST(FeatureExtractor, GivenInvalidOptionsThenUsageErrors) {
-  ExtractOptions o;
-  o.clahe_clip = -1.0;
-  EXPECT_THROW(FeatureExtractor("star", "brief", 100, o), UsageError);
-  o = ExtractOptions{};
-  o.clahe_tiles = 0;
-  EXPECT_THROW(FeatureExtractor("star", "brief", 100, o), UsageError);
-  o = ExtractOptions{};
-  o.describe_blur_sigma = 50.0;
-  EXPECT_THROW(FeatureExtractor("star", "brief", 100, o), UsageError);
-  EXPECT_THROW(FeatureExtractor("star", "brief", 0), UsageError);
-}
-
-// A one-landmark-per-vote segment: landmark i has descriptor bytes fill[i] at (x[i], 50).
-maps::LandmarkSegment segment_of(const std::vector<std::uint8_t>& fill, const std::vector<float>& x) {
-  maps::LandmarkSegment s;
-  s.length_m = 1.0;
-  for (std::size_t i = 0; i < fill.size(); ++i) {
-    maps::Landmark l;
-    l.descriptor.fill(fill[i]);
-    l.first_position = l.last_position = {x[i], 50.0F};
-    l.last_distance_m = 1.0;
-    s.landmarks.push_back(l);
+TEST(Profiles, GivenTheSeasonalProfileThenBothComponentsRunTheSameTwoChannelPipeline) {
+  const auto p = load_profile(profile("seasonal"));
+  ASSERT_EQ(p.count("landmark_mapper"), 1U);
+  ASSERT_EQ(p.count("landmark_navigator"), 1U);
+  const auto& m = p.at("landmark_mapper");
+  const auto& n = p.at("landmark_navigator");
+  for (const char* key : {"detector", "extractor", "extractor2", "max_features", "clahe_clip", "clahe_tiles"}) {
+    ASSERT_EQ(m.count(key), 1U) << key;
+    EXPECT_EQ(m.at(key), n.at(key)) << key << ": a map is replayed with the features it was taught with";
   }
-  return s;
+  EXPECT_EQ(n.at("extractor"), "brief");
+  EXPECT_EQ(n.at("extractor2"), "grief_vote");
+  EXPECT_EQ(m.at("track_landmarks"), "false") << "keyframe map";
+  EXPECT_EQ(n.at("ratio"), "1.0");
+  EXPECT_EQ(n.at("vote_weight"), "ratio");
+  // A keyframe map is replayed with a margin of half the keyframe spacing.
+  EXPECT_DOUBLE_EQ(std::stod(n.at("visibility_margin_m")) * 2.0, std::stod(m.at("keyframe_spacing_m")));
 }
 
-Features features_of(const std::vector<std::uint8_t>& fill, const std::vector<float>& x) {
-  Features f;
-  f.descriptors = cv::Mat(static_cast<int>(fill.size()), 32, CV_8U);
-  for (std::size_t i = 0; i < fill.size(); ++i) {
-    f.keypoints.emplace_back(x[i], 50.0F, 7.0F);
-    f.descriptors.row(static_cast<int>(i)).setTo(cv::Scalar(fill[i]));
+TEST(Profiles, GivenTheThesisProfileThenItHoldsTheThesisSettings) {
+  const auto p = load_profile(profile("thesis"));
+  EXPECT_EQ(p.at("landmark_navigator").at("extractor2"), "none");
+  EXPECT_EQ(p.at("landmark_navigator").at("ratio"), "0.8");
+  EXPECT_EQ(p.at("landmark_navigator").at("max_features"), "1000");
+  EXPECT_EQ(p.at("landmark_mapper").at("track_landmarks"), "true");
+}
+
+TEST(Profiles, GivenAMissingOrMalformedFileThenUsageErrorNamesIt) {
+  EXPECT_THROW(load_profile(profile("no_such_profile")), UsageError);
+  const fs::path bad = fs::temp_directory_path() / ("exabot_bad_profile_" + std::to_string(::getpid()) + ".yaml");
+  for (const char* text : {"[1, 2]\n", "landmark_navigator: 3\n", "landmark_navigator: {ratio: [1, 2]}\n", "a: {b: \n"}) {
+    std::ofstream(bad) << text;
+    try {
+      (void)load_profile(bad);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const UsageError& e) {
+      EXPECT_NE(std::string(e.what()).find(bad.string()), std::string::npos) << e.what();
+    }
   }
-  return f;
-}
-
-TEST(CombinedMode, GivenTwoChannelsThenTheirVotesShareOneHistogram) {
-  // Channel A alone: +10 and -40 tie, so the peak nearest 0 (+10) wins. Channel B votes -40
-  // once; together -40 has two votes and wins. 0x33 rows are 128 bits from every landmark.
-  teach_replay::ReplayConfig c;
-  std::vector<teach_replay::SegmentReplayer> replayers;
-  replayers.emplace_back(c);
-  replayers.back().set_segment(segment_of({0x0F, 0xF0}, {110.0F, 260.0F}));
-  replayers.emplace_back(c);
-  replayers.back().set_segment(segment_of({0xCC}, {562.0F}));
-  const Features a = features_of({0x0F, 0xF0, 0x33}, {100.0F, 300.0F, 700.0F});
-  const Features b = features_of({0xCC, 0x33}, {600.0F, 800.0F});
-  ASSERT_EQ(replayers[0].process(a.keypoints, a.descriptors, 0.5).status, teach_replay::ReplayStatus::kOk);
-  ASSERT_EQ(replayers[1].process(b.keypoints, b.descriptors, 0.5).status, teach_replay::ReplayStatus::kOk);
-  teach_replay::DisplacementHistogram scratch(c);
-  const auto alone = combined_mode({replayers[0]}, {&a}, scratch);
-  EXPECT_FLOAT_EQ(alone.mode_px, 10.0F);
-  const auto both = combined_mode(replayers, {&a, &b}, scratch);
-  ASSERT_TRUE(both.valid);
-  EXPECT_FLOAT_EQ(both.mode_px, -39.0F);
-  EXPECT_EQ(both.total_votes, 3);
-  EXPECT_EQ(both.window_votes, 2);
+  fs::remove(bad);
 }
 
 }  // namespace

@@ -10,7 +10,7 @@ using namespace std::chrono_literals;
 namespace {
 
 TEST(ExabotTopic, GivenImageSourceAt20Hz_ThenListEchoAndHzDescribeIt) {
-  const std::string domain = "ROS_DOMAIN_ID=69";
+  const std::string domain = exabot::testing::claim_domain().env();
   std::string data = std::string(EXABOT_SHARED_DIR) + "/data/season_pair/season_00";
   std::string comp = exabot::testing::write_file(
       "src.yaml", "components:\n  - name: image_source\n    plugin: {library: exabot_image_source_component, class: "

@@ -20,86 +20,14 @@
 #include "exabot/bag/msg_definitions.hpp"
 #include "exabot/bag/player.hpp"
 #include "exabot/bag/recorder.hpp"
-#include "exabot/executor/atomic_file.hpp"
+#include "exabot/cli/cli.hpp"
+
+namespace cli = exabot::cli;
 
 namespace {
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
-
-const char* kHelp = R"(usage:
-  exabot_bag record [-o OUT] [TOPIC ...] [--all] [options]
-      Subscribes to the named ROS topics (or to every discovered topic with --all) and writes
-      MCAP (ros2 profile). OUT ending in .mcap is the file; otherwise OUT is a directory that
-      will hold OUT/<name>_0.mcap (default OUT: exabot_bag_YYYY_MM_DD-HH_MM_SS).
-      SIGINT/SIGTERM finish the file. Options:
-        --compression none|zstd|lz4   chunk compression (default none)
-        --compression-level N         0 = library default
-        --chunk-size BYTES            close a chunk at this many bytes (default 4194304)
-        --chunk-duration-ms MS        close a chunk when its first message is this old (1000)
-        --idl-dir DIR                 also read .msg definitions from DIR/**/*.idl (repeatable)
-        --domain N                    DDS domain (default $ROS_DOMAIN_ID or 0)
-        --duration S                  stop after S seconds
-        --json FILE                   write per-topic statistics as JSON
-  exabot_bag play FILE [--rate X] [--loop] [--topics T ...] [--remap a:=b] [--clock [HZ]]
-                  [--domain N] [--wait-for-readers S] [--delay S]
-      Republishes with the recorded timing and QoS; --clock publishes /clock
-      (rosgraph_msgs/Clock) at HZ (default 40) for use_sim_time.
-  exabot_bag info FILE [--json FILE]
-      Topics, types, message counts, duration, size; says whether the file was recovered
-      (not closed properly; read up to the last whole chunk).
-  exabot_bag --help
-)";
-
-[[noreturn]] void usage_error(const std::string& msg) {
-  std::cerr << "exabot_bag: " << msg << "\n(see exabot_bag --help)\n";
-  std::exit(2);
-}
-
-std::string need_value(const std::vector<std::string>& a, size_t& i) {
-  if (i + 1 >= a.size()) usage_error("option " + a[i] + " needs a value");
-  return a[++i];
-}
-
-double to_double(const std::string& opt, const std::string& v) {
-  try {
-    size_t n = 0;
-    const double d = std::stod(v, &n);
-    if (n != v.size()) throw std::invalid_argument(v);
-    return d;
-  } catch (const std::exception&) {
-    usage_error("option " + opt + ": '" + v + "' is not a number");
-  }
-}
-
-uint64_t to_u64(const std::string& opt, const std::string& v) {
-  try {
-    size_t n = 0;
-    const unsigned long long d = std::stoull(v, &n);
-    if (n != v.size() || v[0] == '-') throw std::invalid_argument(v);
-    return d;
-  } catch (const std::exception&) {
-    usage_error("option " + opt + ": '" + v + "' is not a non-negative integer");
-  }
-}
-
-
-std::string json_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof(b), "\\u%04x", c);
-      o += b;
-    } else {
-      o += c;
-    }
-  }
-  return o;
-}
 
 std::string default_name() {
   const std::time_t t = std::time(nullptr);
@@ -110,35 +38,78 @@ std::string default_name() {
   return b;
 }
 
-int cmd_record(const std::vector<std::string>& a) {
+struct RecordArgs {
   exabot::bag::RecorderOptions opt;
-  opt.domain_id = exabot::bag::domain_from_env();
   std::string out = default_name();
-  std::string json;
+  std::string json, compression = "none";
   std::vector<std::string> idl_dirs;
   double duration_s = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
-    const std::string& s = a[i];
-    if (s == "-o" || s == "--output") out = need_value(a, i);
-    else if (s == "--all" || s == "-a") opt.all = true;
-    else if (s == "--compression") {
-      try {
-        opt.writer.compression = exabot::bag::mcap::parse_compression(need_value(a, i));
-      } catch (const std::invalid_argument& e) {
-        usage_error(std::string("--compression: ") + e.what());
-      }
-    } else if (s == "--compression-level") opt.writer.compression_level = static_cast<int>(to_u64(s, need_value(a, i)));
-    else if (s == "--chunk-size") opt.writer.chunk_size_bytes = to_u64(s, need_value(a, i));
-    else if (s == "--chunk-duration-ms") opt.writer.chunk_duration_ms = to_u64(s, need_value(a, i));
-    else if (s == "--idl-dir") idl_dirs.push_back(need_value(a, i));
-    else if (s == "--domain") opt.domain_id = static_cast<uint32_t>(to_u64(s, need_value(a, i)));
-    else if (s == "--duration") duration_s = to_double(s, need_value(a, i));
-    else if (s == "--json") json = need_value(a, i);
-    else if (!s.empty() && s[0] == '-') usage_error("record: unknown option '" + s + "'");
-    else opt.topics.push_back(s);
-  }
-  if (!opt.all && opt.topics.empty()) usage_error("record: name at least one TOPIC or use --all");
-  if (opt.all && !opt.topics.empty()) usage_error("record: give TOPICs or --all, not both");
+  std::uint32_t domain = 0;
+  bool domain_given = false;
+};
+
+struct PlayArgs {
+  exabot::bag::PlayerOptions opt;
+  std::vector<std::string> remaps;
+  std::vector<double> clock_hz;  // --clock [HZ]: empty when given without a value
+  bool clock_given = false;
+  bool domain_given = false;
+};
+
+struct InfoArgs {
+  std::string file, json;
+};
+
+void add_record_flags(CLI::App& app, RecordArgs& r) {
+  app.add_option("TOPIC", r.opt.topics, "ROS topics to record")->type_name("TOPIC ...");
+  app.add_option("-o,--output", r.out,
+                 "OUT ending in .mcap is the file; otherwise OUT is a directory that will hold OUT/<name>_0.mcap "
+                 "(default OUT: exabot_bag_YYYY_MM_DD-HH_MM_SS)")
+      ->type_name("OUT");
+  app.add_flag("-a,--all", r.opt.all, "record every discovered topic");
+  cli::add_choice(app, "--compression", r.compression, "none|zstd|lz4", "chunk compression (default none)",
+                  {"none", "zstd", "lz4"});
+  cli::add_number(app, "--compression-level", r.opt.writer.compression_level, "N", "0 = library default")
+      ->check(cli::in_range(0, 22));
+  cli::add_number(app, "--chunk-size", r.opt.writer.chunk_size_bytes, "BYTES",
+                  "close a chunk at this many bytes (default 4194304)");
+  cli::add_number(app, "--chunk-duration-ms", r.opt.writer.chunk_duration_ms, "MS",
+                  "close a chunk when its first message is this old (1000)");
+  cli::add_repeatable(app, "--idl-dir", r.idl_dirs, "DIR",
+                      "also read .msg definitions from DIR/**/*.idl (repeatable)");
+  cli::add_domain_flag(app, r.domain, "DDS domain (default $ROS_DOMAIN_ID or 0)");
+  cli::add_duration_flag(app, r.duration_s, "stop after S seconds (default: at SIGINT/SIGTERM)");
+  cli::add_json_flag(app, r.json, "write per-topic statistics as JSON");
+}
+
+void add_play_flags(CLI::App& app, PlayArgs& p) {
+  app.add_option("FILE", p.opt.input_file, "the .mcap file")->required();
+  cli::add_number(app, "-r,--rate", p.opt.rate, "X", "playback speed factor (default 1)");
+  app.add_flag("-l,--loop", p.opt.loop, "start again at the end until stopped");
+  app.add_option("--topics", p.opt.topics, "play only these topics")->type_name("T");
+  cli::add_repeatable(app, "-m,--remap", p.remaps, "FROM:=TO", "publish topic FROM as TO (repeatable)");
+  app.add_option("--clock", p.clock_hz, "publish /clock (rosgraph_msgs/Clock) at HZ (default 40) for use_sim_time")
+      ->type_name("[HZ]")
+      ->expected(0, 1)
+      ->check(cli::number_check<double>());
+  cli::add_domain_flag(app, p.opt.domain_id, "DDS domain (default $ROS_DOMAIN_ID or 0)");
+  cli::add_number(app, "--wait-for-readers", p.opt.wait_for_readers_s, "S",
+                  "wait until every writer has a reader, at most S s (default 0)");
+  cli::add_number(app, "--delay", p.opt.start_delay_s, "S", "pause after creating the writers (default 0.3)");
+}
+
+void add_info_flags(CLI::App& app, InfoArgs& i) {
+  app.add_option("FILE", i.file, "an .mcap file or a directory holding one")->type_name("FILE|DIR")->required();
+  cli::add_json_flag(app, i.json, "write the summary as JSON");
+}
+
+int cmd_record(RecordArgs& r) {
+  auto& opt = r.opt;
+  opt.domain_id = r.domain_given ? r.domain : exabot::bag::domain_from_env();
+  opt.writer.compression = exabot::bag::mcap::parse_compression(r.compression);
+  const std::string& out = r.out;
+  if (!opt.all && opt.topics.empty()) throw cli::UsageError("record: name at least one TOPIC or use --all");
+  if (opt.all && !opt.topics.empty()) throw cli::UsageError("record: give TOPICs or --all, not both");
   namespace fs = std::filesystem;
   if (out.size() > 5 && out.substr(out.size() - 5) == ".mcap") {
     opt.output_file = out;
@@ -148,11 +119,11 @@ int cmd_record(const std::vector<std::string>& a) {
   }
   exabot::bag::MsgDefinitions defs;
   defs.add_embedded();
-  for (const auto& d : idl_dirs) defs.add_directory(d);
+  for (const auto& d : r.idl_dirs) defs.add_directory(d);
   try {
     opt.validate();
   } catch (const std::invalid_argument& e) {
-    usage_error(e.what());
+    throw cli::UsageError(e.what());
   }
 
   exabot::bag::Recorder rec(opt, std::move(defs));
@@ -165,62 +136,50 @@ int cmd_record(const std::vector<std::string>& a) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     const auto w = rec.warnings();
     for (; warned < w.size(); ++warned) std::cerr << "exabot_bag: warning: " << w[warned] << "\n";
-    if (duration_s > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= duration_s) break;
+    if (r.duration_s > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= r.duration_s) break;
   }
   rec.stop();
   const auto stats = rec.stats();
   uint64_t drops = 0;
-  std::ostringstream js;
-  js << "{\n  \"file\": \"" << json_escape(opt.output_file) << "\",\n  \"bytes\": " << rec.writer_stats().bytes_written
-     << ",\n  \"topics\": [";
-  for (size_t i = 0; i < stats.size(); ++i) {
-    const auto& s = stats[i];
-    drops += s.dropped + s.lost;
-    std::cout << s.topic << " [" << s.type << "]: received " << s.received << ", written " << s.written
-              << ", dropped " << s.dropped << ", lost " << s.lost << "\n";
-    js << (i ? "," : "") << "\n    {\"topic\": \"" << json_escape(s.topic) << "\", \"type\": \"" << json_escape(s.type)
-       << "\", \"received\": " << s.received << ", \"written\": " << s.written << ", \"dropped\": " << s.dropped
-       << ", \"lost\": " << s.lost << ", \"bytes\": " << s.bytes << "}";
+  cli::OrderedJson js;
+  js["file"] = opt.output_file;
+  js["bytes"] = rec.writer_stats().bytes_written;
+  js["topics"] = cli::OrderedJson::array();
+  for (const auto& st : stats) {
+    drops += st.dropped + st.lost;
+    std::cout << st.topic << " [" << st.type << "]: received " << st.received << ", written " << st.written
+              << ", dropped " << st.dropped << ", lost " << st.lost << "\n";
+    js["topics"].push_back({{"topic", st.topic},
+                            {"type", st.type},
+                            {"received", st.received},
+                            {"written", st.written},
+                            {"dropped", st.dropped},
+                            {"lost", st.lost},
+                            {"bytes", st.bytes}});
   }
-  js << "\n  ],\n  \"drops\": " << drops << "\n}\n";
+  js["drops"] = drops;
   std::cout << "wrote " << opt.output_file << " (" << rec.writer_stats().messages << " messages, "
             << rec.writer_stats().bytes_written << " bytes); drops: " << drops << "\n";
-  if (!json.empty()) exabot::write_file_atomically(json, js.str());
+  if (!r.json.empty()) cli::write_json(r.json, js);
   return 0;
 }
 
-int cmd_play(const std::vector<std::string>& a) {
-  exabot::bag::PlayerOptions opt;
-  opt.domain_id = exabot::bag::domain_from_env();
-  for (size_t i = 0; i < a.size(); ++i) {
-    const std::string& s = a[i];
-    if (s == "--rate" || s == "-r") opt.rate = to_double(s, need_value(a, i));
-    else if (s == "--loop" || s == "-l") opt.loop = true;
-    else if (s == "--topics") {
-      while (i + 1 < a.size() && a[i + 1].rfind("--", 0) != 0) opt.topics.push_back(a[++i]);
-      if (opt.topics.empty()) usage_error("--topics needs at least one topic");
-    } else if (s == "--remap" || s == "-m") {
-      const std::string r = need_value(a, i);
-      const auto p = r.find(":=");
-      if (p == std::string::npos || p == 0 || p + 2 == r.size()) usage_error("--remap: '" + r + "' is not FROM:=TO");
-      opt.remaps[r.substr(0, p)] = r.substr(p + 2);
-    } else if (s == "--clock") {
-      opt.clock = true;
-      if (i + 1 < a.size() && !a[i + 1].empty() && std::isdigit(static_cast<unsigned char>(a[i + 1][0]))) {
-        opt.clock_hz = to_double(s, a[++i]);
-      }
-    } else if (s == "--domain") opt.domain_id = static_cast<uint32_t>(to_u64(s, need_value(a, i)));
-    else if (s == "--wait-for-readers") opt.wait_for_readers_s = to_double(s, need_value(a, i));
-    else if (s == "--delay") opt.start_delay_s = to_double(s, need_value(a, i));
-    else if (!s.empty() && s[0] == '-') usage_error("play: unknown option '" + s + "'");
-    else if (opt.input_file.empty()) opt.input_file = s;
-    else usage_error("play: more than one FILE ('" + s + "')");
+int cmd_play(PlayArgs& p) {
+  auto& opt = p.opt;
+  if (!p.domain_given) opt.domain_id = exabot::bag::domain_from_env();
+  for (const std::string& r : p.remaps) {
+    const auto pos = r.find(":=");
+    if (pos == std::string::npos || pos == 0 || pos + 2 == r.size()) {
+      throw cli::UsageError("--remap: '" + r + "' is not FROM:=TO");
+    }
+    opt.remaps[r.substr(0, pos)] = r.substr(pos + 2);
   }
-  if (opt.input_file.empty()) usage_error("play: FILE missing");
+  opt.clock = p.clock_given;
+  if (!p.clock_hz.empty()) opt.clock_hz = p.clock_hz.front();
   try {
     opt.validate();
   } catch (const std::invalid_argument& e) {
-    usage_error(e.what());
+    throw cli::UsageError(e.what());
   }
   std::cerr << "exabot_bag: playing " << opt.input_file << " at rate " << opt.rate << "\n";
   const auto st = exabot::bag::play(opt, g_stop);
@@ -241,15 +200,8 @@ std::string resolve_bag_file(const std::string& p) {
   return p;
 }
 
-int cmd_info(const std::vector<std::string>& a) {
-  std::string file;
-  std::string json;
-  for (size_t i = 0; i < a.size(); ++i) {
-    if (a[i] == "--json") json = need_value(a, i);
-    else if (!a[i].empty() && a[i][0] == '-') usage_error("info: unknown option '" + a[i] + "'");
-    else file = a[i];
-  }
-  if (file.empty()) usage_error("info: FILE missing");
+int cmd_info(const InfoArgs& args) {
+  const std::string& file = args.file;
   exabot::bag::mcap::Reader r(resolve_bag_file(file));
   const auto& inf = r.info();
   const auto& st = inf.statistics;
@@ -267,54 +219,64 @@ int cmd_info(const std::vector<std::string>& a) {
             << "chunks:      " << inf.chunks.size();
   for (const auto& [c, n] : compressions) std::cout << " (" << c << ": " << n << ")";
   std::cout << "\ntopics:\n";
-  std::ostringstream js;
-  js << "{\n  \"file\": \"" << json_escape(file) << "\",\n  \"size_bytes\": " << inf.file_size_bytes
-     << ",\n  \"recovered\": " << (inf.recovered ? "true" : "false") << ",\n  \"recovery_note\": \""
-     << json_escape(inf.recovery_note) << "\",\n  \"duration_s\": " << duration_s
-     << ",\n  \"message_count\": " << st.message_count << ",\n  \"chunk_count\": " << inf.chunks.size()
-     << ",\n  \"topics\": [";
-  bool first = true;
+  cli::OrderedJson js;
+  js["file"] = file;
+  js["size_bytes"] = inf.file_size_bytes;
+  js["recovered"] = inf.recovered;
+  js["recovery_note"] = inf.recovery_note;
+  js["duration_s"] = duration_s;
+  js["message_count"] = st.message_count;
+  js["chunk_count"] = inf.chunks.size();
+  js["topics"] = cli::OrderedJson::array();
   for (const auto& [id, ch] : r.channels()) {
     const auto s = r.schemas().find(ch.schema_id);
     const std::string type = s != r.schemas().end() ? s->second.name : "(no schema)";
     const auto n = st.channel_message_counts.count(id) ? st.channel_message_counts.at(id) : 0;
     std::cout << "  " << ch.topic << "  [" << type << "]  " << n << " msgs  (" << ch.message_encoding << ")\n";
-    js << (first ? "" : ",") << "\n    {\"topic\": \"" << json_escape(ch.topic) << "\", \"type\": \"" << json_escape(type)
-       << "\", \"count\": " << n << "}";
-    first = false;
+    js["topics"].push_back({{"topic", ch.topic}, {"type", type}, {"count", n}});
   }
-  js << "\n  ]\n}\n";
-  if (!json.empty()) exabot::write_file_atomically(json, js.str());
+  if (!args.json.empty()) cli::write_json(args.json, js);
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-    std::cout << kHelp;
-    return args.empty() ? 2 : 0;
-  }
-  for (const auto& a : args) {
-    if (a == "--help" || a == "-h") {
-      std::cout << kHelp;
-      return 0;
+  cli::App app("exabot_bag", "record, play and inspect DDS traffic as MCAP (ros2 profile).");
+  auto& root = app.root();
+  root.require_subcommand(0, 1);
+  RecordArgs rec;
+  PlayArgs play;
+  InfoArgs info;
+  auto* record_cmd = root.add_subcommand(
+      "record",
+      "subscribes to the named ROS topics (or to every discovered topic with --all) and writes MCAP (ros2 profile); "
+      "SIGINT/SIGTERM finish the file");
+  add_record_flags(*record_cmd, rec);
+  auto* play_cmd = root.add_subcommand("play", "republishes with the recorded timing and QoS");
+  add_play_flags(*play_cmd, play);
+  auto* info_cmd = root.add_subcommand(
+      "info",
+      "topics, types, message counts, duration, size; says whether the file was recovered (not closed properly; "
+      "read up to the last whole chunk)");
+  add_info_flags(*info_cmd, info);
+  app.footer("`exabot_bag COMMAND --help` lists a command's flags. ROS_DOMAIN_ID is honoured; --domain overrides it.\n"
+             "Exit status: 0 ok, 1 failed (file, DDS), 2 bad usage.");
+  return app.run(argc, argv, [&]() -> int {
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    if (record_cmd->parsed()) {
+      rec.domain_given = record_cmd->count("--domain") > 0;
+      return cmd_record(rec);
     }
-  }
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  const std::string cmd = args[0];
-  args.erase(args.begin());
-  try {
-    if (cmd == "record") return cmd_record(args);
-    if (cmd == "play") return cmd_play(args);
-    if (cmd == "info") return cmd_info(args);
-  } catch (const std::exception& e) {
-    std::cerr << "exabot_bag " << cmd << ": error: " << e.what() << "\n";
-    return 1;
-  }
-  usage_error("unknown command '" + cmd + "' (record, play, info)");
+    if (play_cmd->parsed()) {
+      play.domain_given = play_cmd->count("--domain") > 0;
+      play.clock_given = play_cmd->count("--clock") > 0;
+      return cmd_play(play);
+    }
+    if (info_cmd->parsed()) return cmd_info(info);
+    throw cli::UsageError("name a command: record, play or info");
+  });
 }

@@ -11,25 +11,31 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "exabot/bag/mcap/reader.hpp"
 #include "exabot/bag/recorder.hpp"
-#include "exabot/executor/atomic_file.hpp"
+#include "exabot/cli/cli.hpp"
 
 namespace fs = std::filesystem;
 using namespace exabot::bag;
+namespace cli = exabot::cli;
 
 namespace {
-const char* kHelp = R"(usage: exabot_bench_bag [--json FILE] [--seconds S] [--compressions LIST]
-                        [--width W] [--height H] [--hz F] [--domain N]
-Records W x H rgb8 frames at F Hz (default 640 x 480 at 30 Hz, 10 s) published by
+const char* kDescription = R"(Records W x H rgb8 frames at F Hz (default 640 x 480 at 30 Hz, 10 s) published by
 exabot_bag_test_pub in another process, once per compression (default none,lz4,zstd).
-Prints one JSON object per run on stdout; --json writes them all atomically.
-)";
+Prints one JSON object per run on stdout; --json writes them all atomically.)";
+
+struct Options {
+  std::string json;
+  double duration_s = 10;
+  int width = 640, height = 480;
+  double hz = 30;
+  uint32_t domain = 90 + static_cast<uint32_t>(::getpid()) % 50;
+  std::vector<std::string> comps = {"none", "lz4", "zstd"};
+};
 
 double cpu_seconds() {
   rusage u{};
@@ -40,59 +46,27 @@ double cpu_seconds() {
 
 std::string self_dir() { return fs::read_symlink("/proc/self/exe").parent_path().string(); }
 
-[[noreturn]] void bad(const std::string& m) {
-  std::cerr << "exabot_bench_bag: " << m << "\n";
-  std::exit(2);
-}
-}  // namespace
 
-int main(int argc, char** argv) {
-  std::string json;
-  double seconds = 10;
-  int width = 640, height = 480;
-  double hz = 30;
-  uint32_t domain = 90 + static_cast<uint32_t>(::getpid()) % 50;
-  std::vector<std::string> comps = {"none", "lz4", "zstd"};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto val = [&]() -> std::string {
-      if (i + 1 >= argc) bad("option " + a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kHelp;
-      return 0;
-    } else if (a == "--json") json = val();
-    else if (a == "--seconds") seconds = std::atof(val().c_str());
-    else if (a == "--width") width = std::atoi(val().c_str());
-    else if (a == "--height") height = std::atoi(val().c_str());
-    else if (a == "--hz") hz = std::atof(val().c_str());
-    else if (a == "--domain") domain = static_cast<uint32_t>(std::atoi(val().c_str()));
-    else if (a == "--compressions") {
-      comps.clear();
-      std::stringstream ss(val());
-      std::string c;
-      while (std::getline(ss, c, ',')) comps.push_back(c);
-    } else bad("unknown option '" + a + "'");
-  }
-  if (!(seconds > 0) || width <= 0 || height <= 0 || !(hz > 0)) bad("--seconds, --width, --height, --hz must be positive");
+int bench(const Options& o) {
+  const double seconds = o.duration_s;
+  const int width = o.width, height = o.height;
+  const double hz = o.hz;
+  const uint32_t domain = o.domain;
   const std::string pub_bin = self_dir() + "/exabot_bag_test_pub";
-  if (::access(pub_bin.c_str(), X_OK) != 0) bad("publisher program '" + pub_bin + "' not found (build exabot_bag_test_pub)");
+  if (::access(pub_bin.c_str(), X_OK) != 0) {
+    throw std::runtime_error("publisher program '" + pub_bin + "' not found (build exabot_bag_test_pub)");
+  }
   const fs::path tmp = fs::temp_directory_path() / ("exabot_bench_bag_" + std::to_string(::getpid()));
   fs::create_directories(tmp);
   const int count = static_cast<int>(seconds * hz);
 
-  std::vector<std::string> results;
-  for (const auto& comp : comps) {
+  cli::OrderedJson results = cli::OrderedJson::array();
+  for (const auto& comp : o.comps) {
     RecorderOptions opt;
     opt.output_file = (tmp / ("bench_" + comp + ".mcap")).string();
     opt.topics = {"/camera/image_raw"};
     opt.domain_id = domain;
-    try {
-      opt.writer.compression = mcap::parse_compression(comp);
-    } catch (const std::invalid_argument& e) {
-      bad(e.what());
-    }
+    opt.writer.compression = mcap::parse_compression(comp);
     MsgDefinitions defs;
     defs.add_embedded();
     Recorder rec(opt, defs);
@@ -107,7 +81,7 @@ int main(int argc, char** argv) {
       const std::string d = std::to_string(domain), w = std::to_string(width), h = std::to_string(height),
                         n = std::to_string(count), f = std::to_string(hz);
       ::execl(pub_bin.c_str(), pub_bin.c_str(), "--domain", d.c_str(), "--width", w.c_str(), "--height", h.c_str(),
-              "--count", n.c_str(), "--hz", f.c_str(), static_cast<char*>(nullptr));
+              "--count", n.c_str(), "--rate-hz", f.c_str(), static_cast<char*>(nullptr));
       ::_exit(127);
     }
     std::cerr << "exabot_bench_bag: " << comp << ": recording " << count << " frames...\n";
@@ -136,25 +110,47 @@ int main(int argc, char** argv) {
                                               r.info().statistics.message_start_time_ns) * 1e-9 + 1.0 / hz;
     const uint64_t file_bytes = r.info().file_size_bytes;
     const int64_t drops = static_cast<int64_t>(published) - static_cast<int64_t>(written);
-    std::ostringstream js;
-    js << "{\"compression\": \"" << comp << "\", \"width\": " << width << ", \"height\": " << height
-       << ", \"hz\": " << hz << ", \"frames_published\": " << published << ", \"frames_recorded\": " << written
-       << ", \"drops\": " << drops << ", \"dds_lost\": " << lost << ", \"queue_dropped\": " << dropped
-       << ", \"recorder_cpu_s\": " << cpu << ", \"wall_s\": " << wall << ", \"recorder_cpu_percent_of_recording\": " << 100.0 * cpu / span_s
-       << ", \"input_MBps\": " << static_cast<double>(bytes) / span_s / 1e6
-       << ", \"file_MBps\": " << static_cast<double>(file_bytes) / span_s / 1e6 << ", \"file_bytes\": " << file_bytes
-       << ", \"compression_ratio\": " << static_cast<double>(bytes) / static_cast<double>(file_bytes) << "}";
-    std::cout << js.str() << std::endl;
-    results.push_back(js.str());
+    const cli::OrderedJson js = {{"compression", comp},
+                                 {"width", width},
+                                 {"height", height},
+                                 {"hz", hz},
+                                 {"frames_published", published},
+                                 {"frames_recorded", written},
+                                 {"drops", drops},
+                                 {"dds_lost", lost},
+                                 {"queue_dropped", dropped},
+                                 {"recorder_cpu_s", cpu},
+                                 {"wall_s", wall},
+                                 {"recorder_cpu_percent_of_recording", 100.0 * cpu / span_s},
+                                 {"input_MBps", static_cast<double>(bytes) / span_s / 1e6},
+                                 {"file_MBps", static_cast<double>(file_bytes) / span_s / 1e6},
+                                 {"file_bytes", file_bytes},
+                                 {"compression_ratio", static_cast<double>(bytes) / static_cast<double>(file_bytes)}};
+    std::cout << js.dump() << std::endl;
+    results.push_back(js);
     fs::remove(opt.output_file);
     (void)received;
   }
-  if (!json.empty()) {
-    std::string text = "[\n";
-    for (size_t i = 0; i < results.size(); ++i) text += "  " + results[i] + (i + 1 < results.size() ? ",\n" : "\n");
-    text += "]\n";
-    exabot::write_file_atomically(json, text);
-  }
+  if (!o.json.empty()) cli::write_json(o.json, results);
   fs::remove_all(tmp);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cli::App app("exabot_bench_bag", kDescription);
+  Options o;
+  auto& r = app.root();
+  cli::add_json_flag(r, o.json, "write every run's JSON object (atomically)");
+  cli::add_duration_flag(r, o.duration_s, "seconds of frames per compression (default 10)")
+      ->check(cli::in_range(0.1, 3600.0));
+  cli::add_choice_list(r, "--compressions", o.comps, "LIST", "comma-separated chunk compressions (default none,lz4,zstd)",
+                       {"none", "lz4", "zstd"});
+  cli::add_number(r, "--width", o.width, "W", "frame width (default 640)")->check(cli::in_range(1, 8192));
+  cli::add_number(r, "--height", o.height, "H", "frame height (default 480)")->check(cli::in_range(1, 8192));
+  cli::add_rate_flag(r, o.hz, "frames per second (default 30)");
+  cli::add_domain_flag(r, o.domain, "DDS domain (default 90 + pid % 50)");
+  app.footer("Exit status: 0 ok, 1 failed, 2 bad usage.");
+  return app.run(argc, argv, [&] { return bench(o); });
 }

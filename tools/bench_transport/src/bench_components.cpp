@@ -144,7 +144,8 @@ class FramePublisher : public Component {
 class FrameReceiver : public Component {
  public:
   explicit FrameReceiver(Context& ctx) : ctx_(ctx) {
-    result_file_ = ctx.declare<std::string>("result_file", "", {"", "records are written here at stop() (empty: not written)"});
+    result_file_ = ctx.declare<std::string>(
+        "result_file", "", ParamInfo("", "records are written here at stop() (empty: not written)").names(PathRole::kOutput));
     expected_frames_ = ctx.declare<int64_t>("expected_frames", 300, {"", "records reserved up front (no allocation while measuring)", 0, 1e7});
     reliable_ = ctx.declare<bool>("reliable", false, {"", "RELIABLE reader instead of the camera preset's BEST_EFFORT"});
     records_.reserve(static_cast<std::size_t>(expected_frames_) + 16);
@@ -188,5 +189,5 @@ class FrameReceiver : public Component {
 
 }  // namespace exabot::bench_transport
 
-EXABOT_REGISTER_COMPONENT(exabot::bench_transport::FramePublisher)
-EXABOT_REGISTER_COMPONENT(exabot::bench_transport::FrameReceiver)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::bench_transport::FramePublisher)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::bench_transport::FrameReceiver)

@@ -21,43 +21,25 @@
 
 #include "exabot/bench_transport/latency_stats.hpp"
 #include "exabot/executor/executor.hpp"
-#include "exabot/executor/atomic_file.hpp"
+#include "exabot/cli/cli.hpp"
 
 namespace fs = std::filesystem;
 using exabot::bench_transport::LatencySummary;
+namespace cli = exabot::cli;
 
 namespace {
 
-const char* kUsage = R"(usage: exabot_bench_transport [--json FILE] [--duration-s S] [--rate-hz HZ]
-                              [--width PX] [--height PX] [--modes LIST] [--domain ID]
-                              [--reader best_effort|reliable] [--warmup-frames N] [--keep DIR]
-
-Publishes numbered rgb8 frames (header.stamp = system time) and measures latency
+const char* kDescription = R"(Publishes numbered rgb8 frames (header.stamp = system time) and measures latency
 (receive time - stamp), loss and CPU time in three set-ups:
   in_process       publisher and receiver in one executor in this process (zero-copy path)
   inter_process    publisher in a child exabot_executor, camera transport (UDPv4 + 16 MiB SHM)
   fastdds_default  publisher in a child exabot_executor, Fast DDS built-in transports
 Both sides use the camera QoS preset (RELIABLE writer, BEST_EFFORT reader, depth 2);
---reader reliable makes the receiver RELIABLE (lost fragments are resent: less loss, more latency).
+--reader reliable makes the receiver RELIABLE (lost fragments are resent: less loss, more latency).)";
 
-options:
-  --json FILE     also write the results as JSON (atomically)
-  --duration-s S  seconds of frames per set-up (default 10)
-  --rate-hz HZ    frames per second (default 30)
-  --width PX      frame width (default 640)
-  --height PX     frame height (default 480)
-  --modes LIST    comma-separated subset of in_process,inter_process,fastdds_default (default: all)
-  --domain ID     DDS domain (default: $ROS_DOMAIN_ID, else 60 + pid % 40)
-  --reader KIND   best_effort (default, the camera preset) or reliable
-  --warmup-frames N  frames published before the measured ones and left out of the numbers
-                  (default 10: the first frames pay for segment set-up, first allocations and
-                  history growth; their worst latency is reported as warmup_max_ms)
-  --keep DIR      keep the per-frame records ("seq latency_ns same_pointer intact" lines) and
-                  the publisher logs in DIR (default: a temporary folder, removed)
-  --help          this text
-
-Results: p50_ms, p99_ms, max_ms (latency percentiles), lost (frames never received),
-copies_per_frame, cpu_s (user + system CPU of every process involved).)";
+const char* kFooter = R"(Results: p50_ms, p99_ms, max_ms (latency percentiles), lost (frames never received),
+copies_per_frame, cpu_s (user + system CPU of every process involved).
+Exit status: 0 ok, 1 a set-up failed or --json could not be written, 2 bad usage.)";
 
 struct Options {
   std::string json;
@@ -65,74 +47,38 @@ struct Options {
   double rate_hz = 30.0;
   int width = 640, height = 480;
   std::vector<std::string> modes{"in_process", "inter_process", "fastdds_default"};
-  int domain = -1;
+  std::uint32_t domain = 0;
+  bool domain_given = false;
+  std::string reader = "best_effort";
   bool reliable_reader = false;
   std::string keep_dir;
   int warmup_frames = 10;
 };
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-double parse_number(const std::string& flag, const std::string& v, double lo, double hi) {
-  char* end = nullptr;
-  double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(d))
-    throw UsageError(flag + ": expected a number, got '" + v + "'");
-  if (d < lo || d > hi) {
-    std::ostringstream os;
-    os << flag << ": " << v << " is out of range [" << lo << ", " << hi << "]";
-    throw UsageError(os.str());
-  }
-  return d;
-}
-
-Options parse_args(int argc, char** argv, bool& help) {
-  Options o;
-  std::vector<std::string> a(argv + 1, argv + argc);
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    auto value = [&]() -> std::string {
-      if (i + 1 >= a.size()) throw UsageError(a[i] + " needs a value");
-      return a[++i];
-    };
-    if (a[i] == "--help" || a[i] == "-h") {
-      help = true;
-    } else if (a[i] == "--json") {
-      o.json = value();
-    } else if (a[i] == "--duration-s") {
-      o.duration_s = parse_number("--duration-s", value(), 0.1, 3600);
-    } else if (a[i] == "--rate-hz") {
-      o.rate_hz = parse_number("--rate-hz", value(), 0.1, 1000);
-    } else if (a[i] == "--width") {
-      o.width = static_cast<int>(parse_number("--width", value(), 1, 8192));
-    } else if (a[i] == "--height") {
-      o.height = static_cast<int>(parse_number("--height", value(), 1, 8192));
-    } else if (a[i] == "--domain") {
-      o.domain = static_cast<int>(parse_number("--domain", value(), 0, 232));
-    } else if (a[i] == "--warmup-frames") {
-      o.warmup_frames = static_cast<int>(parse_number("--warmup-frames", value(), 0, 100000));
-    } else if (a[i] == "--keep") {
-      o.keep_dir = value();
-    } else if (a[i] == "--reader") {
-      std::string k = value();
-      if (k != "best_effort" && k != "reliable") throw UsageError("--reader: expected best_effort or reliable, got '" + k + "'");
-      o.reliable_reader = k == "reliable";
-    } else if (a[i] == "--modes") {
-      o.modes.clear();
-      std::stringstream ss(value());
-      std::string m;
-      while (std::getline(ss, m, ',')) {
-        if (m != "in_process" && m != "inter_process" && m != "fastdds_default")
-          throw UsageError("--modes: unknown mode '" + m + "' (in_process, inter_process, fastdds_default)");
-        o.modes.push_back(m);
-      }
-      if (o.modes.empty()) throw UsageError("--modes: empty list");
-    } else {
-      throw UsageError("unknown argument '" + a[i] + "' (see --help)");
-    }
-  }
-  return o;
+void add_flags(cli::App& app, Options& o) {
+  auto& r = app.root();
+  cli::add_json_flag(r, o.json, "also write the results as JSON (atomically)");
+  cli::add_duration_flag(r, o.duration_s, "seconds of frames per set-up, 0.1..3600 (default 10)")
+      ->check(cli::in_range(0.1, 3600.0));
+  cli::add_rate_flag(r, o.rate_hz, "frames per second, 0.1..1000 (default 30)")->check(cli::in_range(0.1, 1000.0));
+  cli::add_number(r, "--width", o.width, "PX", "frame width (default 640)")->check(cli::in_range(1, 8192));
+  cli::add_number(r, "--height", o.height, "PX", "frame height (default 480)")->check(cli::in_range(1, 8192));
+  cli::add_choice_list(r, "--modes", o.modes, "LIST",
+                       "comma-separated subset of in_process,inter_process,fastdds_default (default: all)",
+                       {"in_process", "inter_process", "fastdds_default"});
+  cli::add_domain_flag(r, o.domain, "DDS domain (default: $ROS_DOMAIN_ID, else 60 + pid % 40)");
+  cli::add_choice(r, "--reader", o.reader, "KIND", "best_effort (default, the camera preset) or reliable",
+                  {"best_effort", "reliable"});
+  cli::add_number(r, "--warmup-frames", o.warmup_frames, "N",
+                  "frames published before the measured ones and left out of the numbers (default 10: the first "
+                  "frames pay for segment set-up, first allocations and history growth; their worst latency is "
+                  "reported as warmup_max_ms)")
+      ->check(cli::in_range(0, 100000));
+  r.add_option("--keep", o.keep_dir,
+               "keep the per-frame records (\"seq latency_ns same_pointer intact\" lines) and the publisher logs in "
+               "DIR (default: a temporary folder, removed)")
+      ->type_name("DIR");
+  app.footer(kFooter);
 }
 
 double cpu_seconds(const rusage& r) {
@@ -308,50 +254,43 @@ ModeResult run_inter_process(const Options& o, uint64_t frames, const fs::path& 
   return r;
 }
 
-std::string json_number(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
-
-std::string to_json(const Options& o, const std::vector<ModeResult>& results) {
-  std::ostringstream os;
-  os << "{\n  \"frames_per_run\": " << static_cast<uint64_t>(std::llround(o.duration_s * o.rate_hz))
-     << ",\n  \"width\": " << o.width << ",\n  \"height\": " << o.height << ",\n  \"rate_hz\": " << json_number(o.rate_hz)
-     << ",\n  \"reader\": \"" << (o.reliable_reader ? "reliable" : "best_effort") << "\""
-     << ",\n  \"warmup_frames\": " << o.warmup_frames;
+cli::OrderedJson to_json(const Options& o, const std::vector<ModeResult>& results) {
+  cli::OrderedJson j;
+  j["frames_per_run"] = static_cast<uint64_t>(std::llround(o.duration_s * o.rate_hz));
+  j["width"] = o.width;
+  j["height"] = o.height;
+  j["rate_hz"] = o.rate_hz;
+  j["reader"] = o.reliable_reader ? "reliable" : "best_effort";
+  j["warmup_frames"] = o.warmup_frames;
   for (const auto& r : results) {
-    os << ",\n  \"" << r.name << "\": {\"p50_ms\": " << json_number(r.s.p50_ms) << ", \"p99_ms\": " << json_number(r.s.p99_ms)
-       << ", \"max_ms\": " << json_number(r.s.max_ms) << ", \"mean_ms\": " << json_number(r.s.mean_ms)
-       << ", \"lost\": " << r.s.lost << ", \"received\": " << r.s.received << ", \"duplicates\": " << r.s.duplicates
-       << ", \"corrupt\": " << r.s.corrupt << ", \"copies_per_frame\": " << json_number(r.copies_per_frame)
-       << ", \"copies_counted\": \"" << r.copies_note << "\", \"cpu_s\": " << json_number(r.cpu_s)
-       << ", \"warmup_max_ms\": " << json_number(r.warmup_max_ms) << ", \"wall_s\": " << json_number(r.wall_s) << "}";
+    j[r.name] = {{"p50_ms", r.s.p50_ms},
+                 {"p99_ms", r.s.p99_ms},
+                 {"max_ms", r.s.max_ms},
+                 {"mean_ms", r.s.mean_ms},
+                 {"lost", r.s.lost},
+                 {"received", r.s.received},
+                 {"duplicates", r.s.duplicates},
+                 {"corrupt", r.s.corrupt},
+                 {"copies_per_frame", r.copies_per_frame},
+                 {"copies_counted", r.copies_note},
+                 {"cpu_s", r.cpu_s},
+                 {"warmup_max_ms", r.warmup_max_ms},
+                 {"wall_s", r.wall_s}};
   }
-  os << "\n}\n";
-  return os.str();
+  return j;
 }
 
-
-}  // namespace
-
-int main(int argc, char** argv) {
-  Options o;
-  try {
-    bool help = false;
-    o = parse_args(argc, argv, help);
-    if (help) {
-      std::cout << kUsage << "\n";
-      return 0;
-    }
-  } catch (const UsageError& e) {
-    std::cerr << "exabot_bench_transport: " << e.what() << "\n";
-    return 2;
-  }
-  if (o.domain < 0) {
+int run(Options& o) {
+  o.reliable_reader = o.reader == "reliable";
+  if (!o.domain_given) {
     const char* env = std::getenv("ROS_DOMAIN_ID");
-    o.domain = env != nullptr && *env != '\0' ? std::atoi(env) : 60 + static_cast<int>(getpid() % 40);
+    if (env != nullptr && *env != '\0') {
+      const auto d = cli::parse_number<std::uint32_t>(env);
+      if (!d || *d > 232) throw cli::UsageError(std::string("ROS_DOMAIN_ID: '") + env + "' is not a domain 0..232");
+      o.domain = *d;
+    } else {
+      o.domain = 60 + static_cast<std::uint32_t>(getpid() % 40);
+    }
   }
   // Both this process and the child executor read it (it overrides the compositions' domain).
   setenv("ROS_DOMAIN_ID", std::to_string(o.domain).c_str(), 1);
@@ -361,10 +300,7 @@ int main(int argc, char** argv) {
   fs::path dir = o.keep_dir.empty() ? fs::temp_directory_path() / ("exabot_bench_transport_" + std::to_string(getpid()))
                                     : fs::path(o.keep_dir);
   fs::create_directories(dir, ec);
-  if (ec) {
-    std::cerr << "exabot_bench_transport: cannot create folder '" << dir.string() << "': " << ec.message() << "\n";
-    return 2;
-  }
+  if (ec) throw cli::UsageError("--keep: cannot create folder '" + dir.string() + "': " + ec.message());
   std::vector<ModeResult> results;
   int rc = 0;
   try {
@@ -386,7 +322,7 @@ int main(int argc, char** argv) {
   }
   if (!o.json.empty()) {
     try {
-      exabot::write_file_atomically(o.json, to_json(o, results));
+      cli::write_json(o.json, to_json(o, results));
     } catch (const std::exception& e) {
       std::cerr << "exabot_bench_transport: " << e.what() << "\n";
       rc = 1;
@@ -394,4 +330,16 @@ int main(int argc, char** argv) {
   }
   if (rc == 0 && o.keep_dir.empty()) fs::remove_all(dir, ec);
   return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cli::App app("exabot_bench_transport", kDescription);
+  Options o;
+  add_flags(app, o);
+  return app.run(argc, argv, [&] {
+    o.domain_given = app.root().count("--domain") > 0;
+    return run(o);
+  });
 }

@@ -56,9 +56,9 @@ std::string json_array(const std::vector<double>& v) {
 class OperatorBase : public Component {
  public:
   explicit OperatorBase(Context& ctx) : ctx_(ctx) {
-    result_path_ = ctx.declare<std::string>("result_path", "", {"", "JSON written at the end (atomic)"});
-    truth_csv_ = ctx.declare<std::string>("truth_csv", "", {"", "true trajectory CSV written at the end"});
-    odom_csv_ = ctx.declare<std::string>("odom_csv", "", {"", "odometric trajectory CSV written at the end"});
+    result_path_ = ctx.declare<std::string>("result_path", "", ParamInfo("", "JSON written at the end (atomic)").names(PathRole::kOutput));
+    truth_csv_ = ctx.declare<std::string>("truth_csv", "", ParamInfo("", "true trajectory CSV written at the end").names(PathRole::kOutput));
+    odom_csv_ = ctx.declare<std::string>("odom_csv", "", ParamInfo("", "odometric trajectory CSV written at the end").names(PathRole::kOutput));
     max_sim_time_s_ = ctx.declare<double>("max_sim_time_s", 600.0, {"s", "give up (exit code 2) after this", 1, 1e6});
     odom_sub_ = ctx.create_subscription<nav_msgs::msg::Odometry>(
         "odom", QoS::default_profile(), [this](std::shared_ptr<const nav_msgs::msg::Odometry> m) { on_odom(*m); });
@@ -150,7 +150,8 @@ class OperatorBase : public Component {
 class TeachOperator : public OperatorBase {
  public:
   explicit TeachOperator(Context& ctx) : OperatorBase(ctx) {
-    map_dir_ = ctx.declare<std::string>("map_dir", "", {"", "folder the mapper is told to save the map to (SAVE_MAP)"});
+    map_dir_ = ctx.declare<std::string>(
+        "map_dir", "", ParamInfo("", "folder the mapper is told to save the map to (SAVE_MAP)").names(PathRole::kOutput));
     const auto xs = ctx.declare<std::vector<double>>("route_x_m", {}, {"m", "teach route waypoints, world x"});
     const auto ys = ctx.declare<std::vector<double>>("route_y_m", {}, {"m", "teach route waypoints, world y"});
     close_loop_ = ctx.declare<bool>("close_loop", false,
@@ -401,7 +402,8 @@ class ReplayScorer : public OperatorBase {
 class PathScorer : public OperatorBase {
  public:
   explicit PathScorer(Context& ctx) : OperatorBase(ctx) {
-    world_path_ = ctx.declare<std::string>("world", "params/worlds/park.yaml", {"", "world YAML (for the path centreline)"});
+    world_path_ = ctx.declare<std::string>("world", "params/worlds/park.yaml",
+                                           ParamInfo("", "world YAML (for the path centreline)").names(PathRole::kInputFile));
     region_ = ctx.declare<std::string>("path_region", "", {"", "name of the path region scored (empty: the first path)"});
     duration_s_ = ctx.declare<double>("duration_s", 30.0, {"s", "simulated run length", 1, 1e5});
     settle_threshold_m_ = ctx.declare<double>(
@@ -482,6 +484,6 @@ class PathScorer : public OperatorBase {
 
 }  // namespace exabot::experiment
 
-EXABOT_REGISTER_COMPONENT(exabot::experiment::TeachOperator)
-EXABOT_REGISTER_COMPONENT(exabot::experiment::ReplayScorer)
-EXABOT_REGISTER_COMPONENT(exabot::experiment::PathScorer)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::experiment::TeachOperator)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::experiment::ReplayScorer)
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::experiment::PathScorer)

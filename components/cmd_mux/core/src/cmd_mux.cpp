@@ -4,24 +4,31 @@
 
 namespace exabot::cmd_mux {
 
-void MuxConfig::validate() const {
-  if (!(teleop_timeout_s > 0.0 && teleop_timeout_s <= 60.0)) {
-    throw ConfigError("teleop_timeout_s: must be in (0, 60] s, got " + std::to_string(teleop_timeout_s));
-  }
-  if (!(primitive_timeout_s > 0.0 && primitive_timeout_s <= 60.0)) {
-    throw ConfigError("primitive_timeout_s: must be in (0, 60] s, got " + std::to_string(primitive_timeout_s));
-  }
-  for (std::size_t i = 0; i < primitives.size(); ++i) {
-    const std::string& p = primitives[i];
-    if (p.empty() || p == "teleop" || p == "none") {
-      throw ConfigError("primitives: '" + p + "' is not a valid primitive name");
-    }
-    if (std::find(primitives.begin(), primitives.begin() + static_cast<std::ptrdiff_t>(i), p) !=
-        primitives.begin() + static_cast<std::ptrdiff_t>(i)) {
-      throw ConfigError("primitives: '" + p + "' is listed twice");
-    }
-  }
+const config::ParamTable<MuxConfig>& mux_table() {
+  static const auto table =
+      config::ParamTable<MuxConfig>()
+          .add("teleop_timeout_s", [](auto& c) -> auto& { return c.teleop_timeout_s; },
+               ParamInfo("s", "teleop wins for this long after its last command").above(0.0).at_most(60.0))
+          .add("primitive_timeout_s", [](auto& c) -> auto& { return c.primitive_timeout_s; },
+               ParamInfo("s", "a primitive's command older than this is stale (zero)").above(0.0).at_most(60.0))
+          .add("primitives", [](auto& c) -> auto& { return c.primitives; },
+               ParamInfo("", "primitive names, unique, not \"teleop\"/\"none\"; each is read on <name>/cmd_vel"))
+          .check([](const MuxConfig& c) {
+            for (std::size_t i = 0; i < c.primitives.size(); ++i) {
+              const std::string& p = c.primitives[i];
+              if (p.empty() || p == "teleop" || p == "none") {
+                throw ConfigError("primitives", "'" + p + "' is not a valid primitive name");
+              }
+              const auto end = c.primitives.begin() + static_cast<std::ptrdiff_t>(i);
+              if (std::find(c.primitives.begin(), end, p) != end) {
+                throw ConfigError("primitives", "'" + p + "' is listed twice");
+              }
+            }
+          });
+  return table;
 }
+
+void MuxConfig::validate() const { mux_table().validate(*this); }
 
 CmdMux::CmdMux(MuxConfig config) : config_(std::move(config)) {
   config_.validate();

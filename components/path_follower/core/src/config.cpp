@@ -1,83 +1,143 @@
 #include "exabot/path_follower/config.hpp"
 
-#include <cmath>
-
+// The one declaration of every PathFollowerConfig field: key, range, unit, description. The
+// ranges are those the core enforced before the table (where the shell declared another, the
+// core's was kept: the shell's were tighter copies, e.g. classify_min_variance [1e-6, 1e6]).
 namespace exabot::path_follower {
 
-ConfigError::ConfigError(const std::string& field, const std::string& reason)
-    : std::invalid_argument(field + ": " + reason), field_(field) {}
+using config::ParamTable;
 
-namespace {
-
-void check_range(const std::string& field, double value, double lo, double hi, bool lo_open = false,
-                 bool hi_open = false) {
-  const bool below = lo_open ? !(value > lo) : !(value >= lo);
-  const bool above = hi_open ? !(value < hi) : !(value <= hi);
-  if (!std::isfinite(value) || below || above) {
-    throw ConfigError(field, "value " + std::to_string(value) + " outside " + (lo_open ? "(" : "[") +
-                                 std::to_string(lo) + ", " + std::to_string(hi) + (hi_open ? ")" : "]"));
-  }
+const ParamTable<HorizonConfig>& horizon_table() {
+  static const auto table =
+      ParamTable<HorizonConfig>()
+          .add("horizon.enabled", [](auto& c) -> auto& { return c.enabled; },
+               {"", "crop the image above the detected horizon; false: search the whole frame (thesis 4.4)"})
+          .add("horizon.stripe_count", [](auto& c) -> auto& { return c.stripe_count; },
+               {"", "stripes per pass, two passes, the second offset by half (thesis 4.4: 10)", 2, 100})
+          .add("horizon.erosion_size_px", [](auto& c) -> auto& { return c.erosion_size_px; },
+               {"px", "horizontal erosion line length at 320 px width (ours: a line, not a square)", 1, 15})
+          .add("horizon.search_fraction", [](auto& c) -> auto& { return c.search_fraction; },
+               {"", "upper fraction of the frame height searched for the horizon (ours; 1 = thesis)", 0.1, 1.0})
+          .add("horizon.row_in_stripe", [](auto& c) -> auto& { return c.row_in_stripe; },
+               {"", "crop row within the winning stripe: 0 = stripe top, 0.5 = middle (ours)", 0.0, 1.0});
+  return table;
 }
 
-}  // namespace
-
-void HorizonConfig::validate() const {
-  check_range("horizon.stripe_count", stripe_count, 2, 100);
-  check_range("horizon.erosion_size_px", erosion_size_px, 1, 15);
-  check_range("horizon.search_fraction", search_fraction, 0.1, 1.0);
-  check_range("horizon.row_in_stripe", row_in_stripe, 0.0, 1.0);
+const ParamTable<BlurConfig>& blur_table() {
+  static const auto table =
+      ParamTable<BlurConfig>()
+          .add("blur.median_kernel_px", [](auto& c) -> auto& { return c.median_kernel_px; },
+               {"px", "median blur kernel before segmentation, odd; 1 = none (thesis 4.5)", 1, 15})
+          .add("blur.passes", [](auto& c) -> auto& { return c.passes; },
+               {"", "median blur passes (ours: two 5x5 smooth like one 7x7, much faster)", 1, 4})
+          .check([](const BlurConfig& c) {
+            if (c.median_kernel_px % 2 == 0) throw ConfigError("blur.median_kernel_px", "must be odd");
+          });
+  return table;
 }
 
-void BlurConfig::validate() const {
-  check_range("blur.median_kernel_px", median_kernel_px, 1, 15);
-  if (median_kernel_px % 2 == 0) throw ConfigError("blur.median_kernel_px", "must be odd");
-  check_range("blur.passes", passes, 1, 4);
+const ParamTable<SegmentationConfig>& segmentation_table() {
+  static const auto table =
+      ParamTable<SegmentationConfig>()
+          .add_enum("segmentation.method", [](auto& c) -> auto& { return c.method; },
+                    std::vector<std::pair<std::string, SegmentationMethod>>{
+                        {"graph", SegmentationMethod::kGraph},
+                        {"quickshift", SegmentationMethod::kQuickShift},
+                        {"opencv_graph", SegmentationMethod::kOpenCvGraph}},
+                    {"", "graph (ours, Felzenszwalb-Huttenlocher), quickshift (ours) or opencv_graph (thesis 4.5)"})
+          .add("segmentation.graph_k", [](auto& c) -> auto& { return c.graph_k; },
+               ParamInfo("", "Felzenszwalb threshold k (thesis 4.5.1: 140)").above(0.0).at_most(1e5))
+          .add("segmentation.graph_min_size_px", [](auto& c) -> auto& { return c.graph_min_size_px; },
+               {"px", "smaller segments are merged, counted in grid cells (thesis 4.5.1)", 1, 10000})
+          .add("segmentation.graph_grid_step", [](auto& c) -> auto& { return c.graph_grid_step; },
+               {"", "subsampling factor of the grid every segmenter works on (ours)", 1, 4})
+          .add("segmentation.quickshift_sigma", [](auto& c) -> auto& { return c.quickshift_sigma; },
+               ParamInfo("px", "Quick shift kernel sigma (thesis 4.5.2: 2)").above(0.0).at_most(10.0))
+          .add("segmentation.quickshift_tau", [](auto& c) -> auto& { return c.quickshift_tau; },
+               ParamInfo("px", "Quick shift max link distance (thesis 4.5.2: 8)").above(0.0).at_most(30.0))
+          .add("segmentation.quickshift_ratio", [](auto& c) -> auto& { return c.quickshift_ratio; },
+               ParamInfo("", "Quick shift weight of colour (0..255 units) against position").above(0.0).at_most(10.0));
+  return table;
 }
 
-void SegmentationConfig::validate() const {
-  check_range("segmentation.graph_k", graph_k, 0.0, 1e5, true);
-  check_range("segmentation.graph_min_size_px", graph_min_size_px, 1, 10000);
-  check_range("segmentation.graph_grid_step", graph_grid_step, 1, 4);
-  check_range("segmentation.quickshift_sigma", quickshift_sigma, 0.0, 10.0, true);
-  check_range("segmentation.quickshift_tau", quickshift_tau, 0.0, 30.0, true);
-  check_range("segmentation.quickshift_ratio", quickshift_ratio, 0.0, 10.0, true);
+const ParamTable<PathModelConfig>& path_model_table() {
+  static const auto table =
+      ParamTable<PathModelConfig>()
+          .add("model.roi_width_fraction", [](auto& c) -> auto& { return c.roi_width_fraction; },
+               ParamInfo("", "ROI width / image width (thesis 4.6.2; lab detector: 0.5)").above(0.0).at_most(1.0))
+          .add("model.roi_height_fraction", [](auto& c) -> auto& { return c.roi_height_fraction; },
+               ParamInfo("", "ROI height / image height (thesis 4.6.2; lab detector: 0.2)").above(0.0).at_most(1.0))
+          .add("model.roi_bottom_margin_fraction", [](auto& c) -> auto& { return c.roi_bottom_margin_fraction; },
+               ParamInfo("", "gap between the ROI and the frame bottom / image height").at_least(0.0).below(0.5))
+          .add("model.coverage_fraction", [](auto& c) -> auto& { return c.coverage_fraction; },
+               ParamInfo("", "thesis c (4.6.2): a mixture element must cover more than this of the ROI")
+                   .at_least(0.0)
+                   .below(1.0))
+          .add("model.keep_best_if_none_covers", [](auto& c) -> auto& { return c.keep_best_if_none_covers; },
+               {"", "keep the element covering most of the ROI when none reaches the coverage (ours)"})
+          .add("model.group_min_variance", [](auto& c) -> auto& { return c.group_min_variance; },
+               {"deg^2, 1, 1", "H, S, V eigenvalue floors T of eq. 4.4 for grouping (tuned on camvid_val)", 0.0, 1e5})
+          .add("model.classify_min_variance", [](auto& c) -> auto& { return c.classify_min_variance; },
+               {"deg^2, 1, 1", "H, S, V eigenvalue floors T of eq. 4.4 for classification (tuned on camvid_val)", 0.0,
+                1e5})
+          .add("model.group_threshold", [](auto& c) -> auto& { return c.group_threshold; },
+               ParamInfo("", "eq. 4.3 bound for grouping (thesis 4.6: 1)").above(0.0).at_most(100.0))
+          .add("model.classify_threshold", [](auto& c) -> auto& { return c.classify_threshold; },
+               ParamInfo("", "eq. 4.3 bound for classification (thesis 4.6: 1)").above(0.0).at_most(100.0))
+          .add("model.saturation_weighted_hue", [](auto& c) -> auto& { return c.saturation_weighted_hue; },
+               {"", "scale hue deviations by saturation/255 (ours; false = thesis)"})
+          .check([](const PathModelConfig& c) {
+            if (c.roi_height_fraction + c.roi_bottom_margin_fraction > 1.0) {
+              throw ConfigError("model.roi_height_fraction", "ROI height plus bottom margin exceeds the frame");
+            }
+          });
+  return table;
 }
 
-void PathModelConfig::validate() const {
-  check_range("model.roi_width_fraction", roi_width_fraction, 0.0, 1.0, true);
-  check_range("model.roi_height_fraction", roi_height_fraction, 0.0, 1.0, true);
-  check_range("model.roi_bottom_margin_fraction", roi_bottom_margin_fraction, 0.0, 0.5, false, true);
-  if (roi_height_fraction + roi_bottom_margin_fraction > 1.0) {
-    throw ConfigError("model.roi_height_fraction", "ROI height plus bottom margin exceeds the frame");
-  }
-  check_range("model.coverage_fraction", coverage_fraction, 0.0, 1.0, false, true);
-  static const char* names[3] = {"h", "s", "v"};
-  for (int i = 0; i < 3; ++i) {
-    check_range(std::string("model.group_min_variance.") + names[i], group_min_variance[i], 0.0, 1e5);
-    check_range(std::string("model.classify_min_variance.") + names[i], classify_min_variance[i], 0.0, 1e5);
-  }
-  check_range("model.group_threshold", group_threshold, 0.0, 100.0, true);
-  check_range("model.classify_threshold", classify_threshold, 0.0, 100.0, true);
+const ParamTable<ContourConfig>& contour_table() {
+  static const auto table =
+      ParamTable<ContourConfig>()
+          .add("contour.opening_diameter_fraction", [](auto& c) -> auto& { return c.opening_diameter_fraction; },
+               {"", "opening disc diameter / image width, 0 = none (thesis 4.7; lab detector: 0.03125)", 0.0, 0.2})
+          .add("contour.fill_holes", [](auto& c) -> auto& { return c.fill_holes; },
+               {"", "fill holes of the chosen region (ours; false = thesis)"})
+          .add("contour.require_roi_contact", [](auto& c) -> auto& { return c.require_roi_contact; },
+               {"", "only regions reaching the ROI compete for the largest perimeter (ours; false = thesis)"})
+          .add("contour.min_area_fraction", [](auto& c) -> auto& { return c.min_area_fraction; },
+               ParamInfo("", "smaller final regions (of the frame area) mean no path").at_least(0.0).below(1.0));
+  return table;
 }
 
-void ContourConfig::validate() const {
-  check_range("contour.opening_diameter_fraction", opening_diameter_fraction, 0.0, 0.2);
-  check_range("contour.min_area_fraction", min_area_fraction, 0.0, 1.0, false, true);
+const ParamTable<ControlConfig>& control_table() {
+  static const auto table =
+      ParamTable<ControlConfig>()
+          .add("control.alpha", [](auto& c) -> auto& { return c.alpha; },
+               {"", "angular gain of the control law (thesis 4.8)", 0.0, 100.0})
+          .add("control.beta", [](auto& c) -> auto& { return c.beta; },
+               {"", "linear gain of the control law (thesis 4.8)", 0.0, 100.0})
+          .add("control.row_step_px", [](auto& c) -> auto& { return c.row_step_px; },
+               {"px", "one middle point every this many rows (thesis 4.8)", 1, 64});
+  return table;
 }
 
-void ControlConfig::validate() const {
-  check_range("control.alpha", alpha, 0.0, 100.0);
-  check_range("control.beta", beta, 0.0, 100.0);
-  check_range("control.row_step_px", row_step_px, 1, 64);
+const ParamTable<PathFollowerConfig>& path_follower_table() {
+  // The sections' keys already carry their prefix, so they are included with none.
+  static const auto table = ParamTable<PathFollowerConfig>()
+                                .include("", horizon_table(), [](auto& c) -> auto& { return c.horizon; })
+                                .include("", blur_table(), [](auto& c) -> auto& { return c.blur; })
+                                .include("", segmentation_table(), [](auto& c) -> auto& { return c.segmentation; })
+                                .include("", path_model_table(), [](auto& c) -> auto& { return c.model; })
+                                .include("", contour_table(), [](auto& c) -> auto& { return c.contour; })
+                                .include("", control_table(), [](auto& c) -> auto& { return c.control; });
+  return table;
 }
 
-void PathFollowerConfig::validate() const {
-  horizon.validate();
-  blur.validate();
-  segmentation.validate();
-  model.validate();
-  contour.validate();
-  control.validate();
-}
+void HorizonConfig::validate() const { horizon_table().validate(*this); }
+void BlurConfig::validate() const { blur_table().validate(*this); }
+void SegmentationConfig::validate() const { segmentation_table().validate(*this); }
+void PathModelConfig::validate() const { path_model_table().validate(*this); }
+void ContourConfig::validate() const { contour_table().validate(*this); }
+void ControlConfig::validate() const { control_table().validate(*this); }
+void PathFollowerConfig::validate() const { path_follower_table().validate(*this); }
 
 }  // namespace exabot::path_follower

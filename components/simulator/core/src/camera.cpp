@@ -1,7 +1,6 @@
 #include "exabot/sim/camera.hpp"
 
 #include <cmath>
-#include <string>
 
 namespace exabot::sim {
 
@@ -9,28 +8,25 @@ namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
 
-void require(bool ok, const char* field, const std::string& reason) {
-  if (!ok) {
-    throw CameraConfigError(std::string("camera.") + field + ": " + reason);
-  }
-}
-
 }  // namespace
 
-void CameraConfig::validate() const {
-  require(width_px >= 16 && width_px <= 4096, "width_px",
-          "must be 16..4096, got " + std::to_string(width_px));
-  require(height_px >= 16 && height_px <= 4096, "height_px",
-          "must be 16..4096, got " + std::to_string(height_px));
-  require(std::isfinite(hfov_deg) && hfov_deg >= 10.0 && hfov_deg <= 170.0, "hfov_deg",
-          "must be 10..170 degrees, got " + std::to_string(hfov_deg));
-  require(std::isfinite(height_m) && height_m >= 0.05 && height_m <= 3.0, "height_m",
-          "must be 0.05..3 m, got " + std::to_string(height_m));
-  require(std::isfinite(tilt_deg) && tilt_deg >= -45.0 && tilt_deg <= 80.0, "tilt_deg",
-          "must be -45..80 degrees, got " + std::to_string(tilt_deg));
-  require(std::isfinite(forward_offset_m) && std::abs(forward_offset_m) <= 1.0,
-          "forward_offset_m", "must be -1..1 m, got " + std::to_string(forward_offset_m));
+const config::ParamTable<CameraConfig>& camera_table() {
+  static const auto table =
+      config::ParamTable<CameraConfig>()
+          .add("width_px", [](auto& c) -> auto& { return c.width_px; }, {"px", "image width", 16, 4096})
+          .add("height_px", [](auto& c) -> auto& { return c.height_px; }, {"px", "image height", 16, 4096})
+          .add("hfov_deg", [](auto& c) -> auto& { return c.hfov_deg; },
+               {"deg", "horizontal field of view (thesis 4.9: 3.5 mm lens, 1/3\" chip)", 10.0, 170.0})
+          .add("camera_height_m", [](auto& c) -> auto& { return c.height_m; },
+               {"m", "optical centre above the ground (ExaBot: 0.4)", 0.05, 3.0})
+          .add("tilt_deg", [](auto& c) -> auto& { return c.tilt_deg; },
+               {"deg", "camera pitch down from horizontal (positive looks down)", -45.0, 80.0})
+          .add("camera_forward_offset_m", [](auto& c) -> auto& { return c.forward_offset_m; },
+               {"m", "optical centre ahead of the robot centre", -1.0, 1.0});
+  return table;
 }
+
+void CameraConfig::validate() const { camera_table().validate(*this); }
 
 PinholeCamera::PinholeCamera(const CameraConfig& config) : config_(config) {
   config_.validate();

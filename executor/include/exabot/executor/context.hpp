@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "exabot/config/param_table.hpp"
 #include "exabot/executor/errors.hpp"
 #include "exabot/executor/logger.hpp"
 #include "exabot/executor/parameters.hpp"
@@ -125,6 +126,33 @@ class Context {
   std::string declare(const std::string& name, const char* default_value, ParamInfo info = {}) {
     return declare<std::string>(name, std::string(default_value), std::move(info));
   }
+  // Declares a parameter of the type of `default_value` (any ParamValue alternative).
+  ParamValue declare_value(const std::string& name, ParamValue default_value, const ParamInfo& info);
+
+  // Declares every entry of a core's parameter table as `prefix + key`, starting from
+  // `defaults`, and returns the configuration the composition gives, validated by the table
+  // (ranges, then its cross-field rules). Every problem throws ParameterError naming the
+  // parameter key and the table's reason.
+  template <class Config>
+  Config declare_table(const config::ParamTable<Config>& table, Config defaults = Config{},
+                       const std::string& prefix = "") {
+    Config c = std::move(defaults);
+    for (const auto& e : table.entries()) {
+      ParamValue v = declare_value(prefix + e.key, e.get(c), e.info);
+      try {
+        e.set(c, v);
+      } catch (const config::ConfigError& err) {
+        throw ParameterError(name(), prefix + e.key, err.reason());
+      }
+    }
+    try {
+      table.validate(c);
+    } catch (const config::ConfigError& err) {
+      throw ParameterError(name(), prefix + err.field(), err.reason());
+    }
+    return c;
+  }
+
   // Every parameter declared so far, in order.
   const std::vector<ParamDeclaration>& parameters() const;
 
@@ -167,7 +195,6 @@ class Context {
   void request_shutdown(const std::string& reason, int exit_code = 0);
 
  private:
-  ParamValue declare_value(const std::string& name, ParamValue default_value, const ParamInfo& info);
   std::shared_ptr<detail::PublisherImpl> make_publisher(const std::string& topic, const QoS& qos,
                                                         detail::TypeOps ops);
   std::shared_ptr<detail::SubscriptionImpl> make_subscription(
@@ -194,7 +221,11 @@ namespace detail {
 using ComponentFactory = std::function<std::unique_ptr<Component>(Context&)>;
 // Called by EXABOT_REGISTER_COMPONENT when a component library is loaded.
 bool register_component(const std::string& class_name, ComponentFactory factory);
+// Called by EXABOT_REGISTER_TESTING_COMPONENT: `testing` marks a class for tests, benchmarks and
+// experiments (loadable like any other; `exabot_executor --list` shows it apart).
+bool register_component(const std::string& class_name, ComponentFactory factory, bool testing);
 std::vector<std::string> registered_components();
+bool is_testing_component(const std::string& class_name);
 const ComponentFactory* find_component(const std::string& class_name);
 
 void publish_erased(PublisherImpl& impl, std::shared_ptr<const void> msg);
@@ -238,4 +269,17 @@ std::size_t Subscription<Msg>::publisher_count() const {
           #Class, [](::exabot::Context& ctx) -> std::unique_ptr<::exabot::Component> {         \
             return std::make_unique<Class>(ctx);                                               \
           });                                                                                  \
+  }
+
+// The same for a class of tests, benchmarks and experiments (probes, scorers, scripted
+// operators): `exabot_executor --list` lists it apart from the robot's components, under --all.
+#define EXABOT_REGISTER_TESTING_COMPONENT(Class)                                               \
+  namespace {                                                                                  \
+  const bool EXABOT_CONCAT_(exabot_component_registered_, __LINE__) =                          \
+      ::exabot::detail::register_component(                                                    \
+          #Class,                                                                              \
+          [](::exabot::Context& ctx) -> std::unique_ptr<::exabot::Component> {                 \
+            return std::make_unique<Class>(ctx);                                               \
+          },                                                                                   \
+          true);                                                                               \
   }

@@ -5,6 +5,10 @@
 //                                  last line "# crc32: XXXXXXXX" covers every byte above it.
 //   <dir>/edge_<id>.g<gen>.lmk     compact binary landmarks of one landmark segment
 //                                  (layout in landmark_file.hpp), CRC32 per record and per file.
+//   <dir>/edge_<id>_c<k>.g<gen>.lmk  the same for descriptor channel k >= 1 (format version 2).
+// A one-channel map is written as format version 1, byte for byte as before channels existed,
+// so older builds still read it; a map with several descriptor channels is version 2 (index
+// adds `descriptor_types` and per segment `channels`); version 1 and 2 are read.
 // Saving is atomic: landmark files get names with a new generation number, each is written
 // to a temporary file, fsync'ed and renamed; the index is written last the same way and the
 // directory fsync'ed; only then are files of older generations removed. A crash at any point
@@ -19,7 +23,8 @@
 
 namespace exabot::maps {
 
-inline constexpr std::uint32_t kIndexFormatVersion = 1;
+inline constexpr std::uint32_t kIndexFormatVersion = 2;        // the newest this build reads
+inline constexpr std::uint32_t kIndexFormatVersionOneChannel = 1;  // written for one-channel maps
 inline constexpr const char* kIndexFileName = "map.yaml";
 
 // Any failure to load or save a map. file() is the file concerned; record() the landmark

@@ -43,7 +43,11 @@ struct LandmarkSegment {
   // teaching (the map frame), radians, counter-clockwise positive, in (-pi, pi].
   double azimuth_rad = 0.0;
   double length_m = 0.0;              // s: odometric length, >= 0
-  std::vector<Landmark> landmarks;    // L
+  std::vector<Landmark> landmarks;    // L of the map's first descriptor channel
+  // L of the further descriptor channels (our extension: e.g. BRIEF and GRIEF landmarks of the
+  // same frames, voting in one histogram); extra_channels[c - 1] belongs to the map's
+  // descriptor_types()[c]. Empty in a one-channel map (the thesis).
+  std::vector<std::vector<Landmark>> extra_channels{};
   friend bool operator==(const LandmarkSegment&, const LandmarkSegment&) = default;
 };
 
@@ -86,8 +90,12 @@ class TopologicalMap {
   // Name of the descriptor the landmarks carry, stored in the index (e.g. "star_brief32").
   explicit TopologicalMap(std::string descriptor_type = "star_brief32");
 
-  const std::string& descriptor_type() const { return descriptor_type_; }
-  void set_descriptor_type(std::string type);
+  const std::string& descriptor_type() const { return descriptor_types_.front(); }
+  void set_descriptor_type(std::string type);  // a one-channel map
+  // Every descriptor channel, the first = descriptor_type(); each landmark segment holds
+  // types.size() - 1 extra_channels. 1..4 names of [A-Za-z0-9_]+, no repeats.
+  const std::vector<std::string>& descriptor_types() const { return descriptor_types_; }
+  void set_descriptor_types(std::vector<std::string> types);
 
   NodeId add_node(std::string name = {});
   // Adds a directed edge; throws MapError if a node is unknown or the edge content is invalid.
@@ -111,13 +119,15 @@ class TopologicalMap {
   void insert_edge(Edge edge);
 
   // Checks every invariant (unique ids, edge endpoints exist, finite lengths, landmark
-  // k >= 1 and f <= g <= s...); throws MapError naming the edge/landmark and the reason.
+  // k >= 1 and f <= g <= s, one landmark list per descriptor channel...); throws MapError
+  // naming the edge/landmark and the reason.
   void validate() const;
 
   friend bool operator==(const TopologicalMap&, const TopologicalMap&) = default;
 
  private:
-  std::string descriptor_type_;
+  void check_channels(const EdgeKind& kind, EdgeId id) const;  // extra_channels match descriptor_types_
+  std::vector<std::string> descriptor_types_;
   std::vector<Node> nodes_;
   std::vector<Edge> edges_;
   NodeId next_node_id_ = 0;

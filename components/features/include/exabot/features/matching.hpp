@@ -3,6 +3,8 @@
 
 #include <opencv2/core.hpp>
 
+#include "exabot/features/hamming.hpp"  // hamming_distance, best_two
+
 #include <cstdint>
 #include <vector>
 
@@ -14,10 +16,6 @@ struct MatchOptions {
   // Needs query_kps and train_kps passed to match_ratio.
   float max_vertical_difference_px = -1.0f;
 };
-
-// Hamming distance between two binary descriptors of `bytes` bytes (any length), by 64-bit
-// popcount. Exact.
-int hamming_distance(const std::uint8_t* a, const std::uint8_t* b, int bytes);
 
 // For every query row: nearest and second-nearest train rows; a match (queryIdx, trainIdx,
 // distance) is returned when best < ratio * second (no match with fewer than 2 train rows,

@@ -4,8 +4,9 @@
 // OdometryHistory, and the newest camera frame handed on once odometry covers its stamp.
 //
 // The constructor declares the parameters `detector`, `extractor` (brief | grief | grief_vote |
-// orb), `max_features`, `clahe_clip` / `clahe_tiles` and `odom_wait_ms` and makes the feature
-// pipeline; subscribe() (call it last
+// orb), `extractor2` (none | brief | grief | grief_vote | orb: a second descriptor channel at the
+// same keypoints), `max_features`, `clahe_clip` / `clahe_tiles` and `odom_wait_ms` and makes
+// the features::FramePipeline (the one tools measure); subscribe() (call it last
 // in the component's constructor: its callbacks may use everything built before) subscribes
 // `image_raw` (camera QoS) and `odom`. Everything runs on the component's strand: `on_odom`
 // after each odometry sample is added, `on_frame` for the newest frame (replaced ones are
@@ -23,7 +24,7 @@
 #include "exabot/executor/component.hpp"
 #include "exabot/executor/newest_gate.hpp"
 #include "exabot/executor/planar_pose.hpp"
-#include "exabot/features/features.hpp"
+#include "exabot/features/frame_pipeline.hpp"
 #include "exabot/image_conversion/image_conversion.hpp"
 #include "exabot/teach_replay/odometry_history.hpp"
 
@@ -47,20 +48,35 @@ class FrameInput {
                                                ParamInfo("", texts.extractor).one_of({"brief", "grief", "grief_vote", "orb"}));
     max_features_ = static_cast<int>(
         ctx.declare<int64_t>("max_features", 1000, {"", "strongest keypoints kept per frame", 1, 100000}));
-    const double clahe_clip = ctx.declare<double>("clahe_clip", 0.0,
-        {"", "OpenCV CLAHE clip limit applied before detection (0: off, thesis; replay_eval's best: 4)", 0.0, 100.0});
-    const auto clahe_tiles = static_cast<int>(ctx.declare<int64_t>("clahe_tiles", 8, {"", "CLAHE grid: tiles x tiles", 1, 64}));
-    if (clahe_clip > 0.0) clahe_ = cv::createCLAHE(clahe_clip, cv::Size(clahe_tiles, clahe_tiles));
+    extractor2_name_ = ctx.declare<std::string>(
+        "extractor2", "none",
+        ParamInfo("", "second descriptor channel at the same keypoints, its votes in the same histogram (none: one "
+                      "channel, thesis; params/profiles/seasonal.yaml: grief_vote); must match the map's")
+            .one_of({"none", "brief", "grief", "grief_vote", "orb"}));
+    features::FramePipelineConfig pc;
+    pc.detector = detector_name_;
+    pc.extractors = {extractor_name_};
+    if (extractor2_name_ != "none") pc.extractors.push_back(extractor2_name_);
+    pc.max_features = max_features_;
+    pc.clahe_clip = ctx.declare<double>("clahe_clip", 0.0,
+        {"", "OpenCV CLAHE clip limit applied before detection (0: off, thesis; seasonal profile: 4)", 0.0, 100.0});
+    pc.clahe_tiles = static_cast<int>(ctx.declare<int64_t>("clahe_tiles", 8, {"", "CLAHE grid: tiles x tiles", 1, 64}));
     odom_wait_ms_ = ctx.declare<double>(
         "odom_wait_ms", 100.0, {"ms", "how long a frame newer than the latest odometry waits for it", 0.0, 2000.0});
+    if (extractor2_name_ == extractor_name_) {
+      throw ParameterError(ctx.name(), "extractor2", "'" + extractor2_name_ + "' is already the first channel");
+    }
     try {
-      detector_ = features::make_detector(detector_name_);
-      extractor_ = features::make_extractor(extractor_name_);
+      pipeline_ = std::make_unique<features::FramePipeline>(pc);
     } catch (const std::exception& e) {
       throw ComponentError("component '" + ctx.name() + "'", e.what());
     }
-    if (extractor_->descriptor_bytes() != 32 || extractor_->norm_type() != cv::NORM_HAMMING) {
-      throw ParameterError(ctx.name(), "extractor", "'" + extractor_name_ + "' is not a 32-byte binary descriptor");
+    for (std::size_t c = 0; c < pipeline_->channel_count(); ++c) {
+      const auto& x = pipeline_->extractor(c);
+      if (x.descriptor_bytes() != 32 || x.norm_type() != cv::NORM_HAMMING) {
+        throw ParameterError(ctx.name(), c == 0 ? "extractor" : "extractor2",
+                             "'" + pc.extractors[c] + "' is not a 32-byte binary descriptor");
+      }
     }
   }
 
@@ -91,22 +107,23 @@ class FrameInput {
     }
     return true;
   }
-  // Keypoints and descriptors of gray() into keypoints() / descriptors().
-  // With clahe_clip > 0 both see the CLAHE image; gray() stays the camera's.
-  void extract() {
-    const cv::Mat* image = &gray_;
-    if (clahe_) {
-      clahe_->apply(gray_, equalized_);
-      image = &equalized_;
-    }
-    detector_->detect(*image, keypoints_, max_features_);
-    extractor_->compute(*image, keypoints_, descriptors_);
-  }
+  // The features of gray() into channels() (keypoints() / descriptors(): channel 0).
+  // With clahe_clip > 0 they see the CLAHE image; gray() stays the camera's.
+  void extract() { pipeline_->process(gray_); }
 
   const teach_replay::OdometryHistory& odometry() const { return odometry_; }
-  const std::vector<cv::KeyPoint>& keypoints() const { return keypoints_; }
-  std::vector<cv::KeyPoint>& keypoints() { return keypoints_; }
-  const cv::Mat& descriptors() const { return descriptors_; }
+  // Every descriptor channel of the last extract() (1 or 2: extractor, extractor2).
+  const std::vector<features::ChannelFeatures>& channels() const { return pipeline_->channels(); }
+  std::vector<features::ChannelFeatures>& channels() { return pipeline_->channels(); }
+  const std::vector<cv::KeyPoint>& keypoints() const { return channels().front().keypoints; }
+  std::vector<cv::KeyPoint>& keypoints() { return channels().front().keypoints; }
+  const cv::Mat& descriptors() const { return channels().front().descriptors; }
+  // The map descriptor type of each channel, e.g. {"star_brief32", "star_grief_vote32"}.
+  std::vector<std::string> descriptor_types() const {
+    std::vector<std::string> types;
+    for (std::size_t c = 0; c < pipeline_->channel_count(); ++c) types.push_back(pipeline_->channel_name(c));
+    return types;
+  }
   const std::string& detector_name() const { return detector_name_; }
   const std::string& extractor_name() const { return extractor_name_; }
   const std::string& image_topic() const { return image_sub_->topic(); }
@@ -115,18 +132,15 @@ class FrameInput {
 
  private:
   Context& ctx_;
-  std::string detector_name_, extractor_name_;
+  std::string detector_name_, extractor_name_, extractor2_name_;
   int max_features_ = 1000;
   double odom_wait_ms_ = 100.0;
-  cv::Ptr<cv::CLAHE> clahe_;  // null when clahe_clip is 0
-  std::unique_ptr<features::Detector> detector_;
-  std::unique_ptr<features::Extractor> extractor_;
+  std::unique_ptr<features::FramePipeline> pipeline_;
   teach_replay::OdometryHistory odometry_;
   std::unique_ptr<NewestGate<sensor_msgs::msg::Image>> gate_;
   Subscription<sensor_msgs::msg::Image>::SharedPtr image_sub_;
   Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
-  cv::Mat gray_, equalized_, descriptors_;
-  std::vector<cv::KeyPoint> keypoints_;
+  cv::Mat gray_;
   bool warned_encoding_ = false;
 };
 

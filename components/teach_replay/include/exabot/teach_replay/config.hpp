@@ -29,13 +29,13 @@ struct TeachConfig {
 };
 
 // How much one landmark-feature pair counts in the histogram (our extension; kNone = thesis,
-// every accepted pair is one vote).
+// every accepted pair is one vote). Hamming-distance weights (w = 1 - best / S) were measured
+// and did not help (tools/replay_eval/README.md; removed after commit 923cdb5).
 enum class VoteWeight {
-  kNone,      // weight 1
-  kRatio,     // soft ratio test: w = 1 - best / second Hamming distance (0 when they are equal)
-  kDistance,  // w = max(0, 1 - best / weight_distance_scale_bits)
+  kNone,   // weight 1
+  kRatio,  // soft ratio test: w = 1 - best / second Hamming distance (0 when they are equal)
 };
-// The names used by parameters and tools: "none", "ratio", "distance" (in that order).
+// The names used by parameters and tools: "none", "ratio" (in that order).
 const std::vector<std::string>& vote_weight_names();
 // false (out unchanged) for any other name.
 bool parse_vote_weight(const std::string& name, VoteWeight* out);
@@ -56,9 +56,6 @@ struct ReplayConfig {
   bool peak_by_window = false;         // pick the peak by the votes within mode_window_px of a
                                        // cell centre instead of the cell's own votes (our
                                        // extension; false = thesis "highest bin")
-  bool subtract_chance_votes = false;  // choose the peak by votes minus the votes expected from
-                                       // wrong matches (histogram.hpp, ChanceVotes; our
-                                       // extension; false = thesis raw votes)
   int min_votes = 1;                   // fewer votes in the window -> no mode; [1, 100000]
   unsigned min_landmark_count = 1;     // landmarks with k below are ignored; [1, 1000]; 1 = thesis
   float max_vertical_difference_px = -1.0F;  // reject pairs whose predicted and current y differ
@@ -70,13 +67,12 @@ struct ReplayConfig {
                                        // (prediction clamped to [u, v]); [0, 100]; 0 = thesis
   // Vote weights (our extension, off by default). The peak is chosen by the summed weights of
   // its cell (or window) and the mode is the weighted mean of the window; min_votes still counts
-  // votes. w = base^weight_exponent; then votes of features at image row y >= lower_rows_from_px
-  // are multiplied by lower_rows_weight (e.g. to trust the sky line more than the ground).
+  // votes. w = base^weight_exponent.
   VoteWeight vote_weight = VoteWeight::kNone;
-  float weight_distance_scale_bits = 128.0F;  // kDistance: distance of weight 0; (0, 256]
   float weight_exponent = 1.0F;               // (0, 16]
-  float lower_rows_from_px = -1.0F;           // < 0 = off; else [0, 100000]
-  float lower_rows_weight = 1.0F;             // [0, 1]
+  // Confidence (our extension, no effect on the mode): ModeEstimate::second_weight is the best
+  // window score of a cell whose dx centre is farther than this from the peak's (kMargin).
+  float second_peak_separation_px = 60.0F;    // [0, 10000]
   double frame_budget_ms = 0.0;        // per-frame matching budget; 0 = unlimited; [0, 10000].
                                        // Landmarks are processed by decreasing k (thesis 5.3.5)
   int deadline_check_interval = 16;    // landmarks between clock reads; [1, 4096]
@@ -95,6 +91,13 @@ struct NavigatorConfig {
                                                // (0, 20]
   double max_turn_speed_radps = 0.6;           // (0, 5]
   double turn_tolerance_rad = 0.03;            // turn done below this heading error; (0, 0.5]
+  // Smallest angular speed that moves the wheels when turning in place, a fact of the drive
+  // (robot_io: wheel speeds are whole pulses per PID period, then the dead band), set from the
+  // robot model in the composition; [0, 5] rad/s, 0 = drive unknown, not checked. A turn command
+  // below it rounds to zero pulses and the turn stalls short of the azimuth forever, so
+  // validate() refuses a turn_gain_per_s whose smallest commanded turn (turn_gain_per_s x
+  // turn_tolerance_rad) is below it, and a max_turn_speed_radps below it.
+  double min_turn_speed_radps = 0.0;
   void validate() const;
 };
 

@@ -11,7 +11,8 @@
 
 namespace exabot::teach_replay {
 
-// image: the frame (CV_8UC1 or CV_8UC3). Returns a new BGR image, the frame on top and a
+// image: the frame (CV_8UC1 or CV_8UC3); keypoints: its channel-0 features (correspondences of
+// further descriptor channels are not drawn). Returns a new BGR image, the frame on top and a
 // histogram strip of histogram_height_px below it.
 cv::Mat draw_debug(const cv::Mat& image, const std::vector<cv::KeyPoint>& keypoints,
                    const SegmentReplayer& replayer, const ReplayResult& result,

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -29,10 +30,26 @@ struct ModeEstimate {
   float confidence = 0.0F;
   float window_weight = 0.0F;  // summed weights of the window votes (= window_votes unweighted)
   float total_weight = 0.0F;   // summed weights of all votes in range
-  // With chance votes set (ReplayConfig::subtract_chance_votes): the expected chance weight in
-  // the peak's score window; the peak was chosen by its score minus this. 0 otherwise.
-  float chance_weight = 0.0F;
+  // The best window score (summed weights of the cells within mode_window_px, in both axes
+  // with 2-D voting) of a cell whose dx centre is farther than
+  // ReplayConfig::second_peak_separation_px from the peak's; 0 when there is none.
+  float second_weight = 0.0F;
 };
+
+// Confidence scores of a mode (higher = more trustworthy; our extension: a caller may treat a
+// mode whose score is at or below a calibrated threshold as no mode, as exabot_feature_eval's
+// cross-validation does). thesis 5.3.5: a flat histogram means an unreliable steering value.
+enum class Confidence {
+  kShare,        // window_votes / total_votes (ModeEstimate::confidence)
+  kWeightShare,  // window_weight / total_weight
+  kMargin,       // window_weight - second_weight (the thesis' h_max - h_sec rule, weighted)
+  kRelMargin,    // 1 - second_weight / window_weight
+};
+const std::vector<Confidence>& all_confidences();
+const char* confidence_name(Confidence c);                  // share, wshare, margin, relmargin
+bool parse_confidence(const std::string& name, Confidence* out);  // false: unknown name
+// The score of m; -1 when !m.valid (below every threshold >= -1).
+double confidence_score(const ModeEstimate& m, Confidence c);
 
 class DisplacementHistogram {
  public:
@@ -46,10 +63,6 @@ class DisplacementHistogram {
   // scales the vote in the peak choice and the window mean; 1 = the thesis' plain vote.
   // Returns false when the vote is out of range (counted, not stored).
   bool add(float difference_px, float dy_px = 0.0F, float weight = 1.0F);
-  // Expected chance weight per cell (ChanceVotes::expected(), same layout); the peak is then
-  // chosen by votes minus chance. Cleared by reset(). Throws std::invalid_argument on a size
-  // that is not the number of cells.
-  void set_chance(const std::vector<float>& expected_per_cell);
   ModeEstimate estimate() const;
 
   const std::vector<int>& bins() const { return bins_; }
@@ -69,47 +82,11 @@ class DisplacementHistogram {
   float vertical_bin_width_px_ = 0.0F;
   int vertical_bins_ = 1;
   bool peak_by_window_ = false;
-  std::vector<float> chance_;     // empty = raw votes choose the peak
+  float separation_px_ = 60.0F;
   float bin_width_px_;
   float window_px_;
   int min_votes_;
   int out_of_range_ = 0;
-};
-
-// Chance votes (our extension; ReplayConfig::subtract_chance_votes). Most votes are wrong
-// matches when the ratio test is off, and a wrong match's difference is the difference of two
-// image positions: such votes pile up near 0 (a triangle for uniformly spread features), so a
-// peak chosen by raw votes favours small corrections. For each vote, ChanceVotes spreads its
-// weight over the histogram cells in proportion to the candidate features (those the match
-// could have picked) that would have put it in each cell; DisplacementHistogram::set_chance()
-// then chooses the peak by observed minus expected weight. No parameter.
-// Cost per vote: (bins + 1) x (vertical bins + 1) reads of an integral image of the candidates.
-class ChanceVotes {
- public:
-  explicit ChanceVotes(const ReplayConfig& config);  // the histogram's cells; throws ConfigError
-  // The features a match could have picked and the sign of the difference:
-  // difference = sign * (candidate - anchor) in x and in y. sign -1: the replayer (p - u, anchor
-  // = the landmark's prediction p, candidates = the frame's features); +1: x_train - x_query
-  // (anchor = the query feature, candidates = the train image's features). Keeps expected().
-  void set_candidates(const std::vector<cv::KeyPoint>& candidates, int sign);
-  // One vote (its anchor, its actual difference and dy, its weight). Votes out of the
-  // histogram's range, and votes for which no candidate is in range, add nothing.
-  void add(float anchor_x_px, float anchor_y_px, float difference_px, float dy_px, float weight);
-  void reset();  // clears expected(), keeps the candidates
-  const std::vector<float>& expected() const { return expected_; }  // [vertical][horizontal]
-
- private:
-  float edge(int k, float width, int half) const { return (static_cast<float>(k - half) - 0.5F) * width; }
-  int column(float x) const;  // integral-image index of x, clamped
-  int row(float y) const;
-  int bins_, vertical_bins_;
-  float bin_width_px_, vertical_bin_width_px_;  // vertical 0: 1-D
-  int sign_ = 1;
-  int x0_ = 0, y0_ = 0, width_ = 0, height_ = 0;  // candidate bounding box (integer pixels)
-  std::vector<std::uint32_t> integral_;            // (height_ + 1) x (width_ + 1)
-  std::vector<float> cell_counts_;
-  std::vector<float> expected_;
-  std::vector<int> lattice_cols_, lattice_rows_;  // per-vote scratch: cell edges in the integral image
 };
 
 }  // namespace exabot::teach_replay

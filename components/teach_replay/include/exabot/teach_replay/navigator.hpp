@@ -42,6 +42,15 @@ class Navigator {
   NavigationOutput update(double odometer_m, double heading_rad);
   // A camera frame: while following runs Algorithm 5 and sets omega = c * mode (zero when no
   // valid mode); otherwise as update(odometer_m, heading_rad).
+  // frame[c]: the frame's features of descriptor channel c (as many as the map's segments
+  // have: 1 + LandmarkSegment::extra_channels; all votes in one histogram).
+  NavigationOutput update(std::span<const FrameChannel> frame, double odometer_m, double heading_rad,
+                          std::optional<Clock::time_point> deadline = std::nullopt);
+  NavigationOutput update(const std::vector<features::ChannelFeatures>& frame, double odometer_m,
+                          double heading_rad, std::optional<Clock::time_point> deadline = std::nullopt) {
+    return update(FrameChannels(frame).span(), odometer_m, heading_rad, deadline);
+  }
+  // One channel: keypoints[i] <-> descriptors.row(i).
   NavigationOutput update(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& descriptors,
                           double odometer_m, double heading_rad,
                           std::optional<Clock::time_point> deadline = std::nullopt);

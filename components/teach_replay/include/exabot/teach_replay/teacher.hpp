@@ -13,6 +13,7 @@
 
 #include "exabot/maps/topological_map.hpp"
 #include "exabot/teach_replay/config.hpp"
+#include "exabot/teach_replay/frame_channel.hpp"
 
 namespace exabot::teach_replay {
 
@@ -71,6 +72,28 @@ class SegmentTeacher {
   std::vector<std::uint8_t> next_descriptors_;
 };
 
+// Algorithm 4 for several descriptor channels of the same frames (our extension; e.g. BRIEF and
+// GRIEF descriptors of the same keypoints): one SegmentTeacher per channel, fed the same frames
+// and distances; finish() returns channel 0's landmarks in `landmarks` and the others' in
+// `extra_channels`, as SegmentReplayer reads them.
+class ChannelTeachers {
+ public:
+  // channels in [1, kMaxChannels]; throws ConfigError.
+  explicit ChannelTeachers(const TeachConfig& config = {}, std::size_t channels = 1);
+  void start(double azimuth_rad);
+  bool learning() const { return teachers_.front().learning(); }
+  // frame[c] for every channel (kBadFeatures when fewer are given). Counts are summed over
+  // the channels; the status is the first channel's that is not kOk, else kOk.
+  TeachFrameResult process(std::span<const FrameChannel> frame, double distance_m);
+  maps::LandmarkSegment finish(double distance_m);  // throws std::logic_error when not learning
+  bool keyframe_due(double distance_m) const { return teachers_.front().keyframe_due(distance_m); }
+  std::size_t channel_count() const { return teachers_.size(); }
+  std::size_t tracked() const;  // all channels
+
+ private:
+  std::vector<SegmentTeacher> teachers_;
+};
+
 enum class TeachCommand { kStartSegment, kEndSegment };
 
 // A whole teach run (thesis 5.3.3): commands from the operator (or teleop) start and end
@@ -80,19 +103,27 @@ enum class TeachCommand { kStartSegment, kEndSegment };
 class Mapper {
  public:
   explicit Mapper(const TeachConfig& config = {}, std::string descriptor_type = "star_brief32");
+  // One descriptor channel per type (1..kMaxChannels, distinct; maps::TopologicalMap
+  // descriptor_types()); throws ConfigError, maps::MapError.
+  Mapper(const TeachConfig& config, std::vector<std::string> descriptor_types);
 
   // kStartSegment while learning ends the current segment first; kEndSegment while not
   // learning is ignored (returns false). Returns true when the command changed the state.
   bool command(TeachCommand command, double odometer_m, double heading_rad);
   TeachFrameResult process(const std::vector<cv::KeyPoint>& keypoints, const cv::Mat& descriptors,
-                           double odometer_m);
+                           double odometer_m);  // a one-channel mapper
+  // frame[c]: channel c of the frame (descriptor_types()[c]).
+  TeachFrameResult process(std::span<const FrameChannel> frame, double odometer_m);
+  TeachFrameResult process(const std::vector<features::ChannelFeatures>& frame, double odometer_m) {
+    return process(FrameChannels(frame).span(), odometer_m);
+  }
   bool learning() const { return teacher_.learning(); }
   bool keyframe_due(double odometer_m) const { return teacher_.keyframe_due(odometer_m - segment_start_odometer_m_); }
   std::size_t tracked() const { return teacher_.tracked(); }
   const maps::TopologicalMap& map() const { return map_; }
 
  private:
-  SegmentTeacher teacher_;
+  ChannelTeachers teacher_;
   maps::TopologicalMap map_;
   double segment_start_odometer_m_ = 0.0;
 };

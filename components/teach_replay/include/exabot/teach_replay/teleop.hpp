@@ -5,6 +5,7 @@
 
 #include <optional>
 
+#include "exabot/config/param_table.hpp"
 #include "exabot/teach_replay/config.hpp"
 #include "exabot/teach_replay/teacher.hpp"
 
@@ -18,16 +19,20 @@ std::optional<TeleopInput> teleop_input_from_key(char key);
 // Topic words: "forward", "left", "right", "stop", "faster", "slower".
 std::optional<TeleopInput> teleop_input_from_word(const char* word);
 
+// Ranges, units and descriptions: teleop_table() (teleop.cpp).
 struct TeleopConfig {
-  double forward_speed_mps = 0.2;     // initial forward speed; (0, max_forward_speed_mps]
-  double max_forward_speed_mps = 0.6; // (0, 1.3] (ExaBot top speed ~1.3 m/s, thesis Ch. 3)
-  double speed_step_mps = 0.05;       // faster/slower step; (0, 0.5]
-  double turn_speed_radps = 0.5;      // turning in place; (0, 3]
-  double input_timeout_s = 0.0;       // a turn stops when no input came for this long (key
-                                      // repeat as dead-man); 0 = never; [0, 10]. Forward motion
-                                      // keeps going (a segment is one straight drive)
+  double forward_speed_mps = 0.2;      // initial forward speed, at most max_forward_speed_mps
+  double max_forward_speed_mps = 0.6;  // ExaBot top speed ~1.3 m/s (thesis Ch. 3)
+  double speed_step_mps = 0.05;        // faster/slower step
+  double turn_speed_radps = 0.5;       // turning in place
+  double input_timeout_s = 0.0;        // a turn stops when no input came for this long (key
+                                       // repeat as dead-man); 0 = never. Forward motion keeps
+                                       // going (a segment is one straight drive)
+  // teleop_table().validate(*this): throws exabot::config::ConfigError naming the key.
   void validate() const;
 };
+
+const config::ParamTable<TeleopConfig>& teleop_table();
 
 enum class TeleopMotion { kStopped, kForward, kTurningLeft, kTurningRight };
 
@@ -40,7 +45,7 @@ struct TeleopOutput {
 
 class TurnMoveTeleop {
  public:
-  explicit TurnMoveTeleop(const TeleopConfig& config = {});  // throws ConfigError
+  explicit TurnMoveTeleop(const TeleopConfig& config = {});  // throws exabot::config::ConfigError
   // now_s: monotonic time in seconds (for the timeout).
   TeleopOutput handle(TeleopInput input, double now_s);
   // Periodic tick: applies the timeout; never emits kStartSegment.

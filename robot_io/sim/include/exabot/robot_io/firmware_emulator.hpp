@@ -20,11 +20,12 @@
 namespace exabot::robot_io {
 
 // Systematic and random odometry errors of the simulated robot (Borenstein's UMBmark classes).
+// Ranges and units of these and EmulatorConfig: emulator_table() (firmware_emulator.cpp).
 struct OdometryErrors {
-  double right_wheel_scale = 1.0;  // true / nominal effective wheel diameter, right, [0.5, 1.5]
-  double left_wheel_scale = 1.0;   // true / nominal effective wheel diameter, left, [0.5, 1.5]
-  double track_width_scale = 1.0;  // true / nominal track width, [0.5, 1.5]
-  double slip_stddev = 0.0;        // relative per-period travel noise per wheel, [0, 0.5]
+  double right_wheel_scale = 1.0;  // true / nominal effective wheel diameter, right
+  double left_wheel_scale = 1.0;   // true / nominal effective wheel diameter, left
+  double track_width_scale = 1.0;  // true / nominal track width
+  double slip_stddev = 0.0;        // relative per-period travel noise per wheel
   std::uint64_t seed = 1;          // random slip seed
 };
 
@@ -36,17 +37,28 @@ struct TruePose {
 };
 
 struct EmulatorConfig {
-  DriveConfig drive;  // geometry and wire choices shared with the host (nominal values)
+  // Geometry, wire choices and IR table shared with the host (nominal values): only the fields
+  // of robot_facts_table() are used and validated; the host's limits are not the firmware's.
+  DriveConfig drive;
   MotorConfig motor;
   OdometryErrors errors;
-  double telemetry_period_s = 0.1;  // telemetry interval, s, [0.03, 1] (~10 Hz on the real robot)
-  double robot_radius_m = 0.15;     // bumper/collision radius, m, (0, 1] (half the 229x203 mm diagonal)
-  double bumper_reach_m = 0.005;    // contact distance beyond the radius that presses a bumper, m, [0, 0.1]
-  double sonar_beam_half_angle_rad = 0.26;  // rays at 0 and +-this angle (SRF05 cone ~ 30 deg), [0, 1]
+  double telemetry_period_s = 0.1;  // ~10 Hz on the real robot
+  double robot_radius_m = 0.15;     // bumper/collision radius: half the 229x203 mm diagonal
+  double bumper_reach_m = 0.005;    // contact distance beyond the radius that presses a bumper
+  double sonar_beam_half_angle_rad = 0.26;  // rays at 0 and +-this angle (SRF05 cone ~ 30 deg)
   double start_x_m = 0, start_y_m = 0, start_theta_rad = 0;  // initial true pose
-  SimWorld world;
-  void validate() const;  // throws ConfigError naming the field
+  SimWorld world;  // loaded by the shell from a file, not a parameter
+  void validate() const;  // emulator_table().validate(*this): throws ConfigError naming the key
 };
+
+// Keys: the start pose, then emulator_model_table().
+const config::ParamTable<EmulatorConfig>& emulator_table();
+// Everything but the start pose (for a shell that places the robot itself, e.g. the simulator):
+// the odometry errors (right_wheel_scale, left_wheel_scale, track_width_scale, slip_stddev,
+// slip_seed = errors.seed: no prefix, the compositions' names), telemetry_period_s, the robot
+// facts (robot_facts_table(), the same keys as robot_io's), the contact geometry, and the
+// motor model as "motor.<field>".
+const config::ParamTable<EmulatorConfig>& emulator_model_table();
 
 // IR ring layout (AN0..AN7): bearing in base_link, rad, sensors on the robot_radius circle.
 inline constexpr std::array<double, kIrChannels> kIrBearingsRad = {

@@ -13,21 +13,24 @@
 
 namespace exabot::robot_io {
 
+// Ranges and units: motor_table() (motor_model.cpp).
 struct MotorConfig {
-  double kp = 8.0;    // proportional gain (thesis 3.7.2), [0, 1e4]
-  double ki = 4.0;    // integral gain, [0, 1e4]
-  double kd = 400.0;  // derivative gain, [0, 1e5]
+  double kp = 8.0;    // thesis 3.7.2
+  double ki = 4.0;
+  double kd = 400.0;
   // speed(k+1) = pole * speed(k) + gain * duty(k): time constant -8.1 ms / ln(0.92) ~ 97 ms.
-  double pole = 0.92;      // per-period speed retention, [0, 1)
-  double gain = 0.0036;    // pulses/period per duty unit per period, (0, 1]
-  double duty_limit = 1000;  // |duty| limit, duty units, (0, 1e6]; top speed gain*limit/(1-pole) = 45
+  double pole = 0.92;
+  double gain = 0.0036;
+  double duty_limit = 1000;  // top speed gain*limit/(1-pole) = 45 pulses/period
   // The set-point seen by the PID ramps by at most this much per period: a step of 30 would
   // otherwise kick the output by Kd*30 and wind the double integration up into saturation.
-  double setpoint_slew_pulses = 1.0;  // pulses/period per period, (0, 60]
+  double setpoint_slew_pulses = 1.0;
   // QEI velocity-mode resolution (timer capture of the pulse period, finer than one count).
-  double measurement_resolution_pulses = 1.0 / 16.0;  // pulses/period, [0, 1] (0 = exact)
-  void validate() const;  // throws ConfigError naming the field
+  double measurement_resolution_pulses = 1.0 / 16.0;
+  void validate() const;  // motor_table().validate(*this): throws ConfigError naming the key
 };
+
+const config::ParamTable<MotorConfig>& motor_table();
 
 class MotorPid {
  public:

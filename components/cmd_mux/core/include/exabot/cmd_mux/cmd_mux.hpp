@@ -6,29 +6,30 @@
 
 #include <cstddef>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "exabot/config/param_table.hpp"
+
 namespace exabot::cmd_mux {
 
-class ConfigError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
+using ConfigError = exabot::config::ConfigError;
 
 struct VelocityCommand {
   double linear_mps = 0.0;     // forward, base_link
   double angular_radps = 0.0;  // counter-clockwise
 };
 
+// Ranges, units and descriptions: mux_table() (cmd_mux.cpp).
 struct MuxConfig {
-  double teleop_timeout_s = 0.5;     // teleop wins for this long after its last command; (0, 60]
-  double primitive_timeout_s = 0.5;  // a primitive's command older than this is stale; (0, 60]
-  std::vector<std::string> primitives{"path_follower", "landmark_navigator"};  // names, unique,
-                                     // non-empty, not "teleop"
-  void validate() const;  // throws ConfigError naming the field
+  double teleop_timeout_s = 0.5;
+  double primitive_timeout_s = 0.5;
+  std::vector<std::string> primitives{"path_follower", "landmark_navigator"};
+  void validate() const;  // mux_table().validate(*this): throws ConfigError naming the field
 };
+
+// The parameter table of MuxConfig (key = field name).
+const config::ParamTable<MuxConfig>& mux_table();
 
 enum class Source { kNone, kTeleop, kPrimitive };
 

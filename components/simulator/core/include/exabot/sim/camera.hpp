@@ -6,28 +6,32 @@
 // camera frame x right, y down, z forward. Pixel (col, row) index i covers [i, i+1); the
 // principal point is the image centre (width/2, height/2) in those continuous coordinates.
 
-#include <stdexcept>
-
 #include <opencv2/core.hpp>
+
+#include "exabot/config/param_table.hpp"
 
 namespace exabot::sim {
 
-class CameraConfigError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
+// The one configuration error of every core (field = the parameter key, reason).
+using ConfigError = exabot::config::ConfigError;
 
+// Ranges, units and descriptions: camera_table() (camera.cpp).
 struct CameraConfig {
-  int width_px = 320;             // 16..4096 (320x240 as in the thesis; 640x480 also used)
-  int height_px = 240;            // 16..4096
-  double hfov_deg = 65.0;         // horizontal field of view, 10..170 (3.5 mm lens, 1/3" chip)
-  double height_m = 0.4;          // optical centre above the ground, 0.05..3 (ExaBot: 0.4)
-  double tilt_deg = 10.0;         // pitch down from horizontal, -45..80 (positive looks down)
-  double forward_offset_m = 0.0;  // optical centre ahead of the robot centre, -1..1
+  int width_px = 320;             // 320x240 as in the thesis; 640x480 also used
+  int height_px = 240;
+  double hfov_deg = 65.0;         // horizontal field of view (3.5 mm lens, 1/3" chip)
+  double height_m = 0.4;          // optical centre above the ground (ExaBot: 0.4)
+  double tilt_deg = 10.0;         // pitch down from horizontal (positive looks down)
+  double forward_offset_m = 0.0;  // optical centre ahead of the robot centre
 
-  // Throws CameraConfigError naming the field and the reason.
+  // camera_table().validate(*this): throws ConfigError naming the key.
   void validate() const;
 };
+
+// Keys are the simulator component's parameter names: the field names, except height_m and
+// forward_offset_m, which are camera_height_m and camera_forward_offset_m (in the simulator's
+// flat parameter list "height_m" would not say whose height).
+const config::ParamTable<CameraConfig>& camera_table();
 
 // Robot pose in the world frame.
 struct Pose2D {

@@ -34,7 +34,7 @@ enum class RenderStatus {
 class Renderer {
  public:
   // Precomputes the camera rays and rasterises the world's ground (a few ms to ~100 ms for a
-  // 40 m x 40 m park at 2 cm). Throws CameraConfigError for an invalid camera.
+  // 40 m x 40 m park at 2 cm). Throws ConfigError for an invalid camera.
   Renderer(World world, const CameraConfig& camera, std::uint64_t seed = 1);
 
   // Renders the view from robot `pose` at simulated time `time_s` into `bgr` (CV_8UC3, camera

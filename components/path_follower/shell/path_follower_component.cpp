@@ -1,0 +1,137 @@
+// path_follower: segmentation-based path following (thesis Ch. 4) as a component. Subscribes
+// camera images, runs the middleware-free PathDetector on the newest frame, publishes the
+// velocity command, the detection and (only while someone subscribes) the Fig. 4.5 overlay.
+#include <memory>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+#include "exabot/executor/component.hpp"
+#include "exabot/image_conversion/image_conversion.hpp"
+#include "exabot/path_follower/path_detector.hpp"
+
+namespace exabot::path_follower {
+
+namespace {
+
+// The shell's own parameters (not the detector's): speeds of a normalised command and the
+// smallest frame accepted.
+struct ShellConfig {
+  double max_linear_m_s = 0.3;
+  double max_angular_rad_s = 0.8;
+  int min_width_px = 64;
+};
+
+const config::ParamTable<ShellConfig>& shell_table() {
+  static const auto table =
+      config::ParamTable<ShellConfig>()
+          .add("max_linear_m_s", [](auto& c) -> auto& { return c.max_linear_m_s; },
+               {"m/s", "linear speed for a normalised command of 1", 0.0, 1.3})
+          .add("max_angular_rad_s", [](auto& c) -> auto& { return c.max_angular_rad_s; },
+               {"rad/s", "angular speed for a normalised command of 1", 0.0, 6.0})
+          .add("min_width_px", [](auto& c) -> auto& { return c.min_width_px; },
+               {"px", "smaller frames are rejected", 16, 8192});
+  return table;
+}
+
+}  // namespace
+
+class PathFollower : public Component {
+ public:
+  explicit PathFollower(Context& ctx) : ctx_(ctx) {
+    // Every core field is a parameter, keyed by its field path (path_follower_table(), core
+    // config.cpp); declare_table validates the whole config and names the key of a bad value.
+    config_ = ctx.declare_table(path_follower_table());
+    shell_ = ctx.declare_table(shell_table());
+    detector_ = std::make_unique<PathDetector>(config_);
+    cmd_pub_ = ctx.create_publisher<geometry_msgs::msg::Twist>("cmd_vel");
+    detection_pub_ = ctx.create_publisher<exabot_msgs::msg::PathDetection>("~/detection");
+    debug_pub_ = ctx.create_publisher<sensor_msgs::msg::Image>("~/debug_image", QoS::camera());
+    image_sub_ = ctx.create_subscription<sensor_msgs::msg::Image>(
+        "image_raw", QoS::camera(), [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { on_image(*m); });
+  }
+
+  void stop() override { cmd_pub_->publish(geometry_msgs::msg::Twist{}); }
+
+ private:
+  // Returns an empty string when the frame can be processed; `bgr_` then holds it.
+  std::string to_bgr(const sensor_msgs::msg::Image& m) {
+    if (static_cast<int>(m.width()) < shell_.min_width_px || m.height() < 16) {
+      return "frame " + std::to_string(m.width()) + "x" + std::to_string(m.height()) + " is smaller than " +
+             std::to_string(shell_.min_width_px) + "x16";
+    }
+    return image_conversion::to_mat(m, image_conversion::Target::Bgr, bgr_);
+  }
+
+  void on_image(const sensor_msgs::msg::Image& m) {
+    exabot_msgs::msg::PathDetection det;
+    det.header(m.header());
+    det.image_width(m.width());
+    det.image_height(m.height());
+    geometry_msgs::msg::Twist cmd;
+    std::string bad = to_bgr(m);
+    if (!bad.empty()) {
+      // One clear error per kind of bad frame, not one per frame; the frame is skipped.
+      ctx_.logger().once(LogLevel::Error, bad, "frame skipped: " + bad);
+      det.found(false);
+      det.status("bad_frame: " + bad);
+      detection_pub_->publish(det);
+      cmd_pub_->publish(cmd);
+      return;
+    }
+    detector_->process(bgr_, result_);
+    det.found(result_.found);
+    det.status(result_.found ? "ok" : std::string("no_path") + (result_.message.empty() ? "" : ": " + result_.message));
+    det.horizon_row(result_.horizon_row);
+    for (const auto& p : result_.contour) {
+      det.contour_x().push_back(p.x);
+      det.contour_y().push_back(p.y);
+    }
+    for (const auto& p : result_.middle_points) {
+      det.middle_x().push_back(p.x);
+      det.middle_y().push_back(p.y);
+    }
+    det.confidence(static_cast<float>(result_.confidence));
+    if (result_.found) {
+      det.linear_cmd(static_cast<float>(result_.linear));
+      det.angular_cmd(static_cast<float>(result_.angular));
+      cmd.linear().x(result_.linear * shell_.max_linear_m_s);
+      cmd.angular().z(result_.angular * shell_.max_angular_rad_s);
+    } else if (!was_lost_) {
+      ctx_.logger().warn("no path found: stopping (" + result_.message + ")");
+    }
+    if (result_.found && was_lost_) ctx_.logger().info("path found again");
+    was_lost_ = !result_.found;
+    for (std::size_t i = 0; i < kStepNames.size(); ++i) {
+      det.step_names().push_back(kStepNames[i]);
+      det.step_ms().push_back(static_cast<float>(result_.timings_ms[i]));
+    }
+    cmd_pub_->publish(cmd);
+    detection_pub_->publish(std::move(det));
+    if (debug_pub_->subscription_count() > 0) publish_debug(m);
+  }
+
+  void publish_debug(const sensor_msgs::msg::Image& src) {
+    cv::Mat overlay = draw_debug(bgr_, result_);
+    auto img = std::make_shared<sensor_msgs::msg::Image>();
+    img->header(src.header());
+    image_conversion::from_mat(overlay, "bgr8", *img);
+    debug_pub_->publish(std::shared_ptr<const sensor_msgs::msg::Image>(img));
+  }
+
+  Context& ctx_;
+  PathFollowerConfig config_;
+  ShellConfig shell_;
+  std::unique_ptr<PathDetector> detector_;
+  PathResult result_;
+  cv::Mat bgr_;
+  bool was_lost_ = false;
+  Publisher<geometry_msgs::msg::Twist>::SharedPtr cmd_pub_;
+  Publisher<exabot_msgs::msg::PathDetection>::SharedPtr detection_pub_;
+  Publisher<sensor_msgs::msg::Image>::SharedPtr debug_pub_;
+  Subscription<sensor_msgs::msg::Image>::SharedPtr image_sub_;
+};
+
+}  // namespace exabot::path_follower
+
+EXABOT_REGISTER_COMPONENT(exabot::path_follower::PathFollower)

@@ -1,0 +1,175 @@
+// teleop: turn-move teleoperation for teaching by a person (thesis 5.3.3): the robot either
+// drives straight or turns in place; starting to drive starts a landmark segment, stopping or
+// turning ends it (teach_replay::TurnMoveTeleop holds that logic).
+//
+// Inputs: the keyboard of the terminal the executor runs in (raw termios on stdin when it is a
+// TTY and `keyboard` is true), and `teleop/key` (std_msgs/String words, for scripts).
+// Outputs: `teleop/cmd_vel` (geometry_msgs/Twist, at publish_rate_hz while moving, one zero
+// command when stopping, so that cmd_mux hands control back after its timeout) and
+// `/teach/command` (exabot_msgs/TeachCommand).
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <thread>
+
+#include "exabot/executor/component.hpp"
+#include "exabot/teach_replay/teleop.hpp"
+
+namespace exabot::teleop {
+
+namespace {
+namespace TC = exabot_msgs::msg::TeachCommand_Constants;
+
+// Words and keys beyond the motion inputs of TurnMoveTeleop: explicit teach commands.
+std::optional<uint8_t> command_from_word(const std::string& w) {
+  if (w == "start_segment") return TC::START_SEGMENT;
+  if (w == "end_segment") return TC::END_SEGMENT;
+  if (w == "save" || w == "save_map") return TC::SAVE_MAP;
+  if (w == "start_replay") return TC::START_REPLAY;
+  if (w == "stop_all") return TC::STOP;
+  return std::nullopt;
+}
+std::optional<uint8_t> command_from_key(char key) {
+  switch (key) {
+    case 'b': return TC::START_SEGMENT;
+    case 'e': return TC::END_SEGMENT;
+    case 'm': return TC::SAVE_MAP;
+    default: return std::nullopt;
+  }
+}
+}  // namespace
+
+class Teleop : public Component {
+ public:
+  explicit Teleop(Context& ctx) : ctx_(ctx) {
+    keyboard_ = ctx.declare<bool>("keyboard", true, {"", "read keys from the terminal (stdin) when it is a TTY"});
+    const teach_replay::TeleopConfig c = ctx.declare_table(teach_replay::teleop_table());
+    teach_commands_ = ctx.declare<bool>("teach_commands", true,
+        {"", "publish START/END_SEGMENT on /teach/command when driving starts/stops (turn-move teaching)"});
+    map_path_ = ctx.declare<std::string>(
+        "map_path", "", ParamInfo("", "argument of SAVE_MAP (empty: the mapper's own map_path)").names(PathRole::kOutput));
+    rate_hz_ = ctx.declare<double>("publish_rate_hz", 10.0, {"Hz", "repeat rate of the command while moving", 1.0, 200.0});
+    logic_ = std::make_unique<teach_replay::TurnMoveTeleop>(c);  // valid: declare_table checked it
+    cmd_pub_ = ctx.create_publisher<geometry_msgs::msg::Twist>("teleop/cmd_vel");
+    teach_pub_ = ctx.create_publisher<exabot_msgs::msg::TeachCommand>("/teach/command");
+    key_sub_ = ctx.create_subscription<std_msgs::msg::String>(
+        "teleop/key", QoS::default_profile(), [this](std::shared_ptr<const std_msgs::msg::String> m) { on_word(m->data()); });
+    timer_ = ctx.create_wall_timer(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_)), [this] { tick(); });
+  }
+
+  void start() override {
+    if (!keyboard_) return;
+    if (::isatty(STDIN_FILENO) == 0) {
+      ctx_.logger().info("stdin is not a terminal: keyboard off, listening on " + key_sub_->topic() + " only");
+      return;
+    }
+    if (::tcgetattr(STDIN_FILENO, &saved_termios_) == 0) {
+      termios raw = saved_termios_;
+      raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));  // ISIG kept: Ctrl-C still stops the executor
+      raw.c_cc[VMIN] = 1;
+      raw.c_cc[VTIME] = 0;
+      if (::tcsetattr(STDIN_FILENO, TCSANOW, &raw) == 0) termios_changed_ = true;
+    }
+    running_ = true;
+    reader_ = std::thread([this] { read_keys(); });
+    ctx_.logger().info("keys: w forward, a/d turn, s or space stop, +/- speed, b/e start/end segment, m save map");
+  }
+
+  void stop() override {
+    running_ = false;
+    if (reader_.joinable()) reader_.join();
+    if (termios_changed_) ::tcsetattr(STDIN_FILENO, TCSANOW, &saved_termios_);
+    termios_changed_ = false;
+    publish_twist(0.0, 0.0);
+  }
+
+ private:
+  double now_s() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
+
+  // Keyboard thread: reads bytes and hands them to the executor strand.
+  void read_keys() {
+    while (running_) {
+      pollfd p{STDIN_FILENO, POLLIN, 0};
+      if (::poll(&p, 1, 100) <= 0 || (p.revents & POLLIN) == 0) continue;
+      char key = 0;
+      if (::read(STDIN_FILENO, &key, 1) != 1) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));  // EOF: keep the topic working
+        continue;
+      }
+      ctx_.post([this, key] { on_key(key); });
+    }
+  }
+
+  void on_key(char key) {
+    if (auto input = teach_replay::teleop_input_from_key(key)) {
+      apply(logic_->handle(*input, now_s()));
+    } else if (auto cmd = command_from_key(key)) {
+      publish_teach(*cmd);
+    }
+  }
+
+  void on_word(const std::string& word) {
+    if (auto input = teach_replay::teleop_input_from_word(word.c_str())) {
+      apply(logic_->handle(*input, now_s()));
+    } else if (auto cmd = command_from_word(word)) {
+      publish_teach(*cmd);
+    } else {
+      ctx_.logger().warn("unknown word '" + word + "' on " + key_sub_->topic());
+    }
+  }
+
+  void tick() {
+    const auto out = logic_->tick(now_s());
+    if (out.motion != teach_replay::TeleopMotion::kStopped || last_motion_ != out.motion) apply(out);
+  }
+
+  void apply(const teach_replay::TeleopOutput& out) {
+    if (out.teach && teach_commands_) {
+      publish_teach(*out.teach == teach_replay::TeachCommand::kStartSegment ? TC::START_SEGMENT : TC::END_SEGMENT);
+    }
+    // While stopped, a command is sent once (on the transition or on an explicit "stop").
+    publish_twist(out.linear_mps, out.angular_radps);
+    last_motion_ = out.motion;
+  }
+
+  void publish_teach(uint8_t command) {
+    exabot_msgs::msg::TeachCommand c;
+    c.header().stamp(ctx_.now().to_msg());
+    c.command(command);
+    if (command == TC::SAVE_MAP) c.argument(map_path_);
+    teach_pub_->publish(std::move(c));
+  }
+
+  void publish_twist(double linear_mps, double angular_radps) {
+    geometry_msgs::msg::Twist t;
+    t.linear().x(linear_mps);
+    t.angular().z(angular_radps);
+    cmd_pub_->publish(std::move(t));
+  }
+
+  Context& ctx_;
+  bool keyboard_ = true, teach_commands_ = true;
+  std::string map_path_;
+  double rate_hz_ = 10.0;
+  std::unique_ptr<teach_replay::TurnMoveTeleop> logic_;
+  Publisher<geometry_msgs::msg::Twist>::SharedPtr cmd_pub_;
+  Publisher<exabot_msgs::msg::TeachCommand>::SharedPtr teach_pub_;
+  Subscription<std_msgs::msg::String>::SharedPtr key_sub_;
+  Timer::SharedPtr timer_;
+  teach_replay::TeleopMotion last_motion_ = teach_replay::TeleopMotion::kStopped;
+  std::atomic<bool> running_{false};
+  std::thread reader_;
+  termios saved_termios_{};
+  bool termios_changed_ = false;
+};
+
+}  // namespace exabot::teleop
+
+EXABOT_REGISTER_COMPONENT(exabot::teleop::Teleop)

@@ -1,0 +1,13 @@
+# The shipped compositions (params/) as a user runs them.
+# test_params_drive_model: replay.yaml's min_turn_speed_radps against robot_io's wheel model.
+exabot_add_gtest(test_params_drive_model SOURCES test_drive_model.cpp
+  LIBS exabot_runtime exabot_robot_drive exabot_teach_replay TIMEOUT 30)
+# test_walkthrough: the top README's "Teach and replay in the simulator", command for command
+# (exabot_executor processes, keys through a pseudo-terminal, realtime simulator: about 70 s).
+# sim_park.yaml's fixed UDP port 17654: never two at once.
+exabot_add_gtest(test_walkthrough SOURCES test_walkthrough.cpp LIBS exabot_runtime TIMEOUT 300 LABELS walkthrough)
+target_compile_definitions(test_walkthrough PRIVATE EXABOT_EXECUTOR="$<TARGET_FILE:exabot_executor>")
+target_link_libraries(test_walkthrough PRIVATE util)
+add_dependencies(test_walkthrough exabot_executor exabot_simulator_component exabot_robot_io_component
+  exabot_teleop_component exabot_cmd_mux_component exabot_landmark_mapper_component exabot_landmark_navigator_component)
+set_tests_properties(test_walkthrough PROPERTIES RESOURCE_LOCK exabot_sim_park_port)
