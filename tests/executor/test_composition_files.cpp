@@ -33,16 +33,6 @@ std::string component(const std::string& name, const std::string& cls, const std
          ", class: exabot::testing::" + cls + "}\n    parameters: {" + params + "}\n";
 }
 
-// Runs the rest of a test in `dir` and goes back to the previous working directory at the end.
-class WorkingDirectory {
- public:
-  explicit WorkingDirectory(const fs::path& dir) : previous_(fs::current_path()) { fs::current_path(dir); }
-  ~WorkingDirectory() { fs::current_path(previous_); }
-
- private:
-  fs::path previous_;
-};
-
 class CompositionFilesTest : public ::testing::Test {
  protected:
   void SetUp() override { exabot::testing::claim_domain(); }
@@ -137,7 +127,7 @@ TEST_F(CompositionFilesTest, GivenRelativePaths_ThenEachResolvesAgainstTheFileTh
   const fs::path file = write(dir / "sub" / "comp.yaml",
                               "profiles: [p]\ncomponents:\n" +
                                   component("paths", "PathProbe", "input_dir: ../data, device: ttyUSB0, source: '0'"));
-  WorkingDirectory in(cwd);
+  exabot::testing::WorkingDirectory in(cwd);
   CompositionSpec spec = load_composition_file(fs::relative(file, cwd).string());
   apply_set_override(spec, "paths.output=out/result.json");
   Executor ex(spec);

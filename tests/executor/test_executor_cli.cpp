@@ -130,23 +130,13 @@ std::string paths_composition(const fs::path& dir, const std::string& params, co
   return file.string();
 }
 
-// The working directory of this process (and so of the children it starts) for one scope.
-class WorkingDirectory {
- public:
-  explicit WorkingDirectory(const fs::path& dir) : previous_(fs::current_path()) { fs::current_path(dir); }
-  ~WorkingDirectory() { fs::current_path(previous_); }
-
- private:
-  fs::path previous_;
-};
-
 TEST(ExecutorCli, GivenCheckFromAnotherFolder_ThenRelativePathsResolveAgainstTheFile) {
   // GIVEN a composition whose folder has data/ and frames.txt beside it, checked from /
   const fs::path dir = fs::path(exabot::testing::temp_dir()) / "cli_relative" / "params";
   fs::create_directories(dir / "data");
   std::ofstream(dir / "frames.txt") << "x";
   const std::string file = paths_composition(dir, "input_dir: data, input_file: ./frames.txt, output: out.json");
-  WorkingDirectory root("/");
+  exabot::testing::WorkingDirectory root("/");
   Child c = Child::spawn({EXABOT_EXECUTOR, file, "--check", "--describe"});
   // THEN it passes, and --describe shows the resolved paths
   EXPECT_EQ(c.wait(), 0) << c.err();

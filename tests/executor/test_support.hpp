@@ -17,6 +17,21 @@
 
 namespace exabot::testing {
 
+// The working directory of this process (and so of the children it starts) for one scope: the
+// previous one is restored at the end.
+class WorkingDirectory {
+ public:
+  explicit WorkingDirectory(const std::filesystem::path& dir) : previous_(std::filesystem::current_path()) {
+    std::filesystem::current_path(dir);
+  }
+  ~WorkingDirectory() { std::filesystem::current_path(previous_); }
+  WorkingDirectory(const WorkingDirectory&) = delete;
+  WorkingDirectory& operator=(const WorkingDirectory&) = delete;
+
+ private:
+  std::filesystem::path previous_;
+};
+
 inline std::string temp_dir() {
   static std::string dir = [] {
     char tmpl[] = "/tmp/exabot_test_XXXXXX";

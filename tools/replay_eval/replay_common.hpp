@@ -5,22 +5,19 @@
 
 #include <filesystem>
 #include <map>
-#include <memory>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include "exabot/cli/errors.hpp"
 #include "exabot/executor/atomic_file.hpp"
-#include "exabot/teach_replay/replayer.hpp"
+#include "exabot/features/frame_pipeline.hpp"
+#include "exabot/teach_replay/config.hpp"
 
 namespace exabot::replay_eval {
 
-// A command-line or input problem; main() prints it and exits with status 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// The tools' one usage error (exit status 2): exabot/cli/errors.hpp.
+using UsageError = exabot::cli::UsageError;
 
 // Sorted *.jpg / *.png files of a folder; throws UsageError naming the folder if none.
 std::vector<std::filesystem::path> list_frames(const std::filesystem::path& dir);
@@ -33,6 +30,41 @@ std::vector<cv::Point2f> read_displacements(const std::filesystem::path& file);
 // Throws UsageError naming the file for a missing file, bad YAML or a non-scalar value.
 using ProfileSection = std::map<std::string, std::string>;
 std::map<std::string, ProfileSection> load_profile(const std::filesystem::path& file);
+
+// The file of `--profile NAME`: NAME itself when it ends in .yaml, else
+// <source>/params/profiles/NAME.yaml.
+std::filesystem::path profile_file(const std::string& name);
+
+// What one evaluation runs: the feature pipeline (the same for teach and replay: a map is
+// replayed with the features it was taught with), the landmark_mapper's teach configuration and
+// the landmark_navigator's configuration (its replay part is what the tools use).
+struct Settings {
+  features::FramePipelineConfig pipeline;
+  teach_replay::TeachConfig teach;
+  teach_replay::NavigatorConfig navigator;
+};
+
+// Sets one landmark_navigator parameter (KEY = the component's parameter key, VALUE as text):
+// the feature-input keys (detector, extractor, extractor2, max_features, clahe_clip, clahe_tiles)
+// and the navigator's. Throws exabot::config::ConfigError(key, reason) for an unknown key or a
+// bad value; cross-field rules are checked by validate_settings().
+void set_navigator_parameter(Settings& s, const std::string& key, const std::string& value);
+// The same for a landmark_mapper parameter (feature-input keys and the teach keys).
+void set_mapper_parameter(Settings& s, const std::string& key, const std::string& value);
+
+// The settings of a profile file: every key of landmark_navigator through
+// set_navigator_parameter, every key of landmark_mapper through set_mapper_parameter (on a copy:
+// its feature input must equal the navigator's). Throws UsageError naming the file and the key
+// ("profile 'F': landmark_navigator.KEY: reason") for an unknown key, a bad value, a missing
+// section or feature inputs that differ.
+Settings load_settings(const std::filesystem::path& file);
+
+// `--set KEY=VALUE` (after the profile, in order): set_navigator_parameter, a problem thrown as
+// UsageError "--set KEY: reason".
+void apply_assignments(Settings& s, const std::vector<std::string>& assignments);
+
+// Every rule of the cores over the settings; throws UsageError ("KEY: reason").
+void validate_settings(const Settings& s);
 
 // Writes text to path atomically (temp file, fsync, rename, fsync dir); throws
 // std::runtime_error naming the file.

@@ -38,16 +38,24 @@ FramePipeline::~FramePipeline() = default;
 FramePipeline::FramePipeline(FramePipeline&&) noexcept = default;
 FramePipeline& FramePipeline::operator=(FramePipeline&&) noexcept = default;
 
-void FramePipeline::process(const cv::Mat& image) {
+const cv::Mat& FramePipeline::preprocess(const cv::Mat& image, cv::Mat& gray, cv::Mat& equalized) const {
+  const cv::Mat* out = &image;
   if (image.channels() == 3) {
-    cv::cvtColor(image, gray_, cv::COLOR_BGR2GRAY);
-  } else {
-    gray_ = image;
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+    out = &gray;
   }
-  preprocessed_ = &gray_;
   if (clahe_) {
-    clahe_->apply(gray_, equalized_);
-    preprocessed_ = &equalized_;
+    clahe_->apply(*out, equalized);
+    out = &equalized;
+  }
+  return *out;
+}
+
+void FramePipeline::process(const cv::Mat& image) {
+  preprocessed_ = &preprocess(image, gray_, equalized_);
+  if (preprocessed_ == &image) {  // a grey image without CLAHE: used as it is (no copy), held by
+    gray_ = image;                // gray_ so that preprocessed() stays valid after the call
+    preprocessed_ = &gray_;
   }
   // One detection for every channel: the keypoints do not depend on the descriptor.
   detector_->detect(*preprocessed_, detected_, config_.max_features);
@@ -55,6 +63,17 @@ void FramePipeline::process(const cv::Mat& image) {
     channels_[c].keypoints.assign(detected_.begin(), detected_.end());
     extractors_[c]->compute(*preprocessed_, channels_[c].keypoints, channels_[c].descriptors);
   }
+}
+
+void FramePipeline::detect(const cv::Mat& image, FrameDetection& out) {
+  cv::Mat gray, equalized;  // fresh buffers: out.image must not share the pipeline's scratch
+  out.image = preprocess(image, gray, equalized);
+  detector_->detect(out.image, out.keypoints, config_.max_features);
+}
+
+void FramePipeline::describe(const FrameDetection& detection, Extractor& extractor, ChannelFeatures& out) {
+  out.keypoints.assign(detection.keypoints.begin(), detection.keypoints.end());
+  extractor.compute(detection.image, out.keypoints, out.descriptors);
 }
 
 std::string FramePipeline::channel_name(std::size_t channel) const {

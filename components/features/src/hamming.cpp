@@ -47,15 +47,22 @@ struct QueryAny {
   std::size_t bytes_;
 };
 
-template <typename Q>
+// The one row-by-row best-two scan: every non-excluded row's distance d is offered to
+// on_distance(i, d) (best_two_tracking keeps per-row minima with it) and folded into the
+// nearest / second pair (ties keep the first index).
+struct NoVisit {
+  void operator()(std::size_t, int) const {}
+};
+template <typename Q, typename OnDistance = NoVisit>
 inline BestTwo scan(const Q& q, const std::uint8_t* rows, std::size_t n, const std::uint8_t* excluded,
-                    std::size_t bytes) {
+                    std::size_t bytes, OnDistance on_distance = {}) {
   int best = no_distance(bytes);
   int second = best;
   int best_index = -1;
   for (std::size_t i = 0; i < n; ++i) {
     if (excluded != nullptr && excluded[i] != 0) continue;
     const int d = q.distance(rows + i * bytes);
+    on_distance(i, d);
     if (d < second) {
       if (d < best) {
         second = best;
@@ -235,27 +242,12 @@ BestTwo best_two(const std::uint8_t* query, const std::uint8_t* rows, std::size_
 EXABOT_POPCNT_CLONES BestTwo best_two_tracking(const std::uint8_t* query, const std::uint8_t* rows, std::size_t n,
                                                std::uint16_t* row_best_distance, std::uint32_t* row_best_query,
                                                std::uint32_t query_id) {
-  int best = no_distance(kBinaryDescriptorBytes);
-  int second = best;
-  int best_index = -1;
-  const Query32 q(query);
-  for (std::size_t i = 0; i < n; ++i) {
-    const int d = q.distance(rows + i * kBinaryDescriptorBytes);
+  return scan(Query32(query), rows, n, nullptr, kBinaryDescriptorBytes, [&](std::size_t i, int d) {
     if (d < row_best_distance[i]) {
       row_best_distance[i] = static_cast<std::uint16_t>(d);
       row_best_query[i] = query_id;
     }
-    if (d < second) {
-      if (d < best) {
-        second = best;
-        best = d;
-        best_index = static_cast<int>(i);
-      } else {
-        second = d;
-      }
-    }
-  }
-  return BestTwo{best_index, best, second};
+  });
 }
 
 }  // namespace exabot::features

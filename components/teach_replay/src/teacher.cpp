@@ -126,7 +126,7 @@ maps::LandmarkSegment SegmentTeacher::finish(double distance_m) {
 
 ChannelTeachers::ChannelTeachers(const TeachConfig& config, std::size_t channels) {
   if (channels < 1 || channels > kMaxChannels) {
-    throw ConfigError("channels: must be in [1, " + std::to_string(kMaxChannels) + "]");
+    throw ConfigError("channels", "must be in [1, " + std::to_string(kMaxChannels) + "]");
   }
   for (std::size_t c = 0; c < channels; ++c) teachers_.emplace_back(config);
 }

@@ -54,6 +54,38 @@ TEST(FramePipeline, GivenClaheThenTheChannelsSeeTheEqualisedImage) {
   EXPECT_EQ(cv::norm(expected, equalised.preprocessed(), cv::NORM_INF), 0.0);
 }
 
+TEST(FramePipeline, GivenAKeptDetectionThenDescribingItWithAnyExtractorEqualsProcess) {
+  // GIVEN a CLAHE pipeline and two frames detected one after the other (kept, as
+  // exabot_feature_eval keeps the detections of a whole data set)
+  const cv::Mat first = test::load_gray("0101");
+  const cv::Mat second = test::load_gray("0201");
+  FramePipelineConfig c;
+  c.clahe_clip = 4.0;
+  c.max_features = 800;
+  c.extractors = {"grief_vote"};
+  FramePipeline p(c);
+  FrameDetection d_first, d_second;
+  p.detect(first, d_first);
+  p.detect(second, d_second);
+  // WHEN the first detection is described with an extractor that is not one of the pipeline's
+  auto ext = make_extractor("grief_vote");
+  ChannelFeatures described;
+  FramePipeline::describe(d_first, *ext, described);
+  // THEN it equals process() of that frame: same keypoints, same descriptors (the second
+  // detection did not overwrite the first one's image)
+  p.process(first);
+  const ChannelFeatures& expected = p.channels()[0];
+  ASSERT_GT(expected.keypoints.size(), 100U);
+  ASSERT_EQ(described.keypoints.size(), expected.keypoints.size());
+  for (std::size_t i = 0; i < expected.keypoints.size(); ++i) ASSERT_EQ(described.keypoints[i].pt, expected.keypoints[i].pt);
+  EXPECT_EQ(cv::norm(described.descriptors, expected.descriptors, cv::NORM_HAMMING), 0.0);
+  EXPECT_EQ(cv::norm(d_first.image, p.preprocessed(), cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(d_first.image, d_second.image, cv::NORM_INF), 0.0);
+  // AND the detection keeps every keypoint (describing drops border ones from the channel only)
+  EXPECT_LE(d_first.keypoints.size(), 800U);
+  EXPECT_GE(d_first.keypoints.size(), described.keypoints.size());
+}
+
 TEST(FramePipeline, GivenInvalidSettingsThenConfigErrorNamesTheField) {
   auto fails = [](FramePipelineConfig c, const std::string& field) {
     try {

@@ -16,10 +16,7 @@
 //   answered (a message on `cmd_topic`) and robot_io forwarded it; after each telemetry packet
 //   it waits for robot_io's `odom_topic` message (and, with `lockstep_wait_cmd_after_odom`, for
 //   the controller's answer to it), so the controller sees the odometry of the frame it
-//   processes. How robot_io's forwarding is awaited depends on its clock:
-//   `lockstep_command_period_ms` 0: robot_io ticks on the wall clock; after the controller's
-//   answer time waits until two consecutive UDP command datagrams agree.
-//   `lockstep_command_period_ms` P > 0: robot_io ticks on the simulated clock every P ms
+//   processes. robot_io ticks on the simulated clock every `lockstep_command_period_ms` P ms
 //   (use_sim_time, command_rate_hz = 1000 / P); time waits at every tick instant for that
 //   tick's datagram and applies it, so commands reach the emulator at the same simulated
 //   instants on every run. With use_sim_time, every /clock value is awaited until the
@@ -60,9 +57,6 @@ namespace exabot::sim {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// Most robot_io datagrams read while waiting for two consecutive ones to agree (lock-step).
-constexpr int kMaxConfirmDatagrams = 8;
-
 builtin_interfaces::msg::Time stamp_of(std::int64_t ns) { return Time{ns}.to_msg(); }
 
 }  // namespace
@@ -83,8 +77,6 @@ class Simulator : public Component {
         "mode", "lockstep", ParamInfo("", "lockstep: wait for the controller; realtime: free-running").one_of({"lockstep", "realtime"}));
     lockstep_timeout_ms_ = ctx.declare<double>("lockstep_timeout_ms", 100.0,
                                                {"ms", "wall time a lock-step gate waits before advancing anyway", 1, 10000});
-    wait_udp_ = ctx.declare<bool>("lockstep_wait_udp", true,
-                                  {"", "lock-step: after cmd_vel, also wait until two robot_io UDP commands agree"});
     wait_odom_ = ctx.declare<bool>("lockstep_wait_odom", true,
                                    {"", "lock-step: after each telemetry packet, wait for robot_io's odometry"});
     wait_cmd_after_odom_ = ctx.declare<bool>(
@@ -92,10 +84,11 @@ class Simulator : public Component {
         {"", "lock-step: after robot_io's odometry, also wait for a message on cmd_topic (controllers that answer "
              "every /odom, e.g. landmark_navigator)"});
     command_period_ms_ = ctx.declare<double>(
-        "lockstep_command_period_ms", 0.0,
-        {"ms", "lock-step: robot_io's command period on the simulated clock (use_sim_time; 1000 / command_rate_hz), "
-               "awaited at every tick; 0 = robot_io ticks on the wall clock (two agreeing datagrams after each answer)",
-         0.0, 1000.0});
+        "lockstep_command_period_ms", 10.0,
+        ParamInfo("ms", "lock-step: robot_io's command period on the simulated clock (use_sim_time; "
+                        "1000 / command_rate_hz), awaited at every tick")
+            .above(0.0)
+            .at_most(1000.0));
     time_scale_ = ctx.declare<double>("time_scale", 1.0, {"", "realtime mode: simulated seconds per wall second", 0.01, 100});
     max_sim_time_s_ = ctx.declare<double>("max_sim_time_s", 0.0,
                                           {"s", "request shutdown (exit code 3) at this simulated time; 0 = never", 0, 1e7});
@@ -160,7 +153,7 @@ class Simulator : public Component {
     emulator_.emplace(emulator_config_);
     // One robot_io tick per PID period at most: a context-clock timer fires once per /clock
     // sample, however many of its periods the sample crossed.
-    if (command_period_ms_ > 0 && command_period_ms_ * 1e-3 < emulator_->period_s()) {
+    if (mode_ == "lockstep" && command_period_ms_ * 1e-3 < emulator_->period_s()) {
       throw ComponentError("component '" + ctx_.name() + "': parameter 'lockstep_command_period_ms'",
                            std::to_string(command_period_ms_) + " ms is shorter than the PID period of " +
                                std::to_string(emulator_->period_s() * 1e3) + " ms");
@@ -257,28 +250,7 @@ class Simulator : public Component {
         if (lockstep) {
           if (!wait_for(cmd_count_, cmds_before)) {
             if (running_.load()) ++timeouts_cmd_;
-          } else if (wait_udp_ && command_period_ms_ <= 0) {
-            // Older datagrams are applied now (the newest wins anyway); then the one robot_io
-            // sends after it saw this cmd_vel.
-            udp_->poll(*emulator_);
-            // robot_io ticks on the wall clock: its first datagram after this cmd_vel may
-            // still carry the old command (a tick racing its cmd_vel callback) or a partly
-            // applied one (its acceleration limiter integrates wall time, and ticks bunch on
-            // a loaded machine). Accept the wheel targets once two consecutive datagrams
-            // agree (at least two datagrams), so the applied command does not depend on wall
-            // timing.
-            auto previous = targets();
-            for (int received = 0; received < kMaxConfirmDatagrams; ++received) {
-              if (!await_datagram()) {
-                ++timeouts_udp_;
-                break;
-              }
-              const auto now = targets();
-              if (received >= 1 && now == previous) break;
-              previous = now;
-            }
           }
-          if (command_period_ms_ <= 0) udp_->poll(*emulator_);
         }
       }
       if (!lockstep) udp_->poll(*emulator_);
@@ -287,15 +259,13 @@ class Simulator : public Component {
       publish_clock(schedule.time_ns(step));
       if (lockstep) {
         await_clock(schedule.time_ns(step));
-        if (command_period_ms_ > 0) {
-          // robot_io's context-clock timer fires once when /clock reaches a multiple of its
-          // period (its periods count from simulated time 0); its datagram is applied before
-          // this step's telemetry, so robot_io's tick never races its telemetry handling.
-          const auto period_ns = static_cast<std::int64_t>(std::llround(command_period_ms_ * 1e6));
-          if (schedule.time_ns(step) / period_ns > schedule.time_ns(step - 1) / period_ns && !await_datagram() &&
-              running_.load()) {
-            ++timeouts_udp_;
-          }
+        // robot_io's context-clock timer fires once when /clock reaches a multiple of its
+        // period (its periods count from simulated time 0); its datagram is applied before
+        // this step's telemetry, so robot_io's tick never races its telemetry handling.
+        const auto period_ns = static_cast<std::int64_t>(std::llround(command_period_ms_ * 1e6));
+        if (schedule.time_ns(step) / period_ns > schedule.time_ns(step - 1) / period_ns && !await_datagram() &&
+            running_.load()) {
+          ++timeouts_udp_;
         }
       }
       if (telemetry_due) {
@@ -335,7 +305,6 @@ class Simulator : public Component {
     }
   }
 
-  std::pair<int, int> targets() const { return {emulator_->motor(0).target(), emulator_->motor(1).target()}; }
 
   // Waits (wall time) for the next UDP datagram and applies it; false on timeout.
   bool await_datagram() {
@@ -427,8 +396,8 @@ class Simulator : public Component {
   bool kicked_off_ = false;
   Timer::SharedPtr kickoff_timer_;
   double fps_ = 30, lockstep_timeout_ms_ = 100, time_scale_ = 1, max_sim_time_s_ = 0;
-  bool wait_udp_ = true, wait_odom_ = true, wait_cmd_after_odom_ = false;
-  double command_period_ms_ = 0;
+  bool wait_odom_ = true, wait_cmd_after_odom_ = false;
+  double command_period_ms_ = 10.0;
   std::uint64_t render_seed_ = 1;
   int port_ = 7654;
   bool start_from_world_ = true;

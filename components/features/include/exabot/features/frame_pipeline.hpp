@@ -34,6 +34,14 @@ struct ChannelFeatures {
   cv::Mat descriptors;
 };
 
+// One frame's detection, kept by a tool that describes it later, possibly several times with
+// extractors of its own (exabot_feature_eval votes one detection with a GRIEF pair set evolved
+// per fold; exabot_train_grief describes it with the set it evolved).
+struct FrameDetection {
+  cv::Mat image;                        // the preprocessed grey image the keypoints are on
+  std::vector<cv::KeyPoint> keypoints;  // at most max_features, strongest first
+};
+
 // Applies CLAHE (clip > 0) or copies the reference (clip 0). The same operation as the pipeline
 // (for tools that preprocess whole data sets once).
 void apply_clahe(const cv::Mat& gray, cv::Mat& out, double clip, int tiles);
@@ -50,6 +58,14 @@ class FramePipeline {
   // channel's extractor cannot describe is dropped from that channel only. Scratch buffers are
   // kept, so the per-frame path does not allocate once warmed up. Not thread-safe.
   void process(const cv::Mat& image);
+
+  // The same preprocessing and detection as process(), into `out` and without describing:
+  // out.image is the frame's own (never a buffer the pipeline reuses), so detections of many
+  // frames can be kept. Not thread-safe.
+  void detect(const cv::Mat& image, FrameDetection& out);
+  // The description step of process() for any extractor: out.keypoints = the detection's
+  // keypoints less those `extractor` cannot describe, out.descriptors one row each.
+  static void describe(const FrameDetection& detection, Extractor& extractor, ChannelFeatures& out);
 
   const std::vector<ChannelFeatures>& channels() const { return channels_; }
   std::vector<ChannelFeatures>& channels() { return channels_; }
@@ -68,6 +84,9 @@ class FramePipeline {
   std::unique_ptr<Detector> detector_;
   std::vector<std::unique_ptr<Extractor>> extractors_;
   cv::Ptr<cv::CLAHE> clahe_;
+  // Grey conversion and CLAHE of `image`; returns the image to detect on (`image` itself,
+  // gray or equalized).
+  const cv::Mat& preprocess(const cv::Mat& image, cv::Mat& gray, cv::Mat& equalized) const;
   cv::Mat gray_, equalized_;
   const cv::Mat* preprocessed_ = &gray_;
   std::vector<cv::KeyPoint> detected_;

@@ -1,17 +1,18 @@
 #pragma once
-// Parameters of the teach and replay cores. Every field: default, unit, valid range.
-// validate() throws ConfigError naming the field and the reason (never clamps).
+// Parameters of the teach and replay cores. The one declaration of every field (key = the field
+// name, type, default = the initialiser below, range, unit, description) is its table:
+// teach_table(), replay_table(), navigator_table() (config.cpp). From the tables come validate()
+// (throws ConfigError naming the key and the reason; never clamps), the landmark_mapper /
+// landmark_navigator parameters (same keys), the tools' --set / --profile and the README tables.
 
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "exabot/config/param_table.hpp"
+
 namespace exabot::teach_replay {
 
-class ConfigError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
+using ConfigError = exabot::config::ConfigError;
 
 // Algorithm 4 (learn one segment).
 struct TeachConfig {
@@ -25,7 +26,7 @@ struct TeachConfig {
   bool track_landmarks = true;
   double keyframe_spacing_m = 0.0;  // frames nearer than this (odometry) to the last processed
                                     // frame are skipped (status kSkipped); [0, 100]; 0 = all
-  void validate() const;
+  void validate() const;  // teach_table().validate(*this)
 };
 
 // How much one landmark-feature pair counts in the histogram (our extension; kNone = thesis,
@@ -76,7 +77,7 @@ struct ReplayConfig {
   double frame_budget_ms = 0.0;        // per-frame matching budget; 0 = unlimited; [0, 10000].
                                        // Landmarks are processed by decreasing k (thesis 5.3.5)
   int deadline_check_interval = 16;    // landmarks between clock reads; [1, 4096]
-  void validate() const;
+  void validate() const;  // replay_table().validate(*this)
 };
 
 // The sequence of segments (thesis 5.3.4) and the steering law omega = c * mode.
@@ -98,7 +99,16 @@ struct NavigatorConfig {
   // validate() refuses a turn_gain_per_s whose smallest commanded turn (turn_gain_per_s x
   // turn_tolerance_rad) is below it, and a max_turn_speed_radps below it.
   double min_turn_speed_radps = 0.0;
-  void validate() const;
+  void validate() const;  // navigator_table().validate(*this)
 };
+
+// Keys: the field names ("ratio", "min_count_to_keep", ...), as the landmark_mapper declares them.
+const config::ParamTable<TeachConfig>& teach_table();
+// Keys: the field names ("ratio", "histogram_bins", "vote_weight", ...).
+const config::ParamTable<ReplayConfig>& replay_table();
+// replay_table() with no key prefix (the landmark_navigator's parameters are flat: "ratio",
+// "histogram_bins", ...), then the navigator's own fields ("forward_speed_mps", ...) and the
+// min_turn_speed_radps rules.
+const config::ParamTable<NavigatorConfig>& navigator_table();
 
 }  // namespace exabot::teach_replay
