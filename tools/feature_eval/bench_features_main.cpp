@@ -8,20 +8,30 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
+#include <stdexcept>
 #include <iostream>
 #include <string>
-#include <unistd.h>
 #include <vector>
-#include "exabot/executor/atomic_file.hpp"
+#include "exabot/cli/cli.hpp"
 
 namespace {
-const char* kUsage = R"(usage: exabot_bench_features [--image FILE] [--repeats N] [--json FILE]
-Times STAR+BRIEF (ours) and OpenCV ORB(1000) on one image, one thread; median of N runs.
-  --image FILE   default: EXABOT_SHARED_DIR/data/stromovka/images/0101.png
-  --repeats N    default 50
-  --json FILE    also write the JSON there (atomically)
-)";
+
+namespace cli = exabot::cli;
+
+struct Options {
+  std::string image = std::string(EXABOT_SHARED_DIR) + "/data/stromovka/images/0101.png";
+  int passes = 50;
+  std::string json;
+};
+
+void add_flags(cli::App& app, Options& o) {
+  auto& r = app.root();
+  r.add_option("--image", o.image, "grey image to time (default EXABOT_SHARED_DIR/data/stromovka/images/0101.png)")
+      ->type_name("FILE");
+  cli::add_passes_flag(r, o.passes, "timed runs per round; the median counts (default 50)");
+  cli::add_json_flag(r, o.json, "also write the JSON there (atomically)");
+  app.footer("Exit status: 0 measured, 1 failed (image unreadable, file error), 2 usage error.");
+}
 
 template <typename F>
 double median_ms(int repeats, F&& f) {
@@ -34,40 +44,13 @@ double median_ms(int repeats, F&& f) {
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
 }
-}  // namespace
 
-int main(int argc, char** argv) {
-  std::string image = std::string(EXABOT_SHARED_DIR) + "/data/stromovka/images/0101.png", json;
-  int repeats = 50;
-  for (int i = 1; i < argc; ++i) {
-    const std::string f = argv[i];
-    if (f == "--help" || f == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (i + 1 >= argc) {
-      std::cerr << "exabot_bench_features: " << f << ": unknown argument or missing value (see --help)\n";
-      return 2;
-    }
-    if (f == "--image") image = argv[++i];
-    else if (f == "--json") json = argv[++i];
-    else if (f == "--repeats") {
-      repeats = std::atoi(argv[++i]);
-      if (repeats < 1) {
-        std::cerr << "exabot_bench_features: --repeats must be >= 1\n";
-        return 2;
-      }
-    } else {
-      std::cerr << "exabot_bench_features: unknown argument '" << f << "'\n";
-      return 2;
-    }
-  }
+int run(const Options& o) {
+  const std::string& image = o.image;
+  const int repeats = o.passes;
   cv::setNumThreads(1);
   const cv::Mat gray = cv::imread(image, cv::IMREAD_GRAYSCALE);
-  if (gray.empty()) {
-    std::cerr << "exabot_bench_features: image '" << image << "' cannot be read\n";
-    return 1;
-  }
+  if (gray.empty()) throw std::runtime_error("image '" + image + "' cannot be read");
   auto det = exabot::features::make_detector("star");
   auto ext = exabot::features::make_extractor("brief");
   std::vector<cv::KeyPoint> kps;
@@ -88,21 +71,26 @@ int main(int argc, char** argv) {
     ours_ms = std::min(ours_ms, median_ms(repeats, ours));
     orb_ms = std::min(orb_ms, median_ms(repeats, theirs));
   }
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "{\"image\": \"%s\", \"width\": %d, \"height\": %d, \"threads\": 1,\n"
-                " \"star_brief\": {\"ms_per_image\": %.3f, \"features\": %d},\n"
-                " \"opencv_orb\": {\"ms_per_image\": %.3f, \"features\": %d},\n"
-                " \"ratio_to_orb\": %.3f}\n",
-                image.c_str(), gray.cols, gray.rows, ours_ms, desc.rows, orb_ms, odesc.rows, ours_ms / orb_ms);
-  std::cout << buf;
-  if (!json.empty()) {
-    try {
-      exabot::write_file_atomically(json, std::string_view(buf));
-    } catch (const exabot::FileWriteError& e) {
-      std::cerr << "exabot_bench_features: --json " << e.what() << "\n";
-      return 1;
-    }
-  }
+  cli::OrderedJson j;
+  j["image"] = image;
+  j["width"] = gray.cols;
+  j["height"] = gray.rows;
+  j["threads"] = 1;
+  j["star_brief"] = {{"ms_per_image", ours_ms}, {"features", desc.rows}};
+  j["opencv_orb"] = {{"ms_per_image", orb_ms}, {"features", odesc.rows}};
+  j["ratio_to_orb"] = ours_ms / orb_ms;
+  std::cout << cli::to_text(j);
+  if (!o.json.empty()) cli::write_json(o.json, j);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cli::App app("exabot_bench_features",
+               "Times STAR+BRIEF (ours) and OpenCV ORB(1000) on one image, one thread; median of --passes runs,\n"
+               "best of 3 interleaved rounds. Prints JSON.");
+  Options o;
+  add_flags(app, o);
+  return app.run(argc, argv, [&] { return run(o); });
 }

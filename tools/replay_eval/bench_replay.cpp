@@ -16,46 +16,69 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "exabot/cli/cli.hpp"
 #include "exabot/features/frame_pipeline.hpp"
 #include "exabot/teach_replay/replayer.hpp"
 #include "exabot/teach_replay/teacher.hpp"
 #include "replay_common.hpp"
 
 namespace fs = std::filesystem;
+namespace cli = exabot::cli;
 using namespace exabot;
 
 namespace {
 
-constexpr const char* kHelp = R"(usage: exabot_bench_replay [options]
+struct Options {
+  std::string data = (fs::path(EXABOT_SHARED_DIR) / "data" / "season_pair").string();
+  std::string json;
+  int landmarks = 3000, passes = 3, frames = 101, features = 1000;
+  std::string extractor = "brief", extractor2 = "none";
+  double clahe_clip = 0.0;
+  int clahe_tiles = 8;
+  double replay_ratio = 0.8;
+  std::string vote_weight = "none";
+  double weight_exponent = 1.0;
+  bool no_tracking = false;
+};
 
-Per-frame cost of features::FramePipeline::process() (extract_cpu) and SegmentReplayer::process()
-at 1024x384 with ~1000 STAR+BRIEF features, one thread, against (a) the full taught segment and
-(b) ~N landmarks all active.
-
-options:
-  --data DIR        season_pair folder (default: EXABOT_SHARED_DIR/data/season_pair)
-  --landmarks N     size of the all-active segment (default 3000)
-  --repeats R       passes over the repeat frames (default 3)
-  --frames F        frames used per run (default 101)
-  --max-features N  strongest keypoints per frame (default 1000)
-  --extractor NAME  descriptor (default brief); --extractor2 NAME adds a second channel at the
-                    same keypoints (one segment of both channels, one SegmentReplayer, one
-                    histogram: the navigator's path)
-  --clahe CLIP      CLAHE before detection (default 0 = off); --clahe-tiles N (default 8)
-  --replay-ratio R  ratio test of the "extended" runs (default 0.8; teach stays 0.8)
-  --vote-weight W   vote weights of the "extended" runs: none (default) | ratio;
-                    --weight-exponent G (default 1)
-  --no-tracking     teach the full segment as a keyframe map (TeachConfig::track_landmarks
-                    false; the all-active segment stays tracked)
-  --json FILE       also write the JSON there (atomically)
-  --help            this text
-)";
+void add_flags(cli::App& app, Options& o) {
+  auto& r = app.root();
+  const std::vector<std::string> extractors{"brief", "grief", "grief_vote", "orb"};
+  r.add_option("--data", o.data, "season_pair folder (default: EXABOT_SHARED_DIR/data/season_pair)")->type_name("DIR");
+  cli::add_number(r, "--landmarks", o.landmarks, "N", "size of the all-active segment (default 3000)")
+      ->check(cli::in_range(1, 10000000));
+  cli::add_passes_flag(r, o.passes, "passes over the repeat frames (default 3)");
+  cli::add_number(r, "--frames", o.frames, "N", "frames used per run (default 101)")->check(cli::in_range(1, 1000000));
+  cli::add_features_flag(r, o.features, "strongest keypoints per frame (default 1000)");
+  cli::add_extractor_flag(r, o.extractor, extractors, "descriptor of channel 0 (default brief)");
+  std::vector<std::string> second{"none"};
+  second.insert(second.end(), extractors.begin(), extractors.end());
+  cli::add_choice(r, "--extractor2", o.extractor2, "NAME",
+                  "a second channel at the same keypoints (one segment of both channels, one SegmentReplayer, one "
+                  "histogram: the navigator's path); default none",
+                  second);
+  cli::add_number(r, "--clahe", o.clahe_clip, "CLIP", "CLAHE before detection (default 0 = off)");
+  cli::add_number(r, "--clahe-tiles", o.clahe_tiles, "N", "CLAHE grid (default 8)");
+  cli::add_number(r, "--replay-ratio", o.replay_ratio, "R", "ratio test of the \"extended\" runs (default 0.8; teach "
+                                                           "stays 0.8)");
+  cli::add_choice(r, "--vote-weight", o.vote_weight, "W", "vote weights of the \"extended\" runs (default none)",
+                  teach_replay::vote_weight_names());
+  cli::add_number(r, "--weight-exponent", o.weight_exponent, "G", "w^G of the \"extended\" runs (default 1)");
+  r.add_flag("--no-tracking", o.no_tracking,
+             "teach the full segment as a keyframe map (TeachConfig::track_landmarks false; the all-active segment "
+             "stays tracked)");
+  cli::add_json_flag(r, o.json, "also write the JSON there (atomically)");
+  app.footer(
+      "Prints one JSON object on stdout (and to --json FILE); timings exclude feature extraction, which is reported\n"
+      "separately (extract_cpu).\n"
+      "Exit status: 0 ok, 1 the run failed (a frame unreadable, a bad configuration, --json not written), 2 bad "
+      "usage.");
+}
 
 struct Stats {
   double mean = 0, median = 0, p95 = 0, max = 0;
@@ -73,11 +96,8 @@ Stats stats(std::vector<double> v) {
   return s;
 }
 
-std::string json_stats(const Stats& s) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "{\"mean_ms\": %.3f, \"median_ms\": %.3f, \"p95_ms\": %.3f, \"max_ms\": %.3f}", s.mean,
-                s.median, s.p95, s.max);
-  return buf;
+cli::OrderedJson json_stats(const Stats& s) {
+  return {{"mean_ms", s.mean}, {"median_ms", s.median}, {"p95_ms", s.p95}, {"max_ms", s.max}};
 }
 
 // CPU time of this thread: on a loaded 2-core machine wall time includes waiting for the
@@ -88,59 +108,24 @@ double thread_cpu_ms() {
   return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
-long parse_count(const std::string& flag, const std::string& v) {
-  char* end = nullptr;
-  const long n = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || n <= 0) throw replay_eval::UsageError(flag + ": '" + v + "' is not a positive integer");
-  return n;
-}
-
-}  // namespace
-
-int main(int argc, char** argv) {
-  try {
-    fs::path data = fs::path(EXABOT_SHARED_DIR) / "data" / "season_pair";
-    fs::path json_file;
-    long landmarks_target = 3000, repeats = 3, max_frames = 101, max_features = 1000;
-    std::string extractor_name = "brief", extractor2_name;
+int run(const Options& o) {
+  {
+    const fs::path data = o.data;
+    const long landmarks_target = o.landmarks, repeats = o.passes, max_frames = o.frames, max_features = o.features;
+    const std::string& extractor_name = o.extractor;
     features::FramePipelineConfig pipeline_config;
-    float extended_ratio = 0.8F;
-    std::string vote_weight = "none";
-    float weight_exponent = 1.0F;
-    bool track_landmarks = true;
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "--help" || a == "-h") {
-        std::cout << kHelp;
-        return 0;
-      }
-      if (a == "--no-tracking") {
-        track_landmarks = false;
-        continue;
-      }
-      if (i + 1 >= argc) throw replay_eval::UsageError(a + ": missing value (see --help)");
-      const std::string v = argv[++i];
-      if (a == "--data") data = v;
-      else if (a == "--json") json_file = v;
-      else if (a == "--landmarks") landmarks_target = parse_count(a, v);
-      else if (a == "--repeats") repeats = parse_count(a, v);
-      else if (a == "--frames") max_frames = parse_count(a, v);
-      else if (a == "--max-features") max_features = parse_count(a, v);
-      else if (a == "--extractor") extractor_name = v;
-      else if (a == "--extractor2") extractor2_name = v;
-      else if (a == "--clahe") pipeline_config.clahe_clip = std::strtod(v.c_str(), nullptr);
-      else if (a == "--clahe-tiles") pipeline_config.clahe_tiles = static_cast<int>(parse_count(a, v));
-      else if (a == "--vote-weight") vote_weight = v;
-      else if (a == "--weight-exponent") weight_exponent = static_cast<float>(std::strtod(v.c_str(), nullptr));
-      else if (a == "--replay-ratio") extended_ratio = static_cast<float>(std::strtod(v.c_str(), nullptr));
-      else throw replay_eval::UsageError("unknown option '" + a + "' (see --help)");
-    }
+    pipeline_config.clahe_clip = o.clahe_clip;
+    pipeline_config.clahe_tiles = o.clahe_tiles;
+    const float extended_ratio = static_cast<float>(o.replay_ratio);
+    const std::string& vote_weight = o.vote_weight;
+    const float weight_exponent = static_cast<float>(o.weight_exponent);
+    const bool track_landmarks = !o.no_tracking;
     cv::setNumThreads(1);
     const auto teach_paths = replay_eval::list_frames(data / "season_00");
     const auto repeat_paths = replay_eval::list_frames(data / "season_01");
     const std::size_t n = std::min({teach_paths.size(), repeat_paths.size(), static_cast<std::size_t>(max_frames)});
     pipeline_config.extractors = {extractor_name};
-    if (!extractor2_name.empty()) pipeline_config.extractors.push_back(extractor2_name);
+    if (o.extractor2 != "none") pipeline_config.extractors.push_back(o.extractor2);
     pipeline_config.max_features = static_cast<int>(max_features);
     features::FramePipeline pipeline(pipeline_config);  // throws ConfigError (exit 1)
     const std::size_t channels = pipeline.channel_count();
@@ -210,9 +195,7 @@ int main(int argc, char** argv) {
     extended.vertical_bin_width_px = 20.0F;
     extended.peak_by_window = true;
     extended.ratio = extended_ratio;
-    if (!teach_replay::parse_vote_weight(vote_weight, &extended.vote_weight)) {
-      throw replay_eval::UsageError("--vote-weight must be none or ratio");
-    }
+    teach_replay::parse_vote_weight(vote_weight, &extended.vote_weight);  // a name of vote_weight_names()
     extended.weight_exponent = weight_exponent;
     try {
       extended.validate();
@@ -229,21 +212,26 @@ int main(int argc, char** argv) {
                         {"realistic_extended", &full, &extended, false},
                         {"all_active_thesis", &all_active, &thesis, true},
                         {"all_active_extended", &all_active, &extended, true}};
-    std::ostringstream json;
-    json << "{\n  \"benchmark\": \"exabot_bench_replay\",\n  \"image\": \"" << size.width << "x" << size.height
-         << "\",\n  \"threads\": 1,\n  \"frames\": " << n << ",\n  \"repeats\": " << repeats
-         << ",\n  \"features\": \"" << pipeline.channel_name(0) << (channels > 1 ? "+" + pipeline.channel_name(1) : "")
-         << "\",\n  \"max_features\": " << max_features << ",\n  \"clahe_clip\": " << pipeline_config.clahe_clip
-         << ",\n  \"extended_replay_ratio\": " << extended_ratio << ",\n  \"extended_vote_weight\": \"" << vote_weight
-         << "\", \"extended_weight_exponent\": " << weight_exponent
-         << ",\n  \"features_per_frame_mean\": " << feature_count / static_cast<double>(n)
-         << ",\n  \"full_segment_tracked\": " << (track_landmarks ? "true" : "false")
-         << ",\n  \"full_segment_landmarks\": " << full_landmarks
-         << ",\n  \"all_active_landmarks\": " << all_active_landmarks
-         << ",\n  \"extract_cpu\": " << json_stats(stats(extract_ms))
-         << ",\n  \"teach_per_frame\": " << json_stats(stats(teach_ms));
+    cli::OrderedJson json;
+    json["benchmark"] = "exabot_bench_replay";
+    json["image"] = std::to_string(size.width) + "x" + std::to_string(size.height);
+    json["threads"] = 1;
+    json["frames"] = n;
+    json["passes"] = repeats;
+    json["features"] = pipeline.channel_name(0) + (channels > 1 ? "+" + pipeline.channel_name(1) : "");
+    json["max_features"] = max_features;
+    json["clahe_clip"] = pipeline_config.clahe_clip;
+    json["extended_replay_ratio"] = o.replay_ratio;
+    json["extended_vote_weight"] = vote_weight;
+    json["extended_weight_exponent"] = o.weight_exponent;
+    json["features_per_frame_mean"] = feature_count / static_cast<double>(n);
+    json["full_segment_tracked"] = track_landmarks;
+    json["full_segment_landmarks"] = full_landmarks;
+    json["all_active_landmarks"] = all_active_landmarks;
+    json["extract_cpu"] = json_stats(stats(extract_ms));
+    json["teach_per_frame"] = json_stats(stats(teach_ms));
     double load[3] = {0, 0, 0};
-    if (getloadavg(load, 3) > 0) json << ",\n  \"load_average_1min\": " << load[0];
+    if (getloadavg(load, 3) > 0) json["load_average_1min"] = load[0];
     for (const Run& run : runs) {
       // One segment of every channel, one replayer (the navigator's core path).
       maps::LandmarkSegment segment = (*run.segment)[0];
@@ -264,20 +252,25 @@ int main(int argc, char** argv) {
           if (result.mode.total_votes < 0) std::cerr << "";  // keep the estimate from being optimised away
         }
       }
-      json << ",\n  \"" << run.name << "\": {\"active_landmarks_mean\": "
-           << active / static_cast<double>(ms.size()) << ", \"replay_wall\": " << json_stats(stats(ms))
-           << ", \"replay_cpu\": " << json_stats(stats(cpu)) << "}";
+      json[run.name] = {{"active_landmarks_mean", active / static_cast<double>(ms.size())},
+                        {"replay_wall", json_stats(stats(ms))},
+                        {"replay_cpu", json_stats(stats(cpu))}};
       std::cerr << run.name << " done\n";
     }
-    json << "\n}\n";
-    std::cout << json.str();
-    if (!json_file.empty()) replay_eval::write_file_atomically(json_file, json.str());
-    return 0;
-  } catch (const replay_eval::UsageError& e) {
-    std::cerr << "exabot_bench_replay: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "exabot_bench_replay: " << e.what() << "\n";
-    return 1;
+    std::cout << cli::to_text(json);
+    if (!o.json.empty()) cli::write_json(o.json, json);
+    return cli::kExitOk;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cli::App app("exabot_bench_replay",
+               "Per-frame cost of features::FramePipeline::process() (extract_cpu) and SegmentReplayer::process() at\n"
+               "1024x384 with ~1000 STAR+BRIEF features, one thread, against (a) the full taught segment and (b) ~N\n"
+               "landmarks all active.");
+  Options o;
+  add_flags(app, o);
+  return app.run(argc, argv, [&] { return run(o); });
 }

@@ -6,7 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "exabot/cli/flags.hpp"
+#include "exabot/cli/shared_flags.hpp"
 #include "exabot/config/config_error.hpp"
 
 namespace exabot::replay_eval {
@@ -74,77 +74,46 @@ fs::path profile_file(const std::string& name) {
 
 namespace {
 
-// INTERIM (until the cores' parameter tables exist): the component keys mapped by hand.
-template <class T>
-T number(const std::string& key, const std::string& text) {
-  const auto v = cli::parse_number<T>(text);
-  if (!v) throw ConfigError(key, "'" + text + "' is not " + cli::kind_of_number<T>());
-  return *v;
-}
-bool boolean(const std::string& key, const std::string& text) {
-  if (text == "true") return true;
-  if (text == "false") return false;
-  throw ConfigError(key, "'" + text + "' is not true or false");
+// The same features: a map is replayed with the features it was taught with.
+bool same_features(const landmark_shell::FrameInputConfig& a, const landmark_shell::FrameInputConfig& b) {
+  const features::FramePipelineConfig x = a.pipeline_config(), y = b.pipeline_config();
+  return x.detector == y.detector && x.extractors == y.extractors && x.max_features == y.max_features &&
+         x.clahe_clip == y.clahe_clip && x.clahe_tiles == y.clahe_tiles;
 }
 
-bool set_input(features::FramePipelineConfig& p, const std::string& k, const std::string& v) {
-  if (k == "detector") p.detector = v;
-  else if (k == "extractor") p.extractors.front() = v;
-  else if (k == "extractor2") {
-    p.extractors.resize(1);
-    if (v != "none") p.extractors.push_back(v);
-  } else if (k == "max_features") p.max_features = number<int>(k, v);
-  else if (k == "clahe_clip") p.clahe_clip = number<double>(k, v);
-  else if (k == "clahe_tiles") p.clahe_tiles = number<int>(k, v);
-  else return false;
-  return true;
-}
-
-bool set_navigator(teach_replay::NavigatorConfig& n, const std::string& k, const std::string& v) {
-  teach_replay::ReplayConfig& r = n.replay;
-  if (k == "ratio") r.ratio = number<float>(k, v);
-  else if (k == "histogram_bins") r.histogram_bins = number<int>(k, v);
-  else if (k == "bin_width_px") r.bin_width_px = number<float>(k, v);
-  else if (k == "mode_window_px") r.mode_window_px = number<float>(k, v);
-  else if (k == "min_votes") r.min_votes = number<int>(k, v);
-  else if (k == "min_landmark_count") r.min_landmark_count = number<unsigned>(k, v);
-  else if (k == "vertical_bin_width_px") r.vertical_bin_width_px = number<float>(k, v);
-  else if (k == "vertical_bins") r.vertical_bins = number<int>(k, v);
-  else if (k == "peak_by_window") r.peak_by_window = boolean(k, v);
-  else if (k == "mutual_check") r.mutual_check = boolean(k, v);
-  else if (k == "max_vertical_difference_px") r.max_vertical_difference_px = number<float>(k, v);
-  else if (k == "vote_weight") {
-    if (!teach_replay::parse_vote_weight(v, &r.vote_weight)) throw ConfigError(k, "'" + v + "' is not none or ratio");
-  } else if (k == "weight_exponent") r.weight_exponent = number<float>(k, v);
-  else if (k == "visibility_margin_m") r.visibility_margin_m = number<double>(k, v);
-  else return false;
-  return true;
-}
-
-bool set_teach(teach_replay::TeachConfig& t, const std::string& k, const std::string& v) {
-  if (k == "ratio") t.ratio = number<float>(k, v);
-  else if (k == "track_landmarks") t.track_landmarks = boolean(k, v);
-  else if (k == "keyframe_spacing_m") t.keyframe_spacing_m = number<double>(k, v);
-  else if (k == "min_count_to_keep") t.min_count_to_keep = number<unsigned>(k, v);
-  else return false;
-  return true;
-}
-
-bool same_input(const features::FramePipelineConfig& a, const features::FramePipelineConfig& b) {
-  return a.detector == b.detector && a.extractors == b.extractors && a.max_features == b.max_features &&
-         a.clahe_clip == b.clahe_clip && a.clahe_tiles == b.clahe_tiles;
+// Sets `key` in the first table that has it; false when none does.
+template <class Config, class... Rest>
+bool set_in(const std::string& key, const std::string& value, const config::ParamTable<Config>& table, Config& c,
+            Rest&&... rest) {
+  if (table.find(key) != nullptr) {
+    table.set_text(c, key, value);
+    return true;
+  }
+  if constexpr (sizeof...(Rest) > 0) {
+    return set_in(key, value, std::forward<Rest>(rest)...);
+  } else {
+    return false;
+  }
 }
 
 }  // namespace
 
 void set_navigator_parameter(Settings& s, const std::string& key, const std::string& value) {
-  if (!set_input(s.pipeline, key, value) && !set_navigator(s.navigator, key, value)) {
-    throw ConfigError(key, "unknown parameter");
+  if (!set_in(key, value, landmark_shell::frame_input_table(), s.input, teach_replay::navigator_table(), s.navigator)) {
+    throw ConfigError(key, "unknown landmark_navigator parameter");
   }
 }
 
 void set_mapper_parameter(Settings& s, const std::string& key, const std::string& value) {
-  if (!set_input(s.pipeline, key, value) && !set_teach(s.teach, key, value)) throw ConfigError(key, "unknown parameter");
+  if (!set_in(key, value, landmark_shell::frame_input_table(), s.input, teach_replay::teach_table(), s.teach)) {
+    throw ConfigError(key, "unknown landmark_mapper parameter");
+  }
+}
+
+features::FramePipelineConfig pipeline_config(const Settings& s) {
+  features::FramePipelineConfig p = s.input.pipeline_config();
+  p.extractor_config.grief_pairs_file = s.grief_pairs_file;
+  return p;
 }
 
 Settings load_settings(const fs::path& file) {
@@ -176,7 +145,7 @@ Settings load_settings(const fs::path& file) {
       throw UsageError(where + "landmark_mapper." + e.field() + ": " + e.reason());
     }
   }
-  if (!same_input(s.pipeline, taught.pipeline)) {
+  if (!same_features(s.input, taught.input)) {
     throw UsageError(where + "the feature input (detector, extractor, extractor2, max_features, clahe_clip, "
                              "clahe_tiles) differs between landmark_mapper and landmark_navigator");
   }
@@ -196,12 +165,21 @@ void apply_assignments(Settings& s, const std::vector<std::string>& assignments)
 
 void validate_settings(const Settings& s) {
   try {
-    s.pipeline.validate();
+    s.input.validate();
+    pipeline_config(s).validate();
     s.teach.validate();
     s.navigator.validate();
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::invalid_argument& e) {  // config::ConfigError, features::ConfigError
     throw UsageError(e.what());
   }
+}
+
+std::string describe_settings(const Settings& s) {
+  std::vector<ParamDeclaration> navigator = landmark_shell::frame_input_table().describe(s.input);
+  for (auto& d : teach_replay::navigator_table().describe(s.navigator)) navigator.push_back(std::move(d));
+  return "landmark_navigator parameters (--set KEY=VALUE; the feature input is also the teach's):\n" +
+         config::describe_text(navigator) + "\nlandmark_mapper parameters (teach; the profile, --ratio, --tracking):\n" +
+         config::describe_text(teach_replay::teach_table().describe(s.teach));
 }
 
 }  // namespace exabot::replay_eval

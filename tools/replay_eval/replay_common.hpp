@@ -12,6 +12,7 @@
 #include "exabot/cli/errors.hpp"
 #include "exabot/executor/atomic_file.hpp"
 #include "exabot/features/frame_pipeline.hpp"
+#include "exabot/landmark_shell/frame_input_config.hpp"
 #include "exabot/teach_replay/config.hpp"
 
 namespace exabot::replay_eval {
@@ -35,21 +36,24 @@ std::map<std::string, ProfileSection> load_profile(const std::filesystem::path& 
 // <source>/params/profiles/NAME.yaml.
 std::filesystem::path profile_file(const std::string& name);
 
-// What one evaluation runs: the feature pipeline (the same for teach and replay: a map is
-// replayed with the features it was taught with), the landmark_mapper's teach configuration and
-// the landmark_navigator's configuration (its replay part is what the tools use).
+// What one evaluation runs, in the components' own configurations: the feature input (the same
+// for teach and replay: a map is replayed with the features it was taught with), the
+// landmark_mapper's teach configuration and the landmark_navigator's (its replay part is what
+// the tools use; the steering fields are validated, not used).
 struct Settings {
-  features::FramePipelineConfig pipeline;
+  landmark_shell::FrameInputConfig input;
   teach_replay::TeachConfig teach;
   teach_replay::NavigatorConfig navigator;
+  std::string grief_pairs_file;  // --grief-pairs; empty = the shipped set (not a component parameter)
 };
 
-// Sets one landmark_navigator parameter (KEY = the component's parameter key, VALUE as text):
-// the feature-input keys (detector, extractor, extractor2, max_features, clahe_clip, clahe_tiles)
-// and the navigator's. Throws exabot::config::ConfigError(key, reason) for an unknown key or a
+// Sets one landmark_navigator parameter by its component key (VALUE as text) through the
+// tables that own it: landmark_shell::frame_input_table() (detector, extractor, extractor2,
+// max_features, clahe_clip, ...), then teach_replay::navigator_table() (ratio, histogram_bins, ...,
+// the steering fields). Throws exabot::config::ConfigError(key, reason) for an unknown key or a
 // bad value; cross-field rules are checked by validate_settings().
 void set_navigator_parameter(Settings& s, const std::string& key, const std::string& value);
-// The same for a landmark_mapper parameter (feature-input keys and the teach keys).
+// The same for a landmark_mapper parameter: frame_input_table(), then teach_replay::teach_table().
 void set_mapper_parameter(Settings& s, const std::string& key, const std::string& value);
 
 // The settings of a profile file: every key of landmark_navigator through
@@ -65,6 +69,13 @@ void apply_assignments(Settings& s, const std::vector<std::string>& assignments)
 
 // Every rule of the cores over the settings; throws UsageError ("KEY: reason").
 void validate_settings(const Settings& s);
+
+// The features::FramePipeline configuration of the settings (input + grief_pairs_file).
+features::FramePipelineConfig pipeline_config(const Settings& s);
+
+// `--describe`: the landmark_navigator parameters (feature input + navigator) and the
+// landmark_mapper's teach parameters with their values in `s` (exabot::config::describe_text).
+std::string describe_settings(const Settings& s);
 
 // Writes text to path atomically (temp file, fsync, rename, fsync dir); throws
 // std::runtime_error naming the file.

@@ -8,230 +8,181 @@
 // frame", so p_x ~ x and u_x ~ x + dx: estimated dx = -mode.
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
+#include <deque>
 #include <fstream>
 #include <iostream>
-#include <sstream>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "exabot/cli/cli.hpp"
 #include "exabot/features/frame_pipeline.hpp"
 #include "exabot/maps/map_storage.hpp"
-#include "exabot/teach_replay/navigator.hpp"
 #include "exabot/teach_replay/debug_view.hpp"
+#include "exabot/teach_replay/navigator.hpp"
 #include "exabot/teach_replay/replayer.hpp"
 #include "exabot/teach_replay/teacher.hpp"
 #include "replay_common.hpp"
 
 namespace fs = std::filesystem;
+namespace cli = exabot::cli;
 using namespace exabot;
 
 namespace {
 
-constexpr const char* kHelp = R"(usage: exabot_replay_eval --teach DIR --repeat DIR [options]
-
-Teaches a one-segment landmark map from the teach frames (thesis Algorithm 4), replays the
-repeat frames at the same distances (Algorithm 5) and scores each frame's mode against
-DIR/displacements.txt of the repeat run (estimated dx = -mode; see the tool's README).
-The settings come from a profile (params/profiles/NAME.yaml, the landmark_mapper and
-landmark_navigator parameters a composition loads); the flags below override it.
-
-options:
-  --teach DIR               teach-run frames (*.jpg/*.png, sorted by name)       (required)
-  --repeat DIR              repeat-run frames and displacements.txt              (required)
-  --profile NAME            parameter profile (default seasonal: the shipped result; thesis:
-                            the thesis settings); a path ending in .yaml is read as is
-  --json FILE               write the results as JSON (atomically)
-  --distance-per-frame M    nominal odometric distance between frames, m (default 0.2)
-  --max-features N          strongest keypoints per frame
-  --detector NAME           exabot_features detector
-  --extractor NAME          exabot_features 32-byte binary extractor (channel 0)
-  --extractor2 NAME         a second descriptor channel at the same keypoints, its landmarks
-                            in the same map, all votes in one histogram; "none" = one channel
-  --tolerance-px PX         correctness threshold, px (default 35, GRIEF benchmark)
-  --ratio R                 ratio test of teach (landmark_mapper ratio)
-  --replay-ratio R          ratio test of replay (landmark_navigator ratio)
-  --min-landmark-count K    replay ignores landmarks seen in fewer frames
-  --max-vertical-px PX      replay rejects pairs further apart vertically (< 0 = off)
-  --mutual-check            replay keeps only mutual nearest pairs
-  --visibility-margin M     replay uses landmarks seen within M of d
-  --stromovka DIR           instead of --teach/--repeat: the 660 ordered month pairs of
-                            DIR/images and DIR/ground_truth (one-frame map per image), to
-                            choose parameters on data that is not scored here
-  --vertical-bin-px PX      2-D (dx, dy) voting with this vertical cell size (0 = 1-D);
-                            --vertical-bins N cells
-  --peak-by-window          choose the histogram peak by its +-window votes
-  --tracking / --no-tracking  thesis landmark tracking, or a keyframe map (every feature of
-                            every teach frame its own landmark; TeachConfig::track_landmarks)
-  --vote-weight W           none (thesis) | ratio (w = 1 - best/second Hamming distance)
-  --weight-exponent G       w^G
-  --grief-pairs FILE        pair set for the grief extractor (default: the shipped set)
-  --clahe CLIP              CLAHE with this clip limit before detection (0 = off);
-                            --clahe-tiles N grid
-  --save-map DIR            save the taught map there and replay the reloaded copy
-  --debug-dir DIR           write the Fig. 5.2 overlay of every repeat frame as PNG
-  --help                    this text
-Results go to stdout (a summary line) and --json; progress to stderr.
-)";
+// A flag that is a short name for one component parameter: its value is set by key after the
+// profile and before --set, through the same setter (replay_eval::set_*_parameter), so its type
+// and range are the parameter's.
+struct Alias {
+  std::string key;
+  bool mapper = false;     // a landmark_mapper (teach) key; else a landmark_navigator key
+  std::string text;        // the value given
+  std::string flag_value;  // for a switch: the value it sets
+  CLI::Option* option = nullptr;
+};
 
 struct Options {
-  fs::path teach, repeat, json, save_map, debug_dir;
+  std::string teach, repeat, json, save_map, debug_dir, stromovka, grief_pairs;
   std::string profile = "seasonal";
   double distance_per_frame_m = 0.2;
   double tolerance_px = 35.0;
-  float ratio = 0.8F;            // teach
-  features::FramePipelineConfig pipeline;
-  teach_replay::ReplayConfig replay;
-  bool track_landmarks = true;
-  std::string vote_weight = "none";
-  fs::path stromovka;
+  int features = 0;
+  CLI::Option* features_option = nullptr;
+  bool tracking = true;
+  CLI::Option* tracking_option = nullptr;
+  std::vector<std::string> sets;
+  bool describe = false;
+  std::deque<Alias> aliases;  // deque: the flags hold pointers into it
+  replay_eval::Settings settings;  // resolve(): profile, aliases, --set
 };
 
-double parse_number(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v)) {
-    throw replay_eval::UsageError(flag + ": '" + text + "' is not a number");
-  }
-  return v;
+const std::vector<std::string> kExtractors{"brief", "grief", "grief_vote", "orb"};
+
+void add_alias(CLI::App& r, Options& o, const std::string& flag, const std::string& value_name, const std::string& key,
+               const std::string& help, bool mapper = false) {
+  Alias& a = o.aliases.emplace_back();
+  a.key = key;
+  a.mapper = mapper;
+  a.option = r.add_option(flag, a.text, help + " (" + (mapper ? "landmark_mapper " : "") + "parameter " + key + ")")
+                 ->type_name(value_name);
+  // Numbers are checked here (a bad one is "--flag: 'x' is not a number"), ranges by the table.
+  if (value_name == "N") a.option->check(cli::number_check<long long>());
+  else if (value_name != "NAME") a.option->check(cli::number_check<double>());
 }
 
-bool parse_bool(const std::string& flag, const std::string& text) {
-  if (text == "true") return true;
-  if (text == "false") return false;
-  throw replay_eval::UsageError(flag + ": '" + text + "' is not true or false");
+void add_switch_alias(CLI::App& r, Options& o, const std::string& flag, const std::string& key, const std::string& help) {
+  Alias& a = o.aliases.emplace_back();
+  a.key = key;
+  a.flag_value = "true";
+  const std::string description = help + " (parameter " + key + "=true)";
+  a.option = r.add_flag(flag, description);
 }
 
-void set_extractor2(Options& o, const std::string& name) {
-  o.pipeline.extractors.resize(1);
-  if (!name.empty() && name != "none") o.pipeline.extractors.push_back(name);
+void add_flags(cli::App& app, Options& o) {
+  auto& r = app.root();
+  r.add_option("--teach", o.teach, "teach-run frames (*.jpg/*.png, sorted by name); required")->type_name("DIR");
+  cli::add_repeat_dir_flag(r, o.repeat, "repeat-run frames and displacements.txt; required");
+  cli::add_profile_flag(r, o.profile,
+                        "parameter profile (default seasonal: the shipped result; thesis: the thesis settings): "
+                        "params/profiles/NAME.yaml, or a path ending in .yaml");
+  cli::add_set_flag(r, o.sets,
+                    "override a landmark_navigator parameter after the profile and the flags (same key as the "
+                    "component's; --describe lists them); repeatable, in order");
+  cli::add_describe_flag(r, o.describe,
+                         "print every parameter (profile, flags and --set applied) with its default, range, unit and "
+                         "description, then exit");
+  cli::add_json_flag(r, o.json, "write the results as JSON (atomically)");
+  cli::add_number(r, "--distance-per-frame", o.distance_per_frame_m, "M",
+                  "nominal odometric distance between frames, m (default 0.2)")
+      ->check(cli::in_range(1e-6, 1000.0));
+  cli::add_number(r, "--tolerance-px", o.tolerance_px, "PX", "correctness threshold, px (default 35, GRIEF benchmark)")
+      ->check(cli::in_range(1e-6, 10000.0));
+  r.add_option("--stromovka", o.stromovka,
+               "instead of --teach/--repeat: the 660 ordered month pairs of DIR/images and DIR/ground_truth "
+               "(one-frame map per image), to choose parameters on data that is not scored here")
+      ->type_name("DIR");
+  r.add_option("--grief-pairs", o.grief_pairs, "pair set for the grief extractor (default: the shipped set)")
+      ->type_name("FILE");
+  r.add_option("--save-map", o.save_map, "save the taught map there and replay the reloaded copy")->type_name("DIR");
+  r.add_option("--debug-dir", o.debug_dir, "write the Fig. 5.2 overlay of every repeat frame as PNG")->type_name("DIR");
+  // Short names for parameters (the profile's keys); --set KEY=VALUE reaches every key.
+  o.features_option = cli::add_features_flag(r, o.features, "strongest keypoints per frame (parameter max_features)");
+  add_alias(r, o, "--detector", "NAME", "detector", "exabot_features detector");
+  Alias& extractor = o.aliases.emplace_back();
+  extractor.key = "extractor";
+  extractor.option = cli::add_extractor_flag(r, extractor.text, kExtractors,
+                                             "32-byte binary extractor of channel 0 (parameter extractor)");
+  Alias& extractor2 = o.aliases.emplace_back();
+  extractor2.key = "extractor2";
+  std::vector<std::string> second{"none"};
+  second.insert(second.end(), kExtractors.begin(), kExtractors.end());
+  extractor2.option = cli::add_choice(r, "--extractor2", extractor2.text, "NAME",
+                                      "a second descriptor channel at the same keypoints, its landmarks in the same "
+                                      "map, all votes in one histogram; none = one channel (parameter extractor2)",
+                                      second);
+  add_alias(r, o, "--clahe", "CLIP", "clahe_clip", "CLAHE with this clip limit before detection (0 = off)");
+  add_alias(r, o, "--clahe-tiles", "N", "clahe_tiles", "CLAHE grid");
+  add_alias(r, o, "--ratio", "R", "ratio", "ratio test of teach", true);
+  o.tracking_option = r.add_flag("--tracking,!--no-tracking", o.tracking,
+                                 "thesis landmark tracking, or a keyframe map (every feature of every teach frame its "
+                                 "own landmark; landmark_mapper parameter track_landmarks)");
+  add_alias(r, o, "--replay-ratio", "R", "ratio", "ratio test of replay");
+  add_alias(r, o, "--min-landmark-count", "N", "min_landmark_count", "replay ignores landmarks seen in fewer frames");
+  add_alias(r, o, "--max-vertical-px", "PX", "max_vertical_difference_px",
+            "replay rejects pairs further apart vertically (< 0 = off)");
+  add_alias(r, o, "--visibility-margin", "M", "visibility_margin_m", "replay uses landmarks seen within M of d");
+  add_alias(r, o, "--vertical-bin-px", "PX", "vertical_bin_width_px", "2-D (dx, dy) voting cell height (0 = 1-D)");
+  add_alias(r, o, "--vertical-bins", "N", "vertical_bins", "2-D voting: vertical cells");
+  add_switch_alias(r, o, "--peak-by-window", "peak_by_window", "choose the histogram peak by its +-window votes");
+  Alias& weight = o.aliases.emplace_back();
+  weight.key = "vote_weight";
+  weight.option = cli::add_choice(r, "--vote-weight", weight.text, "W",
+                                  "none (thesis) | ratio (w = 1 - best/second Hamming distance) (parameter vote_weight)",
+                                  teach_replay::vote_weight_names());
+  add_alias(r, o, "--weight-exponent", "G", "weight_exponent", "vote weight w^G");
+  app.footer(
+      "Teaches a one-segment landmark map from the teach frames (thesis Algorithm 4), replays the repeat frames at\n"
+      "the same distances (Algorithm 5) and scores each frame's mode against DIR/displacements.txt of the repeat\n"
+      "run (estimated dx = -mode; see the tool's README). The settings come from the profile (its landmark_mapper\n"
+      "and landmark_navigator sections, the parameters a composition loads), then the flags, then --set.\n"
+      "Results go to stdout (a summary line) and --json; progress to stderr.\n"
+      "Exit status: 0 ok, 1 the run failed (an image unreadable, --json not written), 2 bad usage (flags, profile,\n"
+      "--set, the input folders).");
 }
 
-// The profile's landmark_mapper (teach) and landmark_navigator (replay) parameters; the
-// feature pipeline must be the same in both (a map is replayed with the features it was
-// taught with). keyframe_spacing_m is not used: every evaluated frame is a keyframe.
-void apply_profile(Options& o, const fs::path& file) {
-  const auto profile = replay_eval::load_profile(file);
-  const auto mapper = profile.find("landmark_mapper");
-  const auto navigator = profile.find("landmark_navigator");
-  if (mapper == profile.end() || navigator == profile.end()) {
-    throw replay_eval::UsageError("profile '" + file.string() + "' needs landmark_mapper and landmark_navigator");
-  }
-  for (const char* key : {"detector", "extractor", "extractor2", "max_features", "clahe_clip", "clahe_tiles"}) {
-    const auto a = mapper->second.find(key), b = navigator->second.find(key);
-    const std::string va = a == mapper->second.end() ? "" : a->second, vb = b == navigator->second.end() ? "" : b->second;
-    if (va != vb) throw replay_eval::UsageError("profile '" + file.string() + "': " + key + " differs between the components");
-  }
-  auto num = [&](const std::string& k, const std::string& v) { return parse_number(file.string() + ": " + k, v); };
-  for (const auto& [k, v] : mapper->second) {
-    if (k == "ratio") o.ratio = static_cast<float>(num(k, v));
-    else if (k == "track_landmarks") o.track_landmarks = parse_bool(k, v);
-  }
-  for (const auto& [k, v] : navigator->second) {
-    if (k == "detector") o.pipeline.detector = v;
-    else if (k == "extractor") o.pipeline.extractors.front() = v;
-    else if (k == "extractor2") set_extractor2(o, v);
-    else if (k == "max_features") o.pipeline.max_features = static_cast<int>(num(k, v));
-    else if (k == "clahe_clip") o.pipeline.clahe_clip = num(k, v);
-    else if (k == "clahe_tiles") o.pipeline.clahe_tiles = static_cast<int>(num(k, v));
-    else if (k == "ratio") o.replay.ratio = static_cast<float>(num(k, v));
-    else if (k == "histogram_bins") o.replay.histogram_bins = static_cast<int>(num(k, v));
-    else if (k == "bin_width_px") o.replay.bin_width_px = static_cast<float>(num(k, v));
-    else if (k == "mode_window_px") o.replay.mode_window_px = static_cast<float>(num(k, v));
-    else if (k == "min_votes") o.replay.min_votes = static_cast<int>(num(k, v));
-    else if (k == "min_landmark_count") o.replay.min_landmark_count = static_cast<unsigned>(num(k, v));
-    else if (k == "vertical_bin_width_px") o.replay.vertical_bin_width_px = static_cast<float>(num(k, v));
-    else if (k == "vertical_bins") o.replay.vertical_bins = static_cast<int>(num(k, v));
-    else if (k == "peak_by_window") o.replay.peak_by_window = parse_bool(k, v);
-    else if (k == "mutual_check") o.replay.mutual_check = parse_bool(k, v);
-    else if (k == "vote_weight") o.vote_weight = v;
-    else if (k == "weight_exponent") o.replay.weight_exponent = static_cast<float>(num(k, v));
-    else if (k == "visibility_margin_m") o.replay.visibility_margin_m = num(k, v);
-  }
-}
-
-fs::path profile_file(const std::string& name) {
-  if (name.size() > 5 && name.ends_with(".yaml")) return name;
-  return fs::path(EXABOT_PROFILE_DIR) / (name + ".yaml");
-}
-
-Options parse(int argc, char** argv) {
-  Options o;
-  // The profile first (flags override it, wherever they stand).
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::string(argv[i]) == "--profile") o.profile = argv[i + 1];
-  }
-  apply_profile(o, profile_file(o.profile));
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kHelp;
-      std::exit(0);
+// The profile, then the flags that name a parameter, then --set (in order); validated.
+void resolve(Options& o) {
+  replay_eval::Settings& s = o.settings;
+  s = replay_eval::load_settings(replay_eval::profile_file(o.profile));
+  auto set = [&](const std::string& flag, const std::string& key, const std::string& value, bool mapper) {
+    try {
+      if (mapper) {
+        replay_eval::set_mapper_parameter(s, key, value);
+      } else {
+        replay_eval::set_navigator_parameter(s, key, value);
+      }
+    } catch (const config::ConfigError& e) {
+      throw replay_eval::UsageError(flag + ": " + e.reason());
     }
-    if (a == "--peak-by-window") {
-      o.replay.peak_by_window = true;
-      continue;
-    }
-    if (a == "--no-tracking" || a == "--tracking") {
-      o.track_landmarks = a == "--tracking";
-      continue;
-    }
-    if (a == "--mutual-check") {
-      o.replay.mutual_check = true;
-      continue;
-    }
-    if (i + 1 >= argc) throw replay_eval::UsageError(a + ": missing value (see --help)");
-    const std::string v = argv[++i];
-    if (a == "--teach") o.teach = v;
-    else if (a == "--repeat") o.repeat = v;
-    else if (a == "--profile") continue;  // read above
-    else if (a == "--json") o.json = v;
-    else if (a == "--save-map") o.save_map = v;
-    else if (a == "--debug-dir") o.debug_dir = v;
-    else if (a == "--detector") o.pipeline.detector = v;
-    else if (a == "--extractor") o.pipeline.extractors.front() = v;
-    else if (a == "--extractor2") set_extractor2(o, v);
-    else if (a == "--distance-per-frame") o.distance_per_frame_m = parse_number(a, v);
-    else if (a == "--max-features") o.pipeline.max_features = static_cast<int>(parse_number(a, v));
-    else if (a == "--tolerance-px") o.tolerance_px = parse_number(a, v);
-    else if (a == "--ratio") o.ratio = static_cast<float>(parse_number(a, v));
-    else if (a == "--replay-ratio") o.replay.ratio = static_cast<float>(parse_number(a, v));
-    else if (a == "--min-landmark-count") o.replay.min_landmark_count = static_cast<unsigned>(parse_number(a, v));
-    else if (a == "--visibility-margin") o.replay.visibility_margin_m = parse_number(a, v);
-    else if (a == "--vertical-bin-px") o.replay.vertical_bin_width_px = static_cast<float>(parse_number(a, v));
-    else if (a == "--vertical-bins") o.replay.vertical_bins = static_cast<int>(parse_number(a, v));
-    else if (a == "--stromovka") o.stromovka = v;
-    else if (a == "--max-vertical-px") o.replay.max_vertical_difference_px = static_cast<float>(parse_number(a, v));
-    else if (a == "--vote-weight") o.vote_weight = v;
-    else if (a == "--weight-exponent") o.replay.weight_exponent = static_cast<float>(parse_number(a, v));
-    else if (a == "--grief-pairs") o.pipeline.extractor_config.grief_pairs_file = v;
-    else if (a == "--clahe") o.pipeline.clahe_clip = parse_number(a, v);
-    else if (a == "--clahe-tiles") o.pipeline.clahe_tiles = static_cast<int>(parse_number(a, v));
-    else throw replay_eval::UsageError("unknown option '" + a + "' (see --help)");
+  };
+  if (o.features_option->count() > 0) set("--features", "max_features", std::to_string(o.features), false);
+  for (const Alias& a : o.aliases) {
+    if (a.option->count() == 0) continue;
+    set(a.option->get_name(), a.key, a.flag_value.empty() ? a.text : a.flag_value, a.mapper);
   }
-  if (!teach_replay::parse_vote_weight(o.vote_weight, &o.replay.vote_weight)) {
-    throw replay_eval::UsageError("--vote-weight must be none or ratio");
+  if (o.tracking_option->count() > 0) {
+    set(o.tracking ? "--tracking" : "--no-tracking", "track_landmarks", o.tracking ? "true" : "false", true);
   }
-  try {
-    o.replay.validate();
-    o.pipeline.validate();
-    teach_replay::TeachConfig t;
-    t.ratio = o.ratio;
-    t.validate();
-  } catch (const std::exception& e) {
-    throw replay_eval::UsageError(e.what());
-  }
-  if (!o.stromovka.empty()) return o;
-  if (o.teach.empty()) throw replay_eval::UsageError("--teach DIR is required (see --help)");
-  if (o.repeat.empty()) throw replay_eval::UsageError("--repeat DIR is required (see --help)");
-  if (!(o.distance_per_frame_m > 0.0)) throw replay_eval::UsageError("--distance-per-frame must be > 0");
-  if (!(o.tolerance_px > 0.0)) throw replay_eval::UsageError("--tolerance-px must be > 0");
-  return o;
+  replay_eval::apply_assignments(s, o.sets);
+  s.grief_pairs_file = o.grief_pairs;
+  replay_eval::validate_settings(s);
+  if (o.describe || !o.stromovka.empty()) return;
+  if (o.teach.empty()) throw replay_eval::UsageError("--teach DIR is required");
+  if (o.repeat.empty()) throw replay_eval::UsageError("--repeat DIR is required");
 }
 
 cv::Mat read_image(const fs::path& p) {
@@ -240,17 +191,16 @@ cv::Mat read_image(const fs::path& p) {
   return img;
 }
 
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
+// A float parameter as the double it was written as (0.8F -> 0.8, not 0.800000011920929).
+double tidy(float v) {
+  char buf[32];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+  return cli::parse_number<double>(std::string_view(buf, static_cast<std::size_t>(end - buf))).value_or(NAN);
 }
 
 features::FramePipeline make_pipeline(const Options& o) {
   try {
-    features::FramePipeline p(o.pipeline);
+    features::FramePipeline p(replay_eval::pipeline_config(o.settings));
     if (!p.binary32()) throw replay_eval::UsageError("--extractor: every channel must be a 32-byte binary descriptor");
     return p;
   } catch (const features::ConfigError& e) {
@@ -267,25 +217,18 @@ std::string channels_name(const features::FramePipeline& p) {
   return name;
 }
 
-teach_replay::TeachConfig teach_config_of(const Options& o) {
-  teach_replay::TeachConfig t;
-  t.ratio = o.ratio;
-  t.track_landmarks = o.track_landmarks;
-  return t;
-}
-
 // Thesis Ch. 6 protocol with the replay core: for each location and ordered month pair (i, j)
 // a one-frame segment taught from month i is replayed on month j at d = 0; the truth is
 // location_L.txt entry (i, j) (a point at x in month i is at x + M[i][j] in month j).
 int run_stromovka(const Options& o) {
   features::FramePipeline pipeline = make_pipeline(o);
-  const teach_replay::TeachConfig teach_config = teach_config_of(o);
+  const teach_replay::TeachConfig& teach_config = o.settings.teach;
   int within = 0, failures = 0, total = 0;
   std::vector<double> abs_errors;
   std::string per_location;
   double inlier_share_sum = 0.0;
   for (int location = 1; location <= 5; ++location) {
-    const fs::path truth_file = o.stromovka / "ground_truth" / ("location_" + std::to_string(location) + ".txt");
+    const fs::path truth_file = fs::path(o.stromovka) / "ground_truth" / ("location_" + std::to_string(location) + ".txt");
     std::ifstream in(truth_file);
     if (!in) throw replay_eval::UsageError("cannot open '" + truth_file.string() + "'");
     double truth[12][12];
@@ -298,7 +241,7 @@ int run_stromovka(const Options& o) {
     for (int m = 1; m <= 12; ++m) {
       char name[32];
       std::snprintf(name, sizeof name, "%02d%02d.png", m, location);
-      pipeline.process(read_image(o.stromovka / "images" / name));
+      pipeline.process(read_image(fs::path(o.stromovka) / "images" / name));
       months.push_back(pipeline.channels());
     }
     int location_within = 0;
@@ -306,7 +249,7 @@ int run_stromovka(const Options& o) {
       teach_replay::ChannelTeachers teacher(teach_config, pipeline.channel_count());
       teacher.start(0.0);
       teacher.process(teach_replay::FrameChannels(months[static_cast<std::size_t>(i)]).span(), 0.0);
-      teach_replay::SegmentReplayer replayer(o.replay);
+      teach_replay::SegmentReplayer replayer(o.settings.navigator.replay);
       replayer.set_segment(teacher.finish(0.0));
       for (int j = 0; j < 12; ++j) {
         if (i == j) continue;
@@ -344,14 +287,19 @@ int run_stromovka(const Options& o) {
   return 0;
 }
 
-int run(const Options& o) {
+int run(Options& o) {
+  resolve(o);
+  if (o.describe) {
+    std::cout << replay_eval::describe_settings(o.settings);
+    return cli::kExitOk;
+  }
   if (!o.stromovka.empty()) return run_stromovka(o);
   const auto teach_frames = replay_eval::list_frames(o.teach);
   const auto repeat_frames = replay_eval::list_frames(o.repeat);
-  const auto truth = replay_eval::read_displacements(o.repeat / "displacements.txt");
+  const auto truth = replay_eval::read_displacements(fs::path(o.repeat) / "displacements.txt");
   const std::size_t frames = std::min(teach_frames.size(), repeat_frames.size());
   if (truth.size() < repeat_frames.size()) {
-    throw replay_eval::UsageError((o.repeat / "displacements.txt").string() + ": " + std::to_string(truth.size()) +
+    throw replay_eval::UsageError((fs::path(o.repeat) / "displacements.txt").string() + ": " + std::to_string(truth.size()) +
                                   " lines for " + std::to_string(repeat_frames.size()) + " frames");
   }
   features::FramePipeline pipeline = make_pipeline(o);
@@ -362,7 +310,7 @@ int run(const Options& o) {
   // landmark_mapper's core path: teach_replay::Mapper over ChannelTeachers).
   std::vector<std::string> types;
   for (std::size_t c = 0; c < channels; ++c) types.push_back(pipeline.channel_name(c));
-  teach_replay::Mapper mapper(teach_config_of(o), types);
+  teach_replay::Mapper mapper(o.settings.teach, types);
   mapper.command(teach_replay::TeachCommand::kStartSegment, 0.0, 0.0);
   double teach_ms = 0.0;
   for (std::size_t i = 0; i < frames; ++i) {
@@ -388,9 +336,9 @@ int run(const Options& o) {
   std::cerr << "segment: s = " << segments.front().length_m << " m, " << segment_landmarks << " landmarks\n";
   if (!o.debug_dir.empty()) fs::create_directories(o.debug_dir);
 
-  teach_replay::SegmentReplayer replayer(o.replay);
+  teach_replay::SegmentReplayer replayer(o.settings.navigator.replay);
   replayer.set_segment(segments.front());
-  std::ostringstream per_frame;
+  cli::OrderedJson per_frame = cli::OrderedJson::array();
   int within = 0;
   int failures = 0;
   std::vector<double> abs_errors;
@@ -419,19 +367,24 @@ int run(const Options& o) {
     } else {
       ++failures;
     }
-    per_frame << (i == 0 ? "\n    " : ",\n    ") << "{\"frame\": \"" << repeat_frames[i].filename().string()
-              << "\", \"distance_m\": " << json_number(d) << ", \"truth_dx_px\": " << json_number(truth_dx)
-              << ", \"estimated_dx_px\": " << json_number(estimate) << ", \"error_px\": " << json_number(error)
-              << ", \"status\": \"" << teach_replay::to_string(r.status) << "\", \"features\": " << feature_count
-              << ", \"active_landmarks\": " << r.active_landmarks << ", \"matched\": " << r.matched_landmarks
-              << ", \"peak_votes\": " << mode.peak_votes << ", \"truth_window_votes\": " << truth_votes
-              << ", \"confidence\": " << json_number(mode.confidence)
-              << ", \"window_weight\": " << json_number(mode.window_weight)
-              << ", \"total_weight\": " << json_number(mode.total_weight)
-              << ", \"second_weight\": " << json_number(mode.second_weight)
-              << ", \"replay_ms\": " << json_number(r.elapsed_ms) << "}";
+    per_frame.push_back({{"frame", repeat_frames[i].filename().string()},
+                         {"distance_m", d},
+                         {"truth_dx_px", truth_dx},
+                         {"estimated_dx_px", estimate},
+                         {"error_px", error},
+                         {"status", teach_replay::to_string(r.status)},
+                         {"features", feature_count},
+                         {"active_landmarks", r.active_landmarks},
+                         {"matched", r.matched_landmarks},
+                         {"peak_votes", mode.peak_votes},
+                         {"truth_window_votes", truth_votes},
+                         {"confidence", mode.confidence},
+                         {"window_weight", mode.window_weight},
+                         {"total_weight", mode.total_weight},
+                         {"second_weight", mode.second_weight},
+                         {"replay_ms", r.elapsed_ms}});
     if (!o.debug_dir.empty()) {
-      cv::imwrite((o.debug_dir / (repeat_frames[i].stem().string() + ".png")).string(),
+      cv::imwrite((fs::path(o.debug_dir) / (repeat_frames[i].stem().string() + ".png")).string(),
                   teach_replay::draw_debug(image, pipeline.channels().front().keypoints, replayer, r));
     }
   }
@@ -443,36 +396,43 @@ int run(const Options& o) {
   std::sort(replay_ms.begin(), replay_ms.end());
   const double within_fraction = static_cast<double>(within) / static_cast<double>(frames);
 
-  const teach_replay::ReplayConfig& rc = o.replay;
-  std::ostringstream json;
-  json << "{\n  \"tool\": \"exabot_replay_eval\",\n  \"profile\": \"" << o.profile << "\",\n  \"features\": \"" << name
-       << "\",\n  \"teach\": \"" << o.teach.string() << "\",\n  \"repeat\": \"" << o.repeat.string()
-       << "\",\n  \"distance_per_frame_m\": " << json_number(o.distance_per_frame_m)
-       << ",\n  \"max_features\": " << o.pipeline.max_features << ",\n  \"ratio\": " << json_number(o.ratio)
-       << ",\n  \"replay_ratio\": " << json_number(rc.ratio)
-       << ",\n  \"min_landmark_count\": " << rc.min_landmark_count
-       << ",\n  \"max_vertical_px\": " << json_number(rc.max_vertical_difference_px)
-       << ",\n  \"mutual_check\": " << (rc.mutual_check ? "true" : "false")
-       << ",\n  \"visibility_margin_m\": " << json_number(rc.visibility_margin_m)
-       << ",\n  \"vertical_bin_px\": " << json_number(rc.vertical_bin_width_px)
-       << ",\n  \"vertical_bins\": " << rc.vertical_bins
-       << ",\n  \"peak_by_window\": " << (rc.peak_by_window ? "true" : "false")
-       << ",\n  \"track_landmarks\": " << (o.track_landmarks ? "true" : "false")
-       << ",\n  \"grief_pairs\": \""
-       << (o.pipeline.extractor_config.grief_pairs_file.empty() ? "builtin" : o.pipeline.extractor_config.grief_pairs_file) << "\""
-       << ",\n  \"vote_weight\": \"" << o.vote_weight << "\""
-       << ",\n  \"weight_exponent\": " << json_number(rc.weight_exponent)
-       << ",\n  \"clahe_clip\": " << json_number(o.pipeline.clahe_clip)
-       << ",\n  \"clahe_tiles\": " << o.pipeline.clahe_tiles
-       << ",\n  \"tolerance_px\": " << json_number(o.tolerance_px)
-       << ",\n  \"segment_landmarks\": " << segment_landmarks << ",\n  \"frames\": " << frames
-       << ",\n  \"within_35px\": " << json_number(within_fraction) << ",\n  \"within_tolerance\": " << within
-       << ",\n  \"median_abs_error_px\": " << json_number(median) << ",\n  \"failures\": " << failures
-       << ",\n  \"teach_ms_per_frame\": " << json_number(teach_ms / static_cast<double>(frames))
-       << ",\n  \"replay_ms_median\": " << json_number(replay_ms[replay_ms.size() / 2])
-       << ",\n  \"replay_ms_max\": " << json_number(replay_ms.back()) << ",\n  \"per_frame\": [" << per_frame.str()
-       << "\n  ]\n}\n";
-  if (!o.json.empty()) replay_eval::write_file_atomically(o.json, json.str());
+  const teach_replay::ReplayConfig& rc = o.settings.navigator.replay;
+  const features::FramePipelineConfig pc = replay_eval::pipeline_config(o.settings);
+  cli::OrderedJson json;
+  json["tool"] = "exabot_replay_eval";
+  json["profile"] = o.profile;
+  json["set"] = o.sets;
+  json["features"] = name;
+  json["teach"] = o.teach;
+  json["repeat"] = o.repeat;
+  json["distance_per_frame_m"] = o.distance_per_frame_m;
+  json["max_features"] = pc.max_features;
+  json["ratio"] = tidy(o.settings.teach.ratio);
+  json["replay_ratio"] = tidy(rc.ratio);
+  json["min_landmark_count"] = rc.min_landmark_count;
+  json["max_vertical_px"] = tidy(rc.max_vertical_difference_px);
+  json["visibility_margin_m"] = rc.visibility_margin_m;
+  json["vertical_bin_px"] = tidy(rc.vertical_bin_width_px);
+  json["vertical_bins"] = rc.vertical_bins;
+  json["peak_by_window"] = rc.peak_by_window;
+  json["track_landmarks"] = o.settings.teach.track_landmarks;
+  json["grief_pairs"] = pc.extractor_config.grief_pairs_file.empty() ? "builtin" : pc.extractor_config.grief_pairs_file;
+  json["vote_weight"] = teach_replay::vote_weight_names().at(static_cast<std::size_t>(rc.vote_weight));
+  json["weight_exponent"] = tidy(rc.weight_exponent);
+  json["clahe_clip"] = pc.clahe_clip;
+  json["clahe_tiles"] = pc.clahe_tiles;
+  json["tolerance_px"] = o.tolerance_px;
+  json["segment_landmarks"] = segment_landmarks;
+  json["frames"] = frames;
+  json["within_35px"] = within_fraction;
+  json["within_tolerance"] = within;
+  json["median_abs_error_px"] = median;
+  json["failures"] = failures;
+  json["teach_ms_per_frame"] = teach_ms / static_cast<double>(frames);
+  json["replay_ms_median"] = replay_ms[replay_ms.size() / 2];
+  json["replay_ms_max"] = replay_ms.back();
+  json["per_frame"] = std::move(per_frame);
+  if (!o.json.empty()) cli::write_json(o.json, json);
   std::printf("frames %zu  within_%.0fpx %.3f  median_abs_error_px %.1f  failures %d  landmarks %zu  (%s)\n", frames,
               o.tolerance_px, within_fraction, median, failures, segment_landmarks, name.c_str());
   return 0;
@@ -481,13 +441,10 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(parse(argc, argv));
-  } catch (const replay_eval::UsageError& e) {
-    std::cerr << "exabot_replay_eval: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "exabot_replay_eval: " << e.what() << "\n";
-    return 1;
-  }
+  cli::App app("exabot_replay_eval",
+               "Teach/repeat evaluation on real images with the landmark components' core code and a parameter "
+               "profile\n(--teach DIR --repeat DIR, or --stromovka DIR).");
+  Options o;
+  add_flags(app, o);
+  return app.run(argc, argv, [&] { return run(o); });
 }

@@ -47,22 +47,17 @@ struct QueryAny {
   std::size_t bytes_;
 };
 
-// The one row-by-row best-two scan: every non-excluded row's distance d is offered to
-// on_distance(i, d) (best_two_tracking keeps per-row minima with it) and folded into the
+// The one row-by-row best-two scan: every non-excluded row's distance is folded into the
 // nearest / second pair (ties keep the first index).
-struct NoVisit {
-  void operator()(std::size_t, int) const {}
-};
-template <typename Q, typename OnDistance = NoVisit>
+template <typename Q>
 inline BestTwo scan(const Q& q, const std::uint8_t* rows, std::size_t n, const std::uint8_t* excluded,
-                    std::size_t bytes, OnDistance on_distance = {}) {
+                    std::size_t bytes) {
   int best = no_distance(bytes);
   int second = best;
   int best_index = -1;
   for (std::size_t i = 0; i < n; ++i) {
     if (excluded != nullptr && excluded[i] != 0) continue;
     const int d = q.distance(rows + i * bytes);
-    on_distance(i, d);
     if (d < second) {
       if (d < best) {
         second = best;
@@ -237,17 +232,6 @@ BestTwo best_two(const std::uint8_t* query, const std::uint8_t* rows, std::size_
   }
 #endif
   return best_two_scalar(query, rows, n, excluded, bytes);
-}
-
-EXABOT_POPCNT_CLONES BestTwo best_two_tracking(const std::uint8_t* query, const std::uint8_t* rows, std::size_t n,
-                                               std::uint16_t* row_best_distance, std::uint32_t* row_best_query,
-                                               std::uint32_t query_id) {
-  return scan(Query32(query), rows, n, nullptr, kBinaryDescriptorBytes, [&](std::size_t i, int d) {
-    if (d < row_best_distance[i]) {
-      row_best_distance[i] = static_cast<std::uint16_t>(d);
-      row_best_query[i] = query_id;
-    }
-  });
 }
 
 }  // namespace exabot::features

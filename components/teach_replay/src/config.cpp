@@ -99,9 +99,6 @@ const ParamTable<ReplayConfig>& replay_table() {
           .add("max_vertical_difference_px", [](auto& c) -> auto& { return c.max_vertical_difference_px; },
                ParamInfo("px", "reject pairs whose predicted and current y differ more (ours; < 0 = off, thesis)")
                    .at_most(10000.0))
-          .add("mutual_check", [](auto& c) -> auto& { return c.mutual_check; },
-               {"", "also require the landmark to be the current feature's nearest (cross check; ours, false = "
-                    "thesis)"})
           .add("visibility_margin_m", [](auto& c) -> auto& { return c.visibility_margin_m; },
                {"m", "landmarks active within this of their [f, g] (keyframe maps: >= half the keyframe spacing; "
                      "0 = thesis)",

@@ -80,8 +80,6 @@ void SegmentReplayer::set_segment(const maps::LandmarkSegment& segment) {
   }
   frame_descriptors_.resize(channels_);
   histogram_.reserve(n);
-  candidates_.reserve(n);
-  candidate_weights_.reserve(n);
   correspondences_.reserve(n);
   predictions_.reserve(n);
   length_m_ = segment.length_m;
@@ -114,11 +112,9 @@ ReplayResult SegmentReplayer::process(std::span<const FrameChannel> frame, doubl
   };
   if (!has_segment_) return finish(ReplayStatus::kNoSegment);
   if (frame.size() < channels_) return finish(ReplayStatus::kBadFeatures);
-  // Per channel: contiguous descriptor rows, feature count, offset into the mutual-check arrays.
+  // Per channel: contiguous descriptor rows and feature count.
   std::array<const std::uint8_t*, kMaxChannels> rows{};
   std::array<std::size_t, kMaxChannels> n_features{};
-  std::array<std::size_t, kMaxChannels> offset{};
-  std::size_t all_features = 0;
   bool any_two = false;
   for (std::size_t c = 0; c < channels_; ++c) {
     if (frame[c].keypoints == nullptr || frame[c].descriptors == nullptr) return finish(ReplayStatus::kBadFeatures);
@@ -131,8 +127,6 @@ ReplayResult SegmentReplayer::process(std::span<const FrameChannel> frame, doubl
     }
     if (descriptors.empty() && nf > 0) return finish(ReplayStatus::kBadFeatures);
     n_features[c] = nf;
-    offset[c] = all_features;
-    all_features += nf;
     any_two = any_two || nf >= 2;
     rows[c] = nf > 0 ? descriptors.ptr<std::uint8_t>(0) : nullptr;
     if (nf > 0 && !descriptors.isContinuous()) {
@@ -158,15 +152,7 @@ ReplayResult SegmentReplayer::process(std::span<const FrameChannel> frame, doubl
   const int check_every = config_.deadline_check_interval;
   int since_check = 0;
   const bool vertical_gate = config_.max_vertical_difference_px >= 0.0F;
-  const bool mutual = config_.mutual_check;
   const double margin_m = config_.visibility_margin_m;
-  std::vector<float>& weights = candidate_weights_;
-  if (mutual) {
-    weights.clear();
-    feature_best_distance_.assign(all_features, 257);
-    feature_best_landmark_.assign(all_features, 0);
-    candidates_.clear();
-  }
   auto vote = [&](std::uint32_t landmark, std::uint32_t feature, const cv::Point2f& p, float weight) {
     const std::uint8_t c = channel_[landmark];
     const cv::KeyPoint& k = (*frame[c].keypoints)[feature];
@@ -196,31 +182,14 @@ ReplayResult SegmentReplayer::process(std::span<const FrameChannel> frame, doubl
     predictions_.push_back(p);
     const std::uint8_t c = channel_[i];
     const std::uint8_t* e = descriptors_.data() + i * kDescriptorBytes;
-    const BestTwo m = mutual ? features::best_two_tracking(e, rows[c], n_features[c],
-                                                           feature_best_distance_.data() + offset[c],
-                                                           feature_best_landmark_.data() + offset[c],
-                                                           static_cast<std::uint32_t>(i))
-                             : features::best_two(e, rows[c], n_features[c]);
+    const BestTwo m = features::best_two(e, rows[c], n_features[c]);
     if (!features::passes_ratio(m, config_.ratio)) continue;
     const auto feature = static_cast<std::uint32_t>(m.best_index);
     if (vertical_gate && std::abs((*frame[c].keypoints)[feature].pt.y - p.y) > config_.max_vertical_difference_px) {
       continue;
     }
     const float w = vote_weight(config_, m.best_distance, m.second_distance);
-    if (mutual) {
-      candidates_.push_back(Candidate{static_cast<std::uint32_t>(i), feature, p});
-      weights.push_back(w);
-    } else {
-      vote(static_cast<std::uint32_t>(i), feature, p, w);
-    }
-  }
-  if (mutual) {
-    for (std::size_t k = 0; k < candidates_.size(); ++k) {
-      const Candidate& cand = candidates_[k];
-      if (feature_best_landmark_[offset[channel_[cand.landmark]] + cand.feature] == cand.landmark) {
-        vote(cand.landmark, cand.feature, cand.predicted, weights[k]);
-      }
-    }
+    vote(static_cast<std::uint32_t>(i), feature, p, w);
   }
   result.mode = histogram_.estimate();
   if (result.active_landmarks == 0) return finish(ReplayStatus::kNoActiveLandmarks);

@@ -70,36 +70,5 @@ TEST(BestTwo, GivenEveryRowCountAroundTheBlockEdgesThenTheKernelEqualsBruteForce
   }
 }
 
-TEST(BestTwo, GivenTrackingThenEachRowKeepsItsNearestQueryAndTheResultEqualsBestTwo) {
-  std::mt19937 rng(3);
-  std::uniform_int_distribution<int> byte(0, 255);
-  const std::size_t n = 100;
-  std::vector<std::uint8_t> rows(n * 32);
-  for (auto& b : rows) b = static_cast<std::uint8_t>(byte(rng));
-  std::vector<std::uint16_t> row_best(n, 257);
-  std::vector<std::uint32_t> row_query(n, 0);
-  std::vector<std::vector<std::uint8_t>> queries(20, std::vector<std::uint8_t>(32));
-  for (std::uint32_t k = 0; k < queries.size(); ++k) {
-    for (auto& b : queries[k]) b = static_cast<std::uint8_t>(byte(rng));
-    const BestTwo t = best_two_tracking(queries[k].data(), rows.data(), n, row_best.data(), row_query.data(), k);
-    const BestTwo p = best_two(queries[k].data(), rows.data(), n);
-    EXPECT_EQ(t.best_index, p.best_index);
-    EXPECT_EQ(t.second_distance, p.second_distance);
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    int best = 257;
-    std::uint32_t who = 0;
-    for (std::uint32_t k = 0; k < queries.size(); ++k) {
-      const int d = reference(queries[k].data(), rows.data() + i * 32, 32);
-      if (d < best) {
-        best = d;
-        who = k;
-      }
-    }
-    EXPECT_EQ(row_best[i], best);
-    EXPECT_EQ(row_query[i], who) << "ties keep the earlier query";
-  }
-}
-
 }  // namespace
 }  // namespace exabot::features

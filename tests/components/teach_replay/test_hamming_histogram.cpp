@@ -261,22 +261,22 @@ TEST(Histogram, GivenTwoSeparatedPeaksThenSecondWeightAndTheConfidenceScoresFoll
 
 TEST(Config, GivenEachInvalidFieldThenValidateThrowsNamingIt) {
   const std::vector<std::pair<const char*, void (*)(ReplayConfig&)>> cases = {
-      {"replay.ratio", [](ReplayConfig& c) { c.ratio = 0.0F; }},
-      {"replay.ratio", [](ReplayConfig& c) { c.ratio = 1.5F; }},
-      {"replay.histogram_bins", [](ReplayConfig& c) { c.histogram_bins = 30; }},
-      {"replay.bin_width_px", [](ReplayConfig& c) { c.bin_width_px = -1.0F; }},
-      {"replay.mode_window_px", [](ReplayConfig& c) { c.mode_window_px = 0.0F; }},
-      {"replay.vertical_bin_width_px", [](ReplayConfig& c) { c.vertical_bin_width_px = -2.0F; }},
-      {"replay.vertical_bins", [](ReplayConfig& c) { c.vertical_bins = 4; }},
-      {"replay.min_votes", [](ReplayConfig& c) { c.min_votes = 0; }},
-      {"replay.min_landmark_count", [](ReplayConfig& c) { c.min_landmark_count = 0; }},
-      {"replay.max_vertical_difference_px", [](ReplayConfig& c) { c.max_vertical_difference_px = 1e6F; }},
-      {"replay.visibility_margin_m", [](ReplayConfig& c) { c.visibility_margin_m = -0.1; }},
-      {"replay.vote_weight", [](ReplayConfig& c) { c.vote_weight = static_cast<VoteWeight>(7); }},
-      {"replay.weight_exponent", [](ReplayConfig& c) { c.weight_exponent = 0.0F; }},
-      {"replay.second_peak_separation_px", [](ReplayConfig& c) { c.second_peak_separation_px = -1.0F; }},
-      {"replay.frame_budget_ms", [](ReplayConfig& c) { c.frame_budget_ms = -1.0; }},
-      {"replay.deadline_check_interval", [](ReplayConfig& c) { c.deadline_check_interval = 0; }},
+      {"ratio", [](ReplayConfig& c) { c.ratio = 0.0F; }},
+      {"ratio", [](ReplayConfig& c) { c.ratio = 1.5F; }},
+      {"histogram_bins", [](ReplayConfig& c) { c.histogram_bins = 30; }},
+      {"bin_width_px", [](ReplayConfig& c) { c.bin_width_px = -1.0F; }},
+      {"mode_window_px", [](ReplayConfig& c) { c.mode_window_px = 0.0F; }},
+      {"vertical_bin_width_px", [](ReplayConfig& c) { c.vertical_bin_width_px = -2.0F; }},
+      {"vertical_bins", [](ReplayConfig& c) { c.vertical_bins = 4; }},
+      {"min_votes", [](ReplayConfig& c) { c.min_votes = 0; }},
+      {"min_landmark_count", [](ReplayConfig& c) { c.min_landmark_count = 0; }},
+      {"max_vertical_difference_px", [](ReplayConfig& c) { c.max_vertical_difference_px = 1e6F; }},
+      {"visibility_margin_m", [](ReplayConfig& c) { c.visibility_margin_m = -0.1; }},
+      {"vote_weight", [](ReplayConfig& c) { c.vote_weight = static_cast<VoteWeight>(7); }},
+      {"weight_exponent", [](ReplayConfig& c) { c.weight_exponent = 0.0F; }},
+      {"second_peak_separation_px", [](ReplayConfig& c) { c.second_peak_separation_px = -1.0F; }},
+      {"frame_budget_ms", [](ReplayConfig& c) { c.frame_budget_ms = -1.0; }},
+      {"deadline_check_interval", [](ReplayConfig& c) { c.deadline_check_interval = 0; }},
   };
   for (const auto& [field, breaker] : cases) {
     ReplayConfig c;
@@ -286,7 +286,7 @@ TEST(Config, GivenEachInvalidFieldThenValidateThrowsNamingIt) {
       c.validate();
       ADD_FAILURE() << field << " not rejected";
     } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+      EXPECT_EQ(e.field(), field) << e.what();  // the key: the field name, as the navigator declares it
     }
   }
   TeachConfig t;

@@ -65,6 +65,11 @@ const std::map<std::string, BadNumber>& bad_numbers() {
       {"exabot_path_eval", {{"--images", "d", "--process-width", "wide"}, "--process-width"}},
       {"exabot_bench_path", {{"--passes", "three"}, "--passes"}},
       {"exabot_experiment", {{"--scenario", "square_convergence", "--json", "x.json", "--loops", "many"}, "--loops"}},
+      {"exabot_replay_eval", {{"--teach", "t", "--repeat", "r", "--distance-per-frame", "far"}, "--distance-per-frame"}},
+      {"exabot_bench_replay", {{"--landmarks", "many"}, "--landmarks"}},
+      {"exabot_feature_eval", {{"--dataset", "d", "--features", "many"}, "--features"}},
+      {"exabot_train_grief", {{"--dataset", "d", "--out", "o", "--generations", "lots"}, "--generations"}},
+      {"exabot_bench_features", {{"--passes", "three"}, "--passes"}},
   };
   return m;
 }
@@ -82,6 +87,11 @@ const std::multimap<std::string, std::vector<std::string>>& old_names() {
       {"exabot_bench_path", {"--repeat", "3"}},
       {"exabot_experiment", {"--scenario", "square_convergence", "--json", "x.json", "--duration", "40"}},
       {"exabot_experiment", {"--scenario", "square_convergence", "--json", "x.json", "--repeat", "2"}},
+      {"exabot_replay_eval", {"--teach", "t", "--repeat", "r", "--max-features", "1000"}},
+      {"exabot_bench_replay", {"--max-features", "1000"}},
+      {"exabot_bench_replay", {"--repeats", "3"}},
+      {"exabot_feature_eval", {"--dataset", "d", "--descriptor", "brief"}},
+      {"exabot_bench_features", {"--repeats", "3"}},
   };
   return m;
 }

@@ -1,4 +1,4 @@
-# Tests of the replay_eval tool's shared code (parameter profiles).
+# Tests of the replay_eval tool's shared code (parameter profiles through the components' tables).
 exabot_add_gtest(exabot_replay_eval_test
   SOURCES test_replay_common.cpp
   LIBS exabot_replay_eval_common
@@ -9,8 +9,8 @@ foreach(_removed chance-votes lower-rows-from lower-rows-weight weight-scale-bit
                  star-max-size star-line-projected star-line-binarized)
   add_test(NAME replay_eval_removed_${_removed} COMMAND exabot_replay_eval --${_removed} 1)
   set_tests_properties(replay_eval_removed_${_removed} PROPERTIES
-                       PASS_REGULAR_EXPRESSION "unknown option '--${_removed}'" TIMEOUT 30)
+                       PASS_REGULAR_EXPRESSION "not expected:.*--${_removed}" TIMEOUT 30)
 endforeach()
 add_test(NAME replay_eval_removed_distance_weight COMMAND exabot_replay_eval --vote-weight distance)
 set_tests_properties(replay_eval_removed_distance_weight PROPERTIES
-                     PASS_REGULAR_EXPRESSION "--vote-weight must be none or ratio" TIMEOUT 30)
+                     PASS_REGULAR_EXPRESSION "--vote-weight: 'distance' is not one of none, ratio" TIMEOUT 30)

@@ -59,9 +59,9 @@ class FramePipeline {
   // kept, so the per-frame path does not allocate once warmed up. Not thread-safe.
   void process(const cv::Mat& image);
 
-  // The same preprocessing and detection as process(), into `out` and without describing:
-  // out.image is the frame's own (never a buffer the pipeline reuses), so detections of many
-  // frames can be kept. Not thread-safe.
+  // The same preprocessing and detection as process(), into `out` and without describing.
+  // out.image is never a buffer the pipeline reuses (a grey frame without CLAHE is shared as
+  // it is, else a new image), so the detections of many frames can be kept. Not thread-safe.
   void detect(const cv::Mat& image, FrameDetection& out);
   // The description step of process() for any extractor: out.keypoints = the detection's
   // keypoints less those `extractor` cannot describe, out.descriptors one row each.

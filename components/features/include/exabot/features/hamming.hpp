@@ -30,13 +30,6 @@ inline int hamming32(const std::uint8_t* a, const std::uint8_t* b) { return hamm
 BestTwo best_two(const std::uint8_t* query, const std::uint8_t* rows, std::size_t n,
                  const std::uint8_t* excluded = nullptr, std::size_t bytes = kBinaryDescriptorBytes);
 
-// As best_two (32-byte rows, no exclusion), and also keeps, per row, the nearest query seen so
-// far: row_best_distance[i] / row_best_query[i] are lowered when this query is nearer (ties
-// keep the earlier query). Used for the mutual (cross) check of replay.
-BestTwo best_two_tracking(const std::uint8_t* query, const std::uint8_t* rows, std::size_t n,
-                          std::uint16_t* row_best_distance, std::uint32_t* row_best_query,
-                          std::uint32_t query_id);
-
 // The ratio test of the thesis: accept when best < ratio * second (strict; with no second row
 // the match is rejected, as a lone candidate cannot be told apart from noise). 32-byte rows.
 inline bool passes_ratio(const BestTwo& m, float ratio) {

@@ -3,10 +3,9 @@
 // replays): a 32-byte binary feature pipeline chosen by parameters, /odom kept in an
 // OdometryHistory, and the newest camera frame handed on once odometry covers its stamp.
 //
-// The constructor declares the parameters `detector`, `extractor` (brief | grief | grief_vote |
-// orb), `extractor2` (none | brief | grief | grief_vote | orb: a second descriptor channel at the
-// same keypoints), `max_features`, `clahe_clip` / `clahe_tiles` and `odom_wait_ms` and makes
-// the features::FramePipeline (the one tools measure); subscribe() (call it last
+// The constructor declares frame_input_table() (frame_input_config.hpp: `detector`, `extractor`,
+// `extractor2`, `max_features`, `clahe_clip`, `clahe_tiles`, `odom_wait_ms`) and makes the
+// features::FramePipeline (the one tools measure); subscribe() (call it last
 // in the component's constructor: its callbacks may use everything built before) subscribes
 // `image_raw` (camera QoS) and `odom`. Everything runs on the component's strand: `on_odom`
 // after each odometry sample is added, `on_frame` for the newest frame (replaced ones are
@@ -26,46 +25,22 @@
 #include "exabot/executor/planar_pose.hpp"
 #include "exabot/features/frame_pipeline.hpp"
 #include "exabot/image_conversion/image_conversion.hpp"
+#include "exabot/landmark_shell/frame_input_config.hpp"
 #include "exabot/teach_replay/odometry_history.hpp"
 
 namespace exabot::landmark_shell {
 
 class FrameInput {
  public:
-  struct Texts {
-    std::string detector;   // description of the `detector` parameter
-    std::string extractor;  // description of the `extractor` parameter
-  };
   using OnOdom = std::function<void(const nav_msgs::msg::Odometry&)>;
   using OnFrame = std::function<void(std::shared_ptr<const sensor_msgs::msg::Image>)>;
 
-  // Throws ParameterError naming `extractor` for a descriptor that is not 32-byte binary, and
-  // ComponentError when the detector or extractor cannot be made.
-  FrameInput(Context& ctx, const Texts& texts) : ctx_(ctx) {
-    detector_name_ = ctx.declare<std::string>("detector", "star",
-                                              ParamInfo("", texts.detector).one_of(features::detector_names()));
-    extractor_name_ = ctx.declare<std::string>("extractor", "brief",
-                                               ParamInfo("", texts.extractor).one_of({"brief", "grief", "grief_vote", "orb"}));
-    max_features_ = static_cast<int>(
-        ctx.declare<int64_t>("max_features", 1000, {"", "strongest keypoints kept per frame", 1, 100000}));
-    extractor2_name_ = ctx.declare<std::string>(
-        "extractor2", "none",
-        ParamInfo("", "second descriptor channel at the same keypoints, its votes in the same histogram (none: one "
-                      "channel, thesis; params/profiles/seasonal.yaml: grief_vote); must match the map's")
-            .one_of({"none", "brief", "grief", "grief_vote", "orb"}));
-    features::FramePipelineConfig pc;
-    pc.detector = detector_name_;
-    pc.extractors = {extractor_name_};
-    if (extractor2_name_ != "none") pc.extractors.push_back(extractor2_name_);
-    pc.max_features = max_features_;
-    pc.clahe_clip = ctx.declare<double>("clahe_clip", 0.0,
-        {"", "OpenCV CLAHE clip limit applied before detection (0: off, thesis; seasonal profile: 4)", 0.0, 100.0});
-    pc.clahe_tiles = static_cast<int>(ctx.declare<int64_t>("clahe_tiles", 8, {"", "CLAHE grid: tiles x tiles", 1, 64}));
-    odom_wait_ms_ = ctx.declare<double>(
-        "odom_wait_ms", 100.0, {"ms", "how long a frame newer than the latest odometry waits for it", 0.0, 2000.0});
-    if (extractor2_name_ == extractor_name_) {
-      throw ParameterError(ctx.name(), "extractor2", "'" + extractor2_name_ + "' is already the first channel");
-    }
+  // Declares frame_input_table() (ParameterError naming the key for a value outside it, e.g.
+  // extractor2 equal to extractor); throws ParameterError naming `extractor` / `extractor2` for
+  // a descriptor that is not 32-byte binary, and ComponentError when the detector or extractor
+  // cannot be made.
+  explicit FrameInput(Context& ctx) : ctx_(ctx), config_(ctx.declare_table(frame_input_table())) {
+    const features::FramePipelineConfig pc = config_.pipeline_config();
     try {
       pipeline_ = std::make_unique<features::FramePipeline>(pc);
     } catch (const std::exception& e) {
@@ -84,7 +59,7 @@ class FrameInput {
     Context& ctx = ctx_;
     // Before the subscriptions: their callbacks use it.
     gate_ = std::make_unique<NewestGate<sensor_msgs::msg::Image>>(
-        ctx, std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double, std::milli>(odom_wait_ms_)),
+        ctx, std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double, std::milli>(config_.odom_wait_ms)),
         [this](const sensor_msgs::msg::Image& m) { return odometry_.covers(Time::from_msg(m.header().stamp()).ns); },
         std::move(on_frame));
     image_sub_ = ctx.create_subscription<sensor_msgs::msg::Image>(
@@ -124,17 +99,16 @@ class FrameInput {
     for (std::size_t c = 0; c < pipeline_->channel_count(); ++c) types.push_back(pipeline_->channel_name(c));
     return types;
   }
-  const std::string& detector_name() const { return detector_name_; }
-  const std::string& extractor_name() const { return extractor_name_; }
+  const FrameInputConfig& config() const { return config_; }
+  const std::string& detector_name() const { return config_.detector; }
+  const std::string& extractor_name() const { return config_.extractor; }
   const std::string& image_topic() const { return image_sub_->topic(); }
   const std::string& odom_topic() const { return odom_sub_->topic(); }
   std::uint64_t replaced() const { return gate_ ? gate_->replaced() : 0; }  // frames replaced before processing
 
  private:
   Context& ctx_;
-  std::string detector_name_, extractor_name_, extractor2_name_;
-  int max_features_ = 1000;
-  double odom_wait_ms_ = 100.0;
+  FrameInputConfig config_;
   std::unique_ptr<features::FramePipeline> pipeline_;
   teach_replay::OdometryHistory odometry_;
   std::unique_ptr<NewestGate<sensor_msgs::msg::Image>> gate_;

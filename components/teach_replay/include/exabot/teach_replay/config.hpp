@@ -61,9 +61,6 @@ struct ReplayConfig {
   unsigned min_landmark_count = 1;     // landmarks with k below are ignored; [1, 1000]; 1 = thesis
   float max_vertical_difference_px = -1.0F;  // reject pairs whose predicted and current y differ
                                              // more; < 0 = off (thesis: off); else [0, 10000]
-  bool mutual_check = false;           // also require the landmark to be the current feature's
-                                       // nearest among the processed landmarks (cross check);
-                                       // false = thesis. Votes are then cast after the loop
   double visibility_margin_m = 0.0;    // landmark active when f - margin <= d <= g + margin
                                        // (prediction clamped to [u, v]); [0, 100]; 0 = thesis
   // Vote weights (our extension, off by default). The peak is chosen by the summed weights of

@@ -114,15 +114,6 @@ class SegmentReplayer {
   std::vector<double> first_m_, last_m_;
   // Per-frame scratch.
   std::vector<std::vector<std::uint8_t>> frame_descriptors_;  // per channel, when not contiguous
-  std::vector<std::uint16_t> feature_best_distance_;  // mutual check: nearest processed landmark,
-  std::vector<std::uint32_t> feature_best_landmark_;  // per feature of all channels (offsets)
-  struct Candidate {
-    std::uint32_t landmark;  // processing-order index
-    std::uint32_t feature;   // within its channel
-    cv::Point2f predicted;
-  };
-  std::vector<Candidate> candidates_;
-  std::vector<float> candidate_weights_;
   std::vector<Correspondence> correspondences_;
   std::vector<cv::Point2f> predictions_;
 };

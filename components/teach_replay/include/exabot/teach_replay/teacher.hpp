@@ -49,9 +49,13 @@ class SegmentTeacher {
   // k < min_count_to_keep dropped. Throws std::logic_error if no segment was started.
   maps::LandmarkSegment finish(double distance_m);
   // Whether a frame at distance_m would be processed (not kSkipped by keyframe_spacing_m), so a
-  // caller can skip extracting features for it.
+  // caller can skip extracting features for it. A frame short of the spacing by less than
+  // kKeyframeSpacingToleranceM still counts as due: frames taken every `spacing` metres (e.g.
+  // distances i * 0.2) must not be skipped for a rounding error of their difference.
+  static constexpr double kKeyframeSpacingToleranceM = 1e-6;
   bool keyframe_due(double distance_m) const {
-    return !has_keyframe_ || distance_m - keyframe_distance_m_ >= config_.keyframe_spacing_m;
+    return !has_keyframe_ ||
+           distance_m - keyframe_distance_m_ >= config_.keyframe_spacing_m - kKeyframeSpacingToleranceM;
   }
 
   std::size_t tracked() const { return tracks_.size(); }

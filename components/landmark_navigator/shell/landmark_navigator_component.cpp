@@ -38,52 +38,48 @@ const char* state_name(NavigationPhase p) {
   }
   return "idle";
 }
+
+// The parameters of this shell only (the core's: teach_replay::navigator_table(); the input's:
+// landmark_shell::frame_input_table()).
+struct NavigatorShellConfig {
+  std::string map_path;
+  bool autostart = true;
+  double frame_deadline_ms = 0.0;
+  int debug_histogram_height_px = 120;
+};
+
+const config::ParamTable<NavigatorShellConfig>& navigator_shell_table() {
+  static const auto table =
+      config::ParamTable<NavigatorShellConfig>()
+          .add("map_path", [](auto& c) -> auto& { return c.map_path; },
+               ParamInfo("", "map directory loaded at start (autostart) or on START_REPLAY without argument")
+                   .names(PathRole::kInputDir))
+          .add("autostart", [](auto& c) -> auto& { return c.autostart; },
+               {"", "load map_path and start replaying at start()"})
+          .add("frame_deadline_ms", [](auto& c) -> auto& { return c.frame_deadline_ms; },
+               {"ms", "per-frame budget from the start of processing (extraction + matching); 0 = unlimited", 0.0,
+                10000.0})
+          .add("debug_histogram_height_px", [](auto& c) -> auto& { return c.debug_histogram_height_px; },
+               {"px", "height of the histogram strip of the debug image", 20, 1000});
+  return table;
+}
 }  // namespace
 
 class LandmarkNavigator : public Component {
  public:
   explicit LandmarkNavigator(Context& ctx) : ctx_(ctx) {
-    map_path_ = ctx.declare<std::string>("map_path", "",
-        ParamInfo("", "map directory loaded at start (autostart) or on START_REPLAY without argument").names(PathRole::kInputDir));
-    autostart_ = ctx.declare<bool>("autostart", true, {"", "load map_path and start replaying at start()"});
-    input_ = std::make_unique<landmark_shell::FrameInput>(
-        ctx, landmark_shell::FrameInput::Texts{"keypoint detector; must match the map's",
-                                               "32-byte binary descriptor; must match the map's"});
-    frame_deadline_ms_ = ctx.declare<double>("frame_deadline_ms", 0.0,
-        {"ms", "per-frame budget from the start of processing (extraction + matching); 0 = unlimited", 0.0, 10000.0});
-    debug_height_px_ = static_cast<int>(ctx.declare<int64_t>("debug_histogram_height_px", 120, {"px", "height of the histogram strip of the debug image", 20, 1000}));
-
-    teach_replay::NavigatorConfig nc;
-    auto& r = nc.replay;
-    r.ratio = static_cast<float>(ctx.declare<double>("ratio", 0.8, {"", "ratio test: best < ratio x second (thesis 5.3.4)", 0.01, 1.0}));
-    r.histogram_bins = static_cast<int>(ctx.declare<int64_t>("histogram_bins", 31, {"", "bins of the difference histogram (odd; thesis 5.3.5)", 3, 1001}));
-    r.bin_width_px = static_cast<float>(ctx.declare<double>("bin_width_px", 20.0, {"px", "histogram bin width (thesis 5.3.5)", 0.1, 1000.0}));
-    r.mode_window_px = static_cast<float>(ctx.declare<double>("mode_window_px", 30.0, {"px", "mode = mean of differences within this of the highest bin (thesis 5.3.5)", 0.1, 1000.0}));
-    r.min_votes = static_cast<int>(ctx.declare<int64_t>("min_votes", 1, {"", "fewer votes in the window: no mode (drive straight)", 1, 100000}));
-    r.min_landmark_count = static_cast<unsigned>(ctx.declare<int64_t>("min_landmark_count", 1, {"frames", "landmarks seen in fewer teach frames are ignored", 1, 1000}));
-    r.vertical_bin_width_px = static_cast<float>(ctx.declare<double>("vertical_bin_width_px", 0.0, {"px", "2-D voting cell height (extension; 0 = thesis 1-D)", 0.0, 1000.0}));
-    r.peak_by_window = ctx.declare<bool>("peak_by_window", false, {"", "peak by votes within mode_window_px (extension; false = thesis)"});
-    r.mutual_check = ctx.declare<bool>("mutual_check", false, {"", "cross-check matches (extension; false = thesis)"});
-    const std::string weight = ctx.declare<std::string>("vote_weight", "none",
-        ParamInfo("", "histogram weight of a pair: none (thesis), ratio (1 - best/second)")
-            .one_of(teach_replay::vote_weight_names()));
-    teach_replay::parse_vote_weight(weight, &r.vote_weight);  // one_of() admitted only these names
-    r.weight_exponent = static_cast<float>(ctx.declare<double>("weight_exponent", 1.0,
-        {"", "vote weight w^exponent (replay_eval's best: ratio weights ^0.5)", 0.01, 16.0}));
-    r.visibility_margin_m = ctx.declare<double>("visibility_margin_m", 0.0,
-        {"m", "landmarks active within this of their [f, g] (keyframe maps: >= half the keyframe spacing)", 0.0, 100.0});
-    nc.forward_speed_mps = ctx.declare<double>("forward_speed_mps", 0.2, {"m/s", "speed while following a segment", 0.01, 1.3});
-    nc.steering_gain_radps_per_px = ctx.declare<double>("steering_gain_radps_per_px", 0.002, {"rad/s/px", "c of omega = c * mode", 0.0, 1.0});
-    nc.max_angular_speed_radps = ctx.declare<double>("max_angular_speed_radps", 0.6, {"rad/s", "|omega| limit while following", 0.01, 5.0});
-    nc.turn_gain_per_s = ctx.declare<double>("turn_gain_per_s", 1.5, {"1/s", "turn in place: omega = gain * heading error", 0.01, 20.0});
-    nc.max_turn_speed_radps = ctx.declare<double>("max_turn_speed_radps", 0.6, {"rad/s", "|omega| limit while turning", 0.01, 5.0});
-    nc.turn_tolerance_rad = ctx.declare<double>("turn_tolerance_rad", 0.03, {"rad", "the turn is done below this heading error", 0.001, 0.5});
-    nc.min_turn_speed_radps = ctx.declare<double>("min_turn_speed_radps", 0.0,
-        {"rad/s", "smallest angular speed that moves the wheels (the drive's; 0 = unknown, unchecked); a turn_gain_per_s x turn_tolerance_rad below it is refused", 0.0, 5.0});
+    const NavigatorShellConfig shell = ctx.declare_table(navigator_shell_table());
+    map_path_ = shell.map_path;
+    autostart_ = shell.autostart;
+    frame_deadline_ms_ = shell.frame_deadline_ms;
+    debug_height_px_ = shell.debug_histogram_height_px;
+    input_ = std::make_unique<landmark_shell::FrameInput>(ctx);
+    // Every NavigatorConfig field (ReplayConfig's included, flat keys), validated with its rules.
+    const teach_replay::NavigatorConfig nc = ctx.declare_table(teach_replay::navigator_table());
     try {
       navigator_ = std::make_unique<teach_replay::Navigator>(nc);
-    } catch (const std::exception& e) {
-      throw ComponentError("component '" + ctx.name() + "'", e.what());
+    } catch (const config::ConfigError& e) {  // the key of the field (nc was validated above)
+      throw ParameterError(ctx.name(), e.field(), e.reason());
     }
     cmd_pub_ = ctx.create_publisher<geometry_msgs::msg::Twist>("cmd_vel");
     status_pub_ = ctx.create_publisher<exabot_msgs::msg::LandmarkNavStatus>("~/status");

@@ -26,28 +26,40 @@ namespace exabot::landmark_mapper {
 namespace {
 namespace TC = exabot_msgs::msg::TeachCommand_Constants;
 
+// The parameters of this shell only (the core's: teach_replay::teach_table(); the input's:
+// landmark_shell::frame_input_table()).
+struct MapperShellConfig {
+  std::string map_path;
+  bool save_on_stop = true;
+};
+
+const config::ParamTable<MapperShellConfig>& mapper_shell_table() {
+  static const auto table =
+      config::ParamTable<MapperShellConfig>()
+          .add("map_path", [](auto& c) -> auto& { return c.map_path; },
+               ParamInfo("", "map directory written on SAVE_MAP without argument and at shutdown (empty: only "
+                             "SAVE_MAP with argument)")
+                   .names(PathRole::kOutput))
+          .add("save_on_stop", [](auto& c) -> auto& { return c.save_on_stop; },
+               {"", "write the map to map_path at shutdown if it changed"});
+  return table;
+}
+
 }  // namespace
 
 class LandmarkMapper : public Component {
  public:
   explicit LandmarkMapper(Context& ctx) : ctx_(ctx) {
-    map_path_ = ctx.declare<std::string>("map_path", "",
-        ParamInfo("", "map directory written on SAVE_MAP without argument and at shutdown (empty: only SAVE_MAP with argument)")
-            .names(PathRole::kOutput));
-    save_on_stop_ = ctx.declare<bool>("save_on_stop", true, {"", "write the map to map_path at shutdown if it changed"});
-    teach_replay::TeachConfig teach;
-    teach.ratio = static_cast<float>(ctx.declare<double>("ratio", 0.8, {"", "ratio test: best < ratio x second (thesis 5.3.3)", 0.01, 1.0}));
-    teach.min_count_to_keep = static_cast<unsigned>(ctx.declare<int64_t>("min_count_to_keep", 1,
-        {"frames", "landmarks seen in fewer frames are not stored", 1, 1000}));
-    teach.track_landmarks = ctx.declare<bool>("track_landmarks", true,
-        {"", "track landmarks across frames (thesis); false: keyframe map, every feature its own landmark"});
-    teach.keyframe_spacing_m = ctx.declare<double>("keyframe_spacing_m", 0.0,
-        {"m", "frames nearer than this to the last processed one are skipped (0: every frame)", 0.0, 100.0});
-    input_ = std::make_unique<landmark_shell::FrameInput>(
-        ctx, landmark_shell::FrameInput::Texts{"keypoint detector (thesis: STAR)", "32-byte binary descriptor (thesis: BRIEF)"});
+    const MapperShellConfig shell = ctx.declare_table(mapper_shell_table());
+    map_path_ = shell.map_path;
+    save_on_stop_ = shell.save_on_stop;
+    const teach_replay::TeachConfig teach = ctx.declare_table(teach_replay::teach_table());  // validated
+    input_ = std::make_unique<landmark_shell::FrameInput>(ctx);
     try {
       mapper_ = std::make_unique<teach_replay::Mapper>(teach, input_->descriptor_types());
-    } catch (const std::exception& e) {
+    } catch (const config::ConfigError& e) {  // the key of the field (teach was validated above)
+      throw ParameterError(ctx.name(), e.field(), e.reason());
+    } catch (const std::exception& e) {  // descriptor types the map format refuses
       throw ComponentError("component '" + ctx.name() + "'", e.what());
     }
     status_pub_ = ctx.create_publisher<exabot_msgs::msg::LandmarkTeachStatus>("~/status");

@@ -1,0 +1,109 @@
+#include "options.hpp"
+
+#include "exabot/features/features.hpp"
+#include "voting.hpp"
+
+namespace exabot::feature_eval {
+
+void add_flags(cli::App& app, Options& o) {
+  auto& r = app.root();
+  r.add_option("--dataset", o.dataset,
+               "folder laid out like shared/data/stromovka (images/MMLL.png, ground_truth/location_L.txt): all "
+               "ordered month pairs per location")
+      ->type_name("DIR");
+  r.add_option("--pairs-dataset", o.pairs_dataset,
+               "folder laid out like shared/data/season_pair: frame i of season_00 against frame i of season_01 "
+               "(truth: season_01/displacements.txt)")
+      ->type_name("DIR");
+  cli::add_choice(r, "--detector", o.detector, "NAME", "keypoint detector (default star)", features::detector_names());
+  cli::add_extractor_flag(r, o.extractor, features::extractor_names(), "descriptor (default brief)");
+  cli::add_choice(r, "--method", o.method, "M",
+                  "histogram (default, thesis 6.10.3), epipolar (6.10.2) or vote (the teach_replay core's 2-D windowed "
+                  "voting with soft ratio weights and a confidence score; with --cross-validate a failure threshold on "
+                  "the confidence is calibrated per fold on the training locations only)",
+                  {"histogram", "epipolar", "vote"});
+  cli::add_features_flag(r, o.features, "strongest detections per image (default 1000)");
+  cli::add_number(r, "--tolerance-px", o.tolerance_px, "PX", "an estimate within PX of the truth is correct (default 35)")
+      ->check(cli::in_range(0.0f, 10000.0f));
+  cli::add_number(r, "--ratio", o.ratio, "R", "ratio test, 0..1 (default 0.8)")->check(cli::in_range(0.0f, 1.0f));
+  cli::add_number(r, "--e", o.e, "E", "histogram voting margin: failure when h_max <= h_sec + E (default 2)")
+      ->check(cli::in_range(0, 1000));
+  cli::add_number(r, "--bin-width", o.bin_width, "PX", "histogram bin width, 1..512 (default 20)")
+      ->check(cli::in_range(1, 512));
+  r.add_flag("--cross-check", o.cross_check, "keep only mutual nearest neighbours");
+  cli::add_number(r, "--max-dy", o.max_dy, "PX", "vertical-difference limit for matches (default: none)")
+      ->check(cli::in_range(0.0f, 10000.0f));
+  r.add_option("--grief-pairs", o.grief_pairs, "pair set for --extractor grief (default: the shipped set)")
+      ->type_name("FILE");
+  r.add_flag("--cross-validate", o.cross_validate,
+             "leave-one-location-out: with --extractor grief each location is scored with a pair set evolved "
+             "without it; with --method vote also --extractor brief (a failure threshold per fold, nothing evolved)");
+  cli::add_number(r, "--generations", o.generations, "G", "GRIEF generations per fold (default 250)")
+      ->check(cli::in_range(1, 100000));
+  cli::add_number(r, "--calibrate-e", o.calibrate_pct, "PCT",
+                  "with --cross-validate: choose e per fold on the training locations so that at most PCT/2 % of "
+                  "their comparisons are incorrect")
+      ->check(cli::in_range(0.0f, 100.0f));
+  cli::add_number(r, "--weight-exponent", o.weight_exponent, "W",
+                  "vote: soft ratio weight (1-d1/d2)^W, 0 = unit weights (default 0.5)")
+      ->check(cli::in_range(0.0f, 16.0f));
+  cli::add_number(r, "--vertical-bin-px", o.vertical_bin_px, "PX", "vote: vertical bin (default 20, 0 = 1-D voting)")
+      ->check(cli::in_range(0.0f, 1000.0f));
+  cli::add_number(r, "--separation-px", o.separation_px, "PX", "vote: second peak distance (default 60)")
+      ->check(cli::in_range(0.0f, 1000.0f));
+  std::vector<std::string> confidences;
+  for (const Confidence c : all_confidences()) confidences.push_back(confidence_name(c));
+  confidences.push_back("auto");
+  cli::add_choice(r, "--confidence", o.confidence, "KIND",
+                  "vote: confidence score (default auto: per fold, the score keeping most training comparisons)",
+                  confidences);
+  cli::add_number(r, "--max-train-incorrect", o.max_train_incorrect_pct, "PCT",
+                  "vote: the threshold keeps training incorrect <= PCT % (default 0.5)")
+      ->check(cli::in_range(0.0f, 100.0f));
+  r.add_flag("--with-brief", o.with_brief, "vote, grief: also BRIEF votes in the same histogram");
+  r.add_flag("--config-grid", o.config_grid,
+             "vote --cross-validate: each fold also picks the voting configuration from a fixed grid (CLAHE 0/4, "
+             "1000/3000 features, ratio 0.8/1.0, 1-D/2-D, exponent 0/0.5) on its training locations (grief: chosen "
+             "with BRIEF votes, then the pairs are evolved and voted in that configuration)");
+  cli::add_number(r, "--clahe", o.clahe, "CLIP", "OpenCV CLAHE on every grey image first (0 = off, default)")
+      ->check(cli::in_range(0.0, 1000.0));
+  cli::add_number(r, "--clahe-tiles", o.clahe_tiles, "N", "CLAHE grid N x N, 1..64 (default 8)")
+      ->check(cli::in_range(1, 64));
+  r.add_flag("--all", o.all, "every detector/descriptor pair of the thesis' table");
+  r.add_flag("--no-sweep", o.no_sweep, "skip by_features (success rate for 100..1600 features)");
+  cli::add_threads_flag(r, o.threads, "worker threads for matching (default 2)");
+  cli::add_json_flag(r, o.json);
+  cli::add_number(r, "--two-way", o.two_way_px, "PX",
+                  "vote: accept a comparison only when the reverse comparison (same two images, swapped) estimates "
+                  "the opposite shift within PX (e.g. the tolerance, 35); with --cross-validate also in training")
+      ->check(cli::in_range(0.0f, 10000.0f));
+  r.add_option("--dump", o.dump,
+               "vote --cross-validate: one line per held-out comparison (query, train, truth, estimate, confidence, "
+               "accepted), written atomically")
+      ->type_name("FILE");
+  app.footer(
+      "Results (Markdown table) on stdout, progress on stderr.\n"
+      "Exit status: 0 done, 1 failed (data set or file error), 2 usage error.");
+}
+
+void check(const Options& o) {
+  if (o.dataset.empty() == o.pairs_dataset.empty()) {
+    throw cli::UsageError("give exactly one of --dataset DIR or --pairs-dataset DIR");
+  }
+  if (o.cross_validate && o.extractor != "grief" && !(o.method == "vote" && o.extractor == "brief")) {
+    throw cli::UsageError("--cross-validate needs --extractor grief (or brief with --method vote)");
+  }
+  if (o.config_grid && (o.method != "vote" || !o.cross_validate || o.clahe > 0.0 || o.with_brief)) {
+    throw cli::UsageError("--config-grid needs --method vote --cross-validate and no --clahe or --with-brief");
+  }
+  if (!o.dump.empty() && (o.method != "vote" || !o.cross_validate)) {
+    throw cli::UsageError("--dump needs --method vote --cross-validate");
+  }
+  if (o.two_way_px >= 0.0f && o.method != "vote") throw cli::UsageError("--two-way needs --method vote");
+  if (o.method == "vote" && !o.cross_validate && o.all) throw cli::UsageError("--method vote does not combine with --all");
+  if (o.cross_validate && !o.pairs_dataset.empty()) {
+    throw cli::UsageError("--cross-validate needs a --dataset with several locations");
+  }
+}
+
+}  // namespace exabot::feature_eval
