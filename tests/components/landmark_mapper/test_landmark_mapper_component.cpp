@@ -104,6 +104,27 @@ struct Pose {
   double x, y, yaw;
 };
 
+// Starts a segment at the origin (heading 0), feeds season_00 frames 0..frames-1 along +x,
+// kStepM apart, one /odom per frame with the frame's stamp, each processed before the next, and
+// saves the map (to map_path).
+void teach_straight_and_save(Rig& rig, int frames) {
+  auto& probe = *rig.probe;
+  auto stamp = [](int step) { return int64_t{1000000000} + int64_t{100000000} * step; };
+  int step = 0;
+  probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step++), 0.0, 0.0, 0.0));
+  probe.teach_pub["/teach/command"]->publish(exabot::testing::teach_message(TC::START_SEGMENT));
+  ASSERT_FALSE(rig.wait_status("event", "started").empty());
+  for (int i = 0; i < frames; ++i) {
+    probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step), kStepM * i, 0.0, 0.0));
+    probe.image_pub["/camera/image_raw"]->publish(
+        exabot::testing::image_message(exabot::testing::season_frame("season_00", i, kScale), stamp(step)));
+    ++step;
+    ASSERT_FALSE(rig.wait_status("frames", std::to_string(i + 1)).empty()) << "frame " << i;
+  }
+  probe.teach_pub["/teach/command"]->publish(exabot::testing::teach_message(TC::SAVE_MAP));
+  ASSERT_FALSE(rig.wait_status("event", "saved").empty());
+}
+
 }  // namespace
 
 TEST(LandmarkMapperComponent, GivenFramesOdometryAndCommands_WhenSaved_ThenTheMapLoadsAndEqualsTheCoresMap) {
@@ -251,23 +272,9 @@ TEST(LandmarkMapperComponent, GivenAKeyframeMapWithClahe_ThenNearFramesAreSkippe
   Rig rig("{map_path: " + map_dir + ", max_features: " + std::to_string(kMaxFeatures) +
           ", odom_wait_ms: 2000, track_landmarks: false, keyframe_spacing_m: 0.3, clahe_clip: 4}");
   ASSERT_TRUE(rig.matched());
-  auto& probe = *rig.probe;
-  auto stamp = [](int step) { return int64_t{1000000000} + int64_t{100000000} * step; };
-  int step = 0;
-  probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step++), 0.0, 0.0, 0.0));
-  probe.teach_pub["/teach/command"]->publish(exabot::testing::teach_message(TC::START_SEGMENT));
-  ASSERT_FALSE(rig.wait_status("event", "started").empty());
   // Frames every 0.2 m with keyframes at least 0.3 m apart: 0, 0.4, 0.8 are kept; 0.2, 0.6 skipped.
-  for (int i = 0; i < 5; ++i) {
-    probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step), kStepM * i, 0.0, 0.0));
-    probe.image_pub["/camera/image_raw"]->publish(
-        exabot::testing::image_message(exabot::testing::season_frame("season_00", i, kScale), stamp(step)));
-    ++step;
-    ASSERT_FALSE(rig.wait_status("frames", std::to_string(i + 1)).empty()) << "frame " << i;
-  }
+  ASSERT_NO_FATAL_FAILURE(teach_straight_and_save(rig, 5));
   EXPECT_FALSE(rig.wait_status("event", "keyframe_skipped", 2).empty());
-  probe.teach_pub["/teach/command"]->publish(exabot::testing::teach_message(TC::SAVE_MAP));
-  ASSERT_FALSE(rig.wait_status("event", "saved").empty());
   const maps::TopologicalMap map = maps::load_map(map_dir);
   ASSERT_EQ(map.chain().size(), 1u);
   const auto& landmarks = std::get<maps::LandmarkSegment>(map.edge(map.chain()[0]).kind).landmarks;
@@ -304,21 +311,7 @@ TEST(LandmarkMapperComponent, GivenASecondExtractor_ThenTheMapHoldsBothChannelsA
   Rig rig("{map_path: " + map_dir + ", max_features: " + std::to_string(kMaxFeatures) +
           ", odom_wait_ms: 2000, track_landmarks: false, extractor2: grief_vote}");
   ASSERT_TRUE(rig.matched());
-  auto& probe = *rig.probe;
-  auto stamp = [](int step) { return int64_t{1000000000} + int64_t{100000000} * step; };
-  int step = 0;
-  probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step++), 0.0, 0.0, 0.0));
-  probe.teach_pub["/teach/command"]->publish(exabot::testing::teach_message(TC::START_SEGMENT));
-  ASSERT_FALSE(rig.wait_status("event", "started").empty());
-  for (int i = 0; i < 2; ++i) {
-    probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step), kStepM * i, 0.0, 0.0));
-    probe.image_pub["/camera/image_raw"]->publish(
-        exabot::testing::image_message(exabot::testing::season_frame("season_00", i, kScale), stamp(step)));
-    ++step;
-    ASSERT_FALSE(rig.wait_status("frames", std::to_string(i + 1)).empty()) << "frame " << i;
-  }
-  probe.teach_pub["/teach/command"]->publish(exabot::testing::teach_message(TC::SAVE_MAP));
-  ASSERT_FALSE(rig.wait_status("event", "saved").empty());
+  ASSERT_NO_FATAL_FAILURE(teach_straight_and_save(rig, 2));
   const maps::TopologicalMap map = maps::load_map(map_dir);
   EXPECT_EQ(map.descriptor_types(), (std::vector<std::string>{"star_brief32", "star_grief_vote32"}));
   const auto& segment = std::get<maps::LandmarkSegment>(map.edge(map.chain()[0]).kind);
@@ -339,8 +332,13 @@ TEST(LandmarkMapperComponent, GivenInvalidParameters_ThenLoadingNamesTheParamete
   exabot::testing::claim_domain();
   for (const std::string params : {"{extractor: usurf}", "{max_features: 0}", "{ratio: 1.5}", "{detector: nope}",
                                    "{keyframe_spacing_m: -0.1}", "{clahe_clip: -1}", "{clahe_tiles: 0}",
-                                   "{extractor2: usurf}", "{extractor2: brief}"}) {
+                                   "{extractor2: usurf}", "{extractor2: brief}", "{min_count_to_keep: 0}"}) {
     Executor ex(exabot::testing::one_component("landmark_mapper", kLib, "exabot::landmark_mapper::LandmarkMapper", params));
-    EXPECT_THROW(ex.load(), ParameterError) << params;
+    try {
+      ex.load();
+      ADD_FAILURE() << params << " was accepted";
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.key(), params.substr(1, params.find(':') - 1)) << e.what();  // the key, never a re-parsed what()
+    }
   }
 }

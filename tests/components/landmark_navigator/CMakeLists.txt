@@ -7,3 +7,12 @@ target_include_directories(test_landmark_navigator_component PRIVATE ${PROJECT_S
 target_compile_definitions(test_landmark_navigator_component PRIVATE
   EXABOT_NAVIGATOR_LIB="$<TARGET_FILE:exabot_landmark_navigator_component>")
 add_dependencies(test_landmark_navigator_component exabot_landmark_navigator_component)
+# The shipped seasonal profile through both real shells (mapper teaches, navigator replays).
+exabot_add_gtest(test_landmark_navigator_seasonal SOURCES test_landmark_navigator_seasonal.cpp
+  LIBS exabot_runtime exabot_maps opencv_imgcodecs opencv_imgproc yaml-cpp
+  TIMEOUT 120)
+target_include_directories(test_landmark_navigator_seasonal PRIVATE ${PROJECT_SOURCE_DIR}/tests/components/landmark_mapper)
+target_compile_definitions(test_landmark_navigator_seasonal PRIVATE
+  EXABOT_MAPPER_LIB="$<TARGET_FILE:exabot_landmark_mapper_component>"
+  EXABOT_NAVIGATOR_LIB="$<TARGET_FILE:exabot_landmark_navigator_component>")
+add_dependencies(test_landmark_navigator_seasonal exabot_landmark_mapper_component exabot_landmark_navigator_component)

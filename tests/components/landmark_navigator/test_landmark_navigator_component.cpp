@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <numeric>
 
 #include "../../support/dds_probe.hpp"
@@ -16,6 +15,7 @@
 #include "exabot/teach_replay/navigator.hpp"
 #include "exabot/teach_replay/odometry_history.hpp"
 #include "exabot/teach_replay/teacher.hpp"
+#include "season_truth.hpp"
 #include "test_frames.hpp"
 #include "../../executor/test_support.hpp"
 
@@ -62,14 +62,6 @@ const std::string& taught_map() {
     return d;
   }();
   return dir;
-}
-
-std::vector<double> season_01_dx() {
-  std::ifstream in(std::string(EXABOT_SHARED_DIR) + "/data/season_pair/season_01/displacements.txt");
-  std::vector<double> dx;
-  double x = 0, y = 0;
-  while (in >> x >> y) dx.push_back(x);
-  return dx;
 }
 
 struct Rig {
@@ -164,7 +156,7 @@ TEST(LandmarkNavigatorComponent, GivenATaughtMap_WhenReplayingSeason01_ThenItTur
   teach_replay::SegmentReplayer core(core_config.replay);
   core.set_segment(teach_replay::landmark_segments(maps::load_map(taught_map())).front());
   Extractor extract;
-  const std::vector<double> dx = season_01_dx();
+  const std::vector<double> dx = exabot::testing::season_01_dx();
   int close_to_truth = 0, valid = 0;
   uint32_t total_votes = 0;
   std::vector<float> processing_ms;
@@ -328,9 +320,17 @@ TEST(LandmarkNavigatorComponent, GivenNoUsableMap_ThenStartFailsNamingTheReason)
   }
   for (const std::string params : {"{histogram_bins: 2}", "{vote_weight: soft}", "{vote_weight: distance}",
                                    "{weight_exponent: 0}", "{extractor2: usurf}",
-                                   "{visibility_margin_m: -1}", "{clahe_clip: 200}"}) {
+                                   "{visibility_margin_m: -1}", "{clahe_clip: 200}", "{histogram_bins: 30}",
+                                   "{frame_budget_ms: -1}", "{vertical_bins: 4}", "{extractor2: brief}",
+                                   // the drive's rule (a table check): 1.5/s x 0.03 rad is below 0.22 rad/s
+                                   "{turn_gain_per_s: 1.5, min_turn_speed_radps: 0.22}"}) {
     Executor ex(exabot::testing::one_component("landmark_navigator", kLib, "exabot::landmark_navigator::LandmarkNavigator",
                                                params));
-    EXPECT_THROW(ex.load(), ParameterError) << params;
+    try {
+      ex.load();
+      ADD_FAILURE() << params << " was accepted";
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.key(), params.substr(1, params.find(':') - 1)) << e.what();  // the key, never a re-parsed what()
+    }
   }
 }
