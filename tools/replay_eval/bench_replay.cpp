@@ -6,6 +6,11 @@
 //   all_active:  a segment of about --landmarks landmarks (the first teach frames) with every
 //                landmark made visible over the whole segment, so each frame matches all of
 //                them: the worst case for "a segment of a few thousand landmarks".
+// The features, the teach configuration and the "profile" runs' replay configuration come from
+// a parameter profile (default: the shipped params/profiles/seasonal.yaml, loaded through the
+// components' parameter tables as exabot_replay_eval does; --set KEY=VALUE overrides a
+// landmark_navigator parameter), so the measured cost is the shipped configuration's. The
+// "thesis" runs replay the same segment with ReplayConfig{} (the thesis' voting).
 // Prints one JSON object on stdout (and to --json FILE); timings exclude feature extraction,
 // which is reported separately.
 
@@ -36,42 +41,24 @@ namespace {
 struct Options {
   std::string data = (fs::path(EXABOT_SHARED_DIR) / "data" / "season_pair").string();
   std::string json;
-  int landmarks = 3000, passes = 3, frames = 101, features = 1000;
-  std::string extractor = "brief", extractor2 = "none";
-  double clahe_clip = 0.0;
-  int clahe_tiles = 8;
-  double replay_ratio = 0.8;
-  std::string vote_weight = "none";
-  double weight_exponent = 1.0;
-  bool no_tracking = false;
+  int landmarks = 3000, passes = 3, frames = 101;
+  std::string profile = "seasonal";
+  std::vector<std::string> sets;
 };
 
 void add_flags(cli::App& app, Options& o) {
   auto& r = app.root();
-  const std::vector<std::string> extractors{"brief", "grief", "grief_vote", "orb"};
   r.add_option("--data", o.data, "season_pair folder (default: EXABOT_SHARED_DIR/data/season_pair)")->type_name("DIR");
   cli::add_number(r, "--landmarks", o.landmarks, "N", "size of the all-active segment (default 3000)")
       ->check(cli::in_range(1, 10000000));
   cli::add_passes_flag(r, o.passes, "passes over the repeat frames (default 3)");
   cli::add_number(r, "--frames", o.frames, "N", "frames used per run (default 101)")->check(cli::in_range(1, 1000000));
-  cli::add_features_flag(r, o.features, "strongest keypoints per frame (default 1000)");
-  cli::add_extractor_flag(r, o.extractor, extractors, "descriptor of channel 0 (default brief)");
-  std::vector<std::string> second{"none"};
-  second.insert(second.end(), extractors.begin(), extractors.end());
-  cli::add_choice(r, "--extractor2", o.extractor2, "NAME",
-                  "a second channel at the same keypoints (one segment of both channels, one SegmentReplayer, one "
-                  "histogram: the navigator's path); default none",
-                  second);
-  cli::add_number(r, "--clahe", o.clahe_clip, "CLIP", "CLAHE before detection (default 0 = off)");
-  cli::add_number(r, "--clahe-tiles", o.clahe_tiles, "N", "CLAHE grid (default 8)");
-  cli::add_number(r, "--replay-ratio", o.replay_ratio, "R", "ratio test of the \"extended\" runs (default 0.8; teach "
-                                                           "stays 0.8)");
-  cli::add_choice(r, "--vote-weight", o.vote_weight, "W", "vote weights of the \"extended\" runs (default none)",
-                  teach_replay::vote_weight_names());
-  cli::add_number(r, "--weight-exponent", o.weight_exponent, "G", "w^G of the \"extended\" runs (default 1)");
-  r.add_flag("--no-tracking", o.no_tracking,
-             "teach the full segment as a keyframe map (TeachConfig::track_landmarks false; the all-active segment "
-             "stays tracked)");
+  cli::add_profile_flag(r, o.profile,
+                        "parameter profile of the features, the teach map and the \"profile\" runs (default seasonal: "
+                        "the shipped configuration): params/profiles/NAME.yaml, or a path ending in .yaml");
+  cli::add_set_flag(r, o.sets,
+                    "override a landmark_navigator parameter after the profile (same key as the component's); "
+                    "repeatable, in order");
   cli::add_json_flag(r, o.json, "also write the JSON there (atomically)");
   app.footer(
       "Prints one JSON object on stdout (and to --json FILE); timings exclude feature extraction, which is reported\n"
@@ -111,22 +98,16 @@ double thread_cpu_ms() {
 int run(const Options& o) {
   {
     const fs::path data = o.data;
-    const long landmarks_target = o.landmarks, repeats = o.passes, max_frames = o.frames, max_features = o.features;
-    const std::string& extractor_name = o.extractor;
-    features::FramePipelineConfig pipeline_config;
-    pipeline_config.clahe_clip = o.clahe_clip;
-    pipeline_config.clahe_tiles = o.clahe_tiles;
-    const float extended_ratio = static_cast<float>(o.replay_ratio);
-    const std::string& vote_weight = o.vote_weight;
-    const float weight_exponent = static_cast<float>(o.weight_exponent);
-    const bool track_landmarks = !o.no_tracking;
+    const long landmarks_target = o.landmarks, repeats = o.passes, max_frames = o.frames;
+    replay_eval::Settings settings = replay_eval::load_settings(replay_eval::profile_file(o.profile));
+    replay_eval::apply_assignments(settings, o.sets);
+    replay_eval::validate_settings(settings);
+    const features::FramePipelineConfig pipeline_config = replay_eval::pipeline_config(settings);
+    const bool track_landmarks = settings.teach.track_landmarks;
     cv::setNumThreads(1);
     const auto teach_paths = replay_eval::list_frames(data / "season_00");
     const auto repeat_paths = replay_eval::list_frames(data / "season_01");
     const std::size_t n = std::min({teach_paths.size(), repeat_paths.size(), static_cast<std::size_t>(max_frames)});
-    pipeline_config.extractors = {extractor_name};
-    if (o.extractor2 != "none") pipeline_config.extractors.push_back(o.extractor2);
-    pipeline_config.max_features = static_cast<int>(max_features);
     features::FramePipeline pipeline(pipeline_config);  // throws ConfigError (exit 1)
     const std::size_t channels = pipeline.channel_count();
     // [frame][channel]; extraction = the whole pipeline (CLAHE, one detection, every channel).
@@ -156,9 +137,7 @@ int run(const Options& o) {
     std::vector<double> teach_ms(n, 0.0);
     std::vector<maps::LandmarkSegment> full(channels), all_active(channels);
     for (std::size_t c = 0; c < channels; ++c) {
-      teach_replay::TeachConfig teach_config;
-      teach_config.track_landmarks = track_landmarks;
-      teach_replay::SegmentTeacher teacher(teach_config);
+      teach_replay::SegmentTeacher teacher(settings.teach);
       teacher.start(0.0);
       for (std::size_t i = 0; i < n; ++i) {
         const auto t0 = teach_replay::Clock::now();
@@ -190,18 +169,8 @@ int run(const Options& o) {
       all_active_landmarks += all_active[c].landmarks.size();
     }
 
-    teach_replay::ReplayConfig thesis;
-    teach_replay::ReplayConfig extended;
-    extended.vertical_bin_width_px = 20.0F;
-    extended.peak_by_window = true;
-    extended.ratio = extended_ratio;
-    teach_replay::parse_vote_weight(vote_weight, &extended.vote_weight);  // a name of vote_weight_names()
-    extended.weight_exponent = weight_exponent;
-    try {
-      extended.validate();
-    } catch (const teach_replay::ConfigError& e) {
-      throw replay_eval::UsageError(e.what());
-    }
+    const teach_replay::ReplayConfig thesis;
+    const teach_replay::ReplayConfig& profile = settings.navigator.replay;
     struct Run {
       const char* name;
       const std::vector<maps::LandmarkSegment>* segment;
@@ -209,9 +178,9 @@ int run(const Options& o) {
       bool fixed_distance;
     };
     const Run runs[] = {{"realistic_thesis", &full, &thesis, false},
-                        {"realistic_extended", &full, &extended, false},
+                        {"realistic_profile", &full, &profile, false},
                         {"all_active_thesis", &all_active, &thesis, true},
-                        {"all_active_extended", &all_active, &extended, true}};
+                        {"all_active_profile", &all_active, &profile, true}};
     cli::OrderedJson json;
     json["benchmark"] = "exabot_bench_replay";
     json["image"] = std::to_string(size.width) + "x" + std::to_string(size.height);
@@ -219,11 +188,10 @@ int run(const Options& o) {
     json["frames"] = n;
     json["passes"] = repeats;
     json["features"] = pipeline.channel_name(0) + (channels > 1 ? "+" + pipeline.channel_name(1) : "");
-    json["max_features"] = max_features;
+    json["profile"] = o.profile;
+    json["set"] = o.sets;
+    json["max_features"] = pipeline_config.max_features;
     json["clahe_clip"] = pipeline_config.clahe_clip;
-    json["extended_replay_ratio"] = o.replay_ratio;
-    json["extended_vote_weight"] = vote_weight;
-    json["extended_weight_exponent"] = o.weight_exponent;
     json["features_per_frame_mean"] = feature_count / static_cast<double>(n);
     json["full_segment_tracked"] = track_landmarks;
     json["full_segment_landmarks"] = full_landmarks;
@@ -268,8 +236,8 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   cli::App app("exabot_bench_replay",
                "Per-frame cost of features::FramePipeline::process() (extract_cpu) and SegmentReplayer::process() at\n"
-               "1024x384 with ~1000 STAR+BRIEF features, one thread, against (a) the full taught segment and (b) ~N\n"
-               "landmarks all active.");
+               "1024x384 with the features of a parameter profile (default seasonal), one thread, against (a) the full\n"
+               "taught segment and (b) ~N landmarks all active; replay with the profile's and the thesis' voting.");
   Options o;
   add_flags(app, o);
   return app.run(argc, argv, [&] { return run(o); });
