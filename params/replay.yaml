@@ -6,7 +6,14 @@
 #   build/bin/exabot_executor params/exabot_udp.yaml &
 #   build/bin/exabot_executor params/image_folder.yaml --set image_source.path=0 &
 #   build/bin/exabot_executor params/replay.yaml --set landmark_navigator.map_path=maps_out/park
+# Features and voting come from the profile params/profiles/thesis.yaml: single-channel STAR/BRIEF
+# 1000 and the thesis' voting, the configuration the closed-loop experiments measured (README
+# "Measured": 5 m square, 32 m route). The two-channel configuration measured on season_pair (0.901
+# within 35 px) is params/profiles/seasonal.yaml: add `--profile seasonal` to BOTH the teach and the
+# replay command (a later profile wins; a map is replayed with the channels it was taught with, and
+# the navigator refuses a map of other channels).
 name: replay
+profiles: [thesis]
 threads: 2
 transport: camera
 components:
@@ -15,14 +22,7 @@ components:
     parameters:
       map_path: taught_map
       autostart: true
-      detector: star
-      extractor: brief
-      max_features: 1000
       frame_deadline_ms: 100.0
-      ratio: 0.8
-      histogram_bins: 31
-      bin_width_px: 20.0
-      mode_window_px: 30.0
       forward_speed_mps: 0.2
       # The gains of the closed-loop experiments (tools/experiment/README.md), not the thesis'
       # c = 0.002 (converges far slower at the simulated camera's 320 px) and turn gain 1.5/s.

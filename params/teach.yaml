@@ -6,7 +6,14 @@
 #   build/bin/exabot_executor params/exabot_udp.yaml &
 #   build/bin/exabot_executor params/image_folder.yaml --set image_source.path=0 &   # or the simulator
 #   build/bin/exabot_executor params/teach.yaml --set landmark_mapper.map_path=maps_out/park
+# Features and voting come from the profile params/profiles/thesis.yaml: single-channel STAR/BRIEF
+# 1000 and the thesis' voting, the configuration the closed-loop experiments measured (README
+# "Measured": 5 m square, 32 m route). The two-channel configuration measured on season_pair (0.901
+# within 35 px) is params/profiles/seasonal.yaml: add `--profile seasonal` to BOTH the teach and the
+# replay command (a later profile wins; a map is replayed with the channels it was taught with, and
+# the navigator refuses a map of other channels).
 name: teach
+profiles: [thesis]
 threads: 2
 transport: camera
 components:
@@ -35,10 +42,6 @@ components:
     plugin: {library: exabot_landmark_mapper_component, class: exabot::landmark_mapper::LandmarkMapper}
     parameters:
       map_path: taught_map
-      detector: star
-      extractor: brief
-      max_features: 1000
-      ratio: 0.8
       save_on_stop: true
     remappings:
       image_raw: /camera/image_raw

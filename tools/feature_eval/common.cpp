@@ -85,22 +85,12 @@ ScoreOptions score_options(const Options& o) {
   ScoreOptions so;
   so.method = o.method;
   so.tolerance_px = o.tolerance_px;
-  so.ratio = o.ratio;
+  so.ratio = o.vote.ratio;
   so.match.cross_check = o.cross_check;
-  so.match.max_vertical_difference_px = o.max_dy;
+  so.match.max_vertical_difference_px = o.vote.max_vertical_difference_px;
   so.e = o.e;
-  so.bin_width_px = o.bin_width;
+  so.bin_width_px = static_cast<int>(o.vote.bin_width_px);  // a whole number (check())
   return so;
-}
-
-VotingOptions voting_options(const Options& o) {
-  VotingOptions vo;
-  vo.ratio = o.ratio;
-  vo.weight_exponent = o.weight_exponent;
-  vo.bin_width_px = static_cast<float>(o.bin_width);
-  vo.vertical_bin_width_px = o.vertical_bin_px;
-  vo.separation_px = o.separation_px;
-  return vo;
 }
 
 std::vector<int> all_comparisons(const Dataset& ds) {
@@ -125,7 +115,7 @@ void score_into(const Dataset& ds, const std::vector<int>& cmps, const std::vect
 }
 
 VoteResult vote_comparison(const Comparison& c, const std::vector<const std::vector<FeatureSet>*>& channels,
-                           const VotingOptions& vo) {
+                           const teach_replay::ReplayConfig& vo) {
   std::array<teach_replay::FrameChannel, teach_replay::kMaxChannels> query{}, train{};
   const std::size_t n = std::min(channels.size(), teach_replay::kMaxChannels);
   for (std::size_t k = 0; k < n; ++k) {

@@ -38,7 +38,6 @@ std::vector<FeatureSet> describe_all(const std::vector<features::FrameDetection>
 std::vector<std::vector<cv::KeyPoint>> keypoints_of(const std::vector<features::FrameDetection>& detections);
 
 ScoreOptions score_options(const Options& o);
-VotingOptions voting_options(const Options& o);
 
 std::vector<int> all_comparisons(const Dataset& ds);
 
@@ -50,7 +49,7 @@ void score_into(const Dataset& ds, const std::vector<int>& cmps, const std::vect
 // Votes of comparison c: each channel's descriptors (one FeatureSet vector per descriptor), all
 // votes in one histogram.
 VoteResult vote_comparison(const Comparison& c, const std::vector<const std::vector<FeatureSet>*>& channels,
-                           const VotingOptions& vo);
+                           const teach_replay::ReplayConfig& vo);
 
 // --two-way: a comparison and its reverse (same images swapped) agree when both have a mode and
 // their estimates are opposite within max_px.

@@ -14,7 +14,12 @@ namespace {
 namespace cli = exabot::cli;
 using namespace exabot::feature_eval;
 
-int run(const Options& o) {
+int run(Options& o) {
+  resolve(o);
+  if (o.describe) {
+    std::cout << exabot::config::describe_text(exabot::teach_replay::replay_table().describe(o.vote));
+    return 0;
+  }
   check(o);
   const Dataset ds = with_clahe(o.dataset.empty() ? load_pairs_dataset(o.pairs_dataset) : load_grid_dataset(o.dataset),
                                 o.clahe, o.clahe_tiles);

@@ -5,6 +5,19 @@
 
 namespace exabot::feature_eval {
 
+namespace {
+
+// A flag that sets one replay_table() key (its range is the table's; checked in resolve()).
+void add_alias(CLI::App& r, Options& o, const std::string& flag, const std::string& value_name, const std::string& key,
+               const std::string& help) {
+  Options::Alias& a = o.aliases.emplace_back();
+  a.key = key;
+  a.option = r.add_option(flag, a.text, help + " (parameter " + key + ")")->type_name(value_name);
+  a.option->check(cli::number_check<double>());
+}
+
+}  // namespace
+
 void add_flags(cli::App& app, Options& o) {
   auto& r = app.root();
   r.add_option("--dataset", o.dataset,
@@ -25,14 +38,21 @@ void add_flags(cli::App& app, Options& o) {
   cli::add_features_flag(r, o.features, "strongest detections per image (default 1000)");
   cli::add_number(r, "--tolerance-px", o.tolerance_px, "PX", "an estimate within PX of the truth is correct (default 35)")
       ->check(cli::in_range(0.0f, 10000.0f));
-  cli::add_number(r, "--ratio", o.ratio, "R", "ratio test, 0..1 (default 0.8)")->check(cli::in_range(0.0f, 1.0f));
+  cli::add_set_flag(r, o.sets,
+                    "set a voting parameter (the landmark_navigator's key, e.g. vote_weight=none; --describe lists "
+                    "them) after the flags; repeatable, in order");
+  cli::add_describe_flag(r, o.describe,
+                         "print every voting parameter (flags and --set applied) with its default, range, unit and "
+                         "description, then exit");
+  // Short names for replay_table() keys (--set reaches every key).
+  add_alias(r, o, "--ratio", "R", "ratio", "ratio test, (0, 1] (default 0.8; also histogram/epipolar)");
   cli::add_number(r, "--e", o.e, "E", "histogram voting margin: failure when h_max <= h_sec + E (default 2)")
       ->check(cli::in_range(0, 1000));
-  cli::add_number(r, "--bin-width", o.bin_width, "PX", "histogram bin width, 1..512 (default 20)")
-      ->check(cli::in_range(1, 512));
+  add_alias(r, o, "--bin-width", "PX",  "bin_width_px",
+            "histogram bin width (default 20; histogram/epipolar: a whole number 1..512)");
   r.add_flag("--cross-check", o.cross_check, "keep only mutual nearest neighbours");
-  cli::add_number(r, "--max-dy", o.max_dy, "PX", "vertical-difference limit for matches (default: none)")
-      ->check(cli::in_range(0.0f, 10000.0f));
+  add_alias(r, o, "--max-dy", "PX", "max_vertical_difference_px",
+            "vertical-difference limit for matches (default: none)");
   r.add_option("--grief-pairs", o.grief_pairs, "pair set for --extractor grief (default: the shipped set)")
       ->type_name("FILE");
   r.add_flag("--cross-validate", o.cross_validate,
@@ -44,13 +64,10 @@ void add_flags(cli::App& app, Options& o) {
                   "with --cross-validate: choose e per fold on the training locations so that at most PCT/2 % of "
                   "their comparisons are incorrect")
       ->check(cli::in_range(0.0f, 100.0f));
-  cli::add_number(r, "--weight-exponent", o.weight_exponent, "W",
-                  "vote: soft ratio weight (1-d1/d2)^W, 0 = unit weights (default 0.5)")
-      ->check(cli::in_range(0.0f, 16.0f));
-  cli::add_number(r, "--vertical-bin-px", o.vertical_bin_px, "PX", "vote: vertical bin (default 20, 0 = 1-D voting)")
-      ->check(cli::in_range(0.0f, 1000.0f));
-  cli::add_number(r, "--separation-px", o.separation_px, "PX", "vote: second peak distance (default 60)")
-      ->check(cli::in_range(0.0f, 1000.0f));
+  add_alias(r, o, "--weight-exponent", "W",
+            "weight_exponent", "vote: soft ratio weight (1-d1/d2)^W (default 0.5; unit weights: --set vote_weight=none)");
+  add_alias(r, o, "--vertical-bin-px", "PX", "vertical_bin_width_px", "vote: vertical bin (default 20, 0 = 1-D voting)");
+  add_alias(r, o, "--separation-px", "PX", "second_peak_separation_px", "vote: second peak distance (default 60)");
   std::vector<std::string> confidences;
   for (const Confidence c : all_confidences()) confidences.push_back(confidence_name(c));
   confidences.push_back("auto");
@@ -86,7 +103,30 @@ void add_flags(cli::App& app, Options& o) {
       "Exit status: 0 done, 1 failed (data set or file error), 2 usage error.");
 }
 
+void resolve(Options& o) {
+  const auto& table = teach_replay::replay_table();
+  o.vote = vote_defaults();
+  try {
+    for (const Options::Alias& a : o.aliases) {
+      if (a.option->count() == 0) continue;
+      try {
+        table.set_text(o.vote, a.key, a.text);
+      } catch (const config::ConfigError& e) {
+        throw cli::UsageError(a.option->get_name() + ": " + e.reason() + " (parameter " + a.key + ")");
+      }
+    }
+    for (const std::string& s : o.sets) table.set_assignment(o.vote, s);
+    table.validate(o.vote);
+  } catch (const config::ConfigError& e) {
+    throw cli::UsageError("--set " + e.field() + ": " + e.reason());
+  }
+}
+
 void check(const Options& o) {
+  const float bin = o.vote.bin_width_px;
+  if (o.method != "vote" && (bin != static_cast<float>(static_cast<int>(bin)) || bin < 1.0f || bin > 512.0f)) {
+    throw cli::UsageError("--bin-width: histogram/epipolar need a whole number 1..512");
+  }
   if (o.dataset.empty() == o.pairs_dataset.empty()) {
     throw cli::UsageError("give exactly one of --dataset DIR or --pairs-dataset DIR");
   }

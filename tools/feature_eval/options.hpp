@@ -2,9 +2,12 @@
 // checks between flags (a flag that only makes sense in another protocol is a usage error).
 #pragma once
 
+#include <deque>
 #include <string>
+#include <vector>
 
 #include "exabot/cli/cli.hpp"
+#include "exabot/teach_replay/config.hpp"
 
 namespace exabot::feature_eval {
 
@@ -12,13 +15,24 @@ struct Options {
   std::string dataset, pairs_dataset;  // exactly one
   std::string detector = "star", extractor = "brief", method = "histogram";
   std::string json, grief_pairs, dump;
-  int features = 1000, threads = 2, generations = 250, e = 2, bin_width = 20;
-  float tolerance_px = 35.0f, ratio = 0.8f;
-  float max_dy = -1.0f;         // < 0: no vertical-difference limit
+  int features = 1000, threads = 2, generations = 250, e = 2;
+  float tolerance_px = 35.0f;
   float calibrate_pct = -1.0f;  // < 0: e as given
   bool cross_check = false, all = false, cross_validate = false, no_sweep = false;
+  // The voting configuration (the teach_replay core's ReplayConfig, keys of replay_table()):
+  // vote_defaults(), then the alias flags, then --set in order (resolve()). Its ratio,
+  // bin_width_px and max_vertical_difference_px are also the histogram/epipolar protocols'
+  // ratio, bin width and vertical-difference limit (the same flags).
+  teach_replay::ReplayConfig vote;
+  std::vector<std::string> sets;
+  bool describe = false;
+  struct Alias {  // a flag that is a short name for one replay_table() key
+    std::string key, text;
+    CLI::Option* option = nullptr;
+  };
+  std::deque<Alias> aliases;  // deque: the flags hold pointers into it
   // --method vote
-  float weight_exponent = 0.5f, vertical_bin_px = 20.0f, separation_px = 60.0f, max_train_incorrect_pct = 0.5f;
+  float max_train_incorrect_pct = 0.5f;
   std::string confidence = "auto";
   float two_way_px = -1.0f;  // >= 0: a comparison and its reverse must agree within this
   bool with_brief = false, config_grid = false;
@@ -28,6 +42,10 @@ struct Options {
 
 // Every flag of the program, bound to `o`, and the help's footer.
 void add_flags(cli::App& app, Options& o);
+
+// o.vote from vote_defaults(), the alias flags given and --set (in order); a ConfigError is a
+// cli::UsageError naming the flag or key.
+void resolve(Options& o);
 
 // The checks between flags; throws cli::UsageError naming the flags.
 void check(const Options& o);

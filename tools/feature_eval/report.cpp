@@ -1,5 +1,7 @@
 #include "report.hpp"
 
+#include "voting.hpp"
+
 #include <charconv>
 #include <cstdio>
 #include <iostream>
@@ -62,7 +64,7 @@ cli::OrderedJson result_json(const Dataset& ds, const RunResult& r, const Option
   }
   j["per_location"] = std::move(per_location);
   j["ms_per_image"] = one_decimal(r.ms_per_image);
-  j["ratio"] = json_number(o.ratio);
+  j["ratio"] = json_number(o.vote.ratio);
   j["e"] = o.e;
   if (!r.note.empty()) j["note"] = r.note;
   for (const auto& [key, value] : r.extra.items()) j[key] = value;
@@ -83,12 +85,12 @@ cli::OrderedJson results_json(const Dataset& ds, const std::vector<RunResult>& r
 
 void print_table(const Dataset& ds, const std::vector<RunResult>& results, const Options& o) {
   std::cout << "Dataset " << ds.name << ", " << results.front().total.total() << " comparisons, method " << o.method
-            << ", " << o.features << " features, tolerance " << o.tolerance_px << " px, ratio " << o.ratio << ", e "
+            << ", " << o.features << " features, tolerance " << o.tolerance_px << " px, ratio " << o.vote.ratio << ", e "
             << o.e << "\n";
   if (!results.front().note.empty()) std::cout << "Calibrated per fold: " << results.front().note << "\n";
   if (o.method == "vote") {
-    std::cout << "Vote: ratio " << o.ratio << ", weight exponent " << o.weight_exponent << ", vertical bin "
-              << o.vertical_bin_px << " px, CLAHE " << o.clahe << "/" << o.clahe_tiles << ", confidence "
+    std::cout << "Vote: ratio " << o.vote.ratio << ", weight exponent " << weight_exponent_of(o.vote)
+              << ", vertical bin " << o.vote.vertical_bin_width_px << " px, CLAHE " << o.clahe << "/" << o.clahe_tiles << ", confidence "
               << o.confidence << ", training incorrect <= " << o.max_train_incorrect_pct << " %"
               << (o.two_way_px >= 0.0f ? ", two-way within " + std::to_string(o.two_way_px) + " px" : std::string())
               << "\n";

@@ -83,7 +83,7 @@ RunResult run_grief_cross_validation(const Dataset& ds, const Options& o) {
   for (const Fold& fold : leave_one_location_out(ds)) {
     const int held = fold.held;
     TrainReport rep;
-    const auto set = evolve_for_fold(ds, fold, kps, o, o.ratio, rep);
+    const auto set = evolve_for_fold(ds, fold, kps, o, o.vote.ratio, rep);
     auto ext = features::make_pair_extractor(set, "grief");
     ScoreOptions fold_so = so;
     if (o.calibrate_pct >= 0.0f) {

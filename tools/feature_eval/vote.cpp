@@ -14,7 +14,7 @@ RunResult run_vote(const Dataset& ds, const Options& o) {
   r.descriptor = o.extractor;
   r.method = "vote";
   r.features = o.features;
-  const VotingOptions vo = voting_options(o);
+  const teach_replay::ReplayConfig& vo = o.vote;
   auto pipeline = make_pipeline(o.detector, o.extractor, o.features, o.grief_pairs);
   const auto fs = extract_all(ds, pipeline, &r.ms_per_image, o.detector + "+" + o.extractor);
   const int n_cmp = static_cast<int>(ds.comparisons.size());

@@ -135,8 +135,8 @@ GriefFold grief_fold_votes(const Dataset& ds, const Fold& fold, const std::vecto
   std::vector<features::FrameDetection> fold_detections;
   std::vector<std::vector<cv::KeyPoint>> fold_kps_storage;
   const std::vector<std::vector<cv::KeyPoint>>* fold_kps = &kps;
-  float ratio = o.ratio;
-  VotingOptions vo = voting_options(o);
+  float ratio = o.vote.ratio;
+  teach_replay::ReplayConfig vo = o.vote;
   std::string name = "as given";
   if (o.config_grid) {
     const Selection pick = select_on_training(scorer, grid, fold.train_comparisons, o.max_train_incorrect_pct / 100.0,
@@ -151,7 +151,7 @@ GriefFold grief_fold_votes(const Dataset& ds, const Fold& fold, const std::vecto
     ratio = g.ratio;
     vo.ratio = g.ratio;
     vo.vertical_bin_width_px = g.vertical_px;
-    vo.weight_exponent = g.exponent;
+    set_weight_exponent(vo, g.exponent);
     name = grid.names[pick.cand] + " (chosen with BRIEF on the training locations)";
     std::cerr << "  " << ds.locations[fold.held] << ": " << name << "\n";
   }
@@ -198,7 +198,7 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Options& o) {
                  (grief ? " (leave-one-location-out)" : " (threshold leave-one-location-out)");
   r.method = "vote";
   r.features = o.features;
-  const VotingOptions vo = voting_options(o);
+  const teach_replay::ReplayConfig& vo = o.vote;
   auto pipeline = make_pipeline(o.detector, "brief", o.features);
   double det_ms = 0, ext_ms = 0;
   const auto detections = detect_all(ds, pipeline, &det_ms);
@@ -257,10 +257,10 @@ RunResult run_vote_cross_validation(const Dataset& ds, const Options& o) {
               << h.raw.pct(h.raw.correct) << " % correct\n";
   }
   r.extra["vote"] = {{"ratio", json_number(vo.ratio)},
-                     {"weight_exponent", json_number(vo.weight_exponent)},
+                     {"weight_exponent", json_number(weight_exponent_of(vo))},
                      {"bin_width_px", json_number(vo.bin_width_px)},
                      {"vertical_bin_width_px", json_number(vo.vertical_bin_width_px)},
-                     {"separation_px", json_number(vo.separation_px)},
+                     {"separation_px", json_number(vo.second_peak_separation_px)},
                      {"clahe", o.clahe},
                      {"clahe_tiles", o.clahe_tiles},
                      {"confidence", o.confidence},

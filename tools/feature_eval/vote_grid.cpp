@@ -21,10 +21,10 @@ Candidates grid_votes(const Dataset& raw, const Options& o) {
       for (const float ratio : {0.8f, 1.0f}) {
         for (const float vertical : {0.0f, 20.0f}) {
           for (const float exponent : {0.0f, 0.5f}) {
-            VotingOptions vo = voting_options(o);
+            teach_replay::ReplayConfig vo = o.vote;
             vo.ratio = ratio;
             vo.vertical_bin_width_px = vertical;
-            vo.weight_exponent = exponent;
+            set_weight_exponent(vo, exponent);
             std::ostringstream name;
             name << "clahe " << clahe << ", " << n << " features, ratio " << ratio << ", vertical " << vertical
                  << " px, exponent " << exponent;

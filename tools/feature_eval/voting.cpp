@@ -10,21 +10,27 @@
 
 namespace exabot::feature_eval {
 
-teach_replay::ReplayConfig VotingOptions::replay_config() const {
+teach_replay::ReplayConfig vote_defaults() {
   teach_replay::ReplayConfig c;
-  c.ratio = ratio;
-  c.histogram_bins = histogram_bins;
-  c.bin_width_px = bin_width_px;
-  c.mode_window_px = mode_window_px;
-  c.vertical_bin_width_px = vertical_bin_width_px;
-  c.vertical_bins = vertical_bins;
-  c.peak_by_window = peak_by_window;
-  c.second_peak_separation_px = separation_px;
-  if (weight_exponent > 0.0f) {
-    c.vote_weight = teach_replay::VoteWeight::kRatio;
-    c.weight_exponent = weight_exponent;
+  const auto& table = teach_replay::replay_table();
+  for (const char* assignment :
+       {"vote_weight=ratio", "weight_exponent=0.5", "vertical_bin_width_px=20", "peak_by_window=true"}) {
+    table.set_assignment(c, assignment);
   }
   return c;
+}
+
+void set_weight_exponent(teach_replay::ReplayConfig& c, float exponent) {
+  if (exponent > 0.0f) {
+    c.vote_weight = teach_replay::VoteWeight::kRatio;
+    c.weight_exponent = exponent;
+  } else {
+    c.vote_weight = teach_replay::VoteWeight::kNone;
+  }
+}
+
+float weight_exponent_of(const teach_replay::ReplayConfig& c) {
+  return c.vote_weight == teach_replay::VoteWeight::kRatio ? c.weight_exponent : 0.0f;
 }
 
 namespace {
@@ -51,7 +57,7 @@ void check(const teach_replay::FrameChannel& c) {
 }  // namespace
 
 VoteResult vote(std::span<const teach_replay::FrameChannel> query, std::span<const teach_replay::FrameChannel> train,
-                const VotingOptions& options) {
+                const teach_replay::ReplayConfig& config) {
   if (query.size() != train.size() || query.empty() || query.size() > teach_replay::kMaxChannels) {
     throw std::invalid_argument("vote: query and train need the same number (1-4) of channels");
   }
@@ -78,7 +84,7 @@ VoteResult vote(std::span<const teach_replay::FrameChannel> query, std::span<con
     reflect(*train[c].keypoints, reflected[c]);
     frame[c] = teach_replay::FrameChannel{&reflected[c], train[c].descriptors};
   }
-  teach_replay::SegmentReplayer replayer(options.replay_config());
+  teach_replay::SegmentReplayer replayer(config);
   replayer.set_segment(segment);
   const teach_replay::ReplayResult rr = replayer.process(std::span(frame.data(), query.size()), 0.0);
   if (rr.status == teach_replay::ReplayStatus::kBadFeatures) throw std::invalid_argument("vote: malformed features");

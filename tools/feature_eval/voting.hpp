@@ -17,18 +17,16 @@
 
 namespace exabot::feature_eval {
 
-struct VotingOptions {
-  float ratio = 1.0f;               // accept best < ratio * second (strict); (0, 1]
-  float weight_exponent = 0.5f;     // soft ratio weight (1 - d1/d2)^exponent; 0 = unit weights
-  float bin_width_px = 20.0f;
-  int histogram_bins = 31;
-  float vertical_bin_width_px = 20.0f;  // 0 = 1-D voting
-  int vertical_bins = 15;
-  float mode_window_px = 30.0f;
-  bool peak_by_window = true;
-  float separation_px = 60.0f;      // the second peak's centre must be farther than this (dx)
-  teach_replay::ReplayConfig replay_config() const;  // the replayer's configuration
-};
+// feature_eval's voting defaults where they differ from teach_replay::ReplayConfig{} (issue 8's
+// measured configuration: soft ratio weights w^0.5, 2-D voting with 20 px cells, the peak chosen
+// by its window), set through replay_table() in this one place; the flags and --set come after.
+teach_replay::ReplayConfig vote_defaults();
+
+// The grid's "exponent" axis (vote_grid.hpp): 0 = unit weights (vote_weight none), else soft
+// ratio weights with that exponent.
+void set_weight_exponent(teach_replay::ReplayConfig& c, float exponent);
+// The inverse, as the JSON and the table print it: 0 when vote_weight is none.
+float weight_exponent_of(const teach_replay::ReplayConfig& c);
 
 struct VoteResult {
   bool ok = false;            // a mode exists
@@ -45,7 +43,7 @@ struct VoteResult {
 // d = 0, so every query feature is matched against the train features (ratio test, weight)
 // and all channels vote in one histogram. Throws std::invalid_argument for malformed input.
 VoteResult vote(std::span<const teach_replay::FrameChannel> query, std::span<const teach_replay::FrameChannel> train,
-                const VotingOptions& options);
+                const teach_replay::ReplayConfig& config);
 
 // Confidence scores (teach_replay::Confidence; higher = more trustworthy); a comparison is
 // accepted when score > threshold.

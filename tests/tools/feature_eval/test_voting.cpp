@@ -25,12 +25,30 @@ struct Image {
   FrameChannel channel() const { return FrameChannel{&kps, &desc}; }
 };
 
-fe::VoteResult vote1(const Image& q, const Image& t, const fe::VotingOptions& o) {
+fe::VoteResult vote1(const Image& q, const Image& t, const exabot::teach_replay::ReplayConfig& o) {
   const FrameChannel a[1] = {q.channel()}, b[1] = {t.channel()};
   return fe::vote(std::span<const FrameChannel>(a, 1), std::span<const FrameChannel>(b, 1), o);
 }
 
 }  // namespace
+
+TEST(VoteDefaults, GivenTheToolsDefaultsThenOnlyTheMeasuredFieldsDifferFromTheCoresAndTheyValidate) {
+  const exabot::teach_replay::ReplayConfig d = fe::vote_defaults(), core{};
+  EXPECT_NO_THROW(exabot::teach_replay::replay_table().validate(d));
+  EXPECT_EQ(d.vote_weight, exabot::teach_replay::VoteWeight::kRatio);
+  EXPECT_FLOAT_EQ(d.weight_exponent, 0.5f);
+  EXPECT_FLOAT_EQ(d.vertical_bin_width_px, 20.0f);
+  EXPECT_TRUE(d.peak_by_window);
+  EXPECT_FLOAT_EQ(d.ratio, core.ratio);
+  EXPECT_FLOAT_EQ(d.bin_width_px, core.bin_width_px);
+  EXPECT_EQ(d.histogram_bins, core.histogram_bins);
+  EXPECT_FLOAT_EQ(d.second_peak_separation_px, core.second_peak_separation_px);
+  EXPECT_FLOAT_EQ(fe::weight_exponent_of(d), 0.5f);
+  exabot::teach_replay::ReplayConfig unit = d;
+  fe::set_weight_exponent(unit, 0.0f);
+  EXPECT_EQ(unit.vote_weight, exabot::teach_replay::VoteWeight::kNone);
+  EXPECT_FLOAT_EQ(fe::weight_exponent_of(unit), 0.0f);
+}
 
 // The teach_replay core votes x_train - x_query of every query feature's nearest train feature.
 TEST(Vote, GivenTwoQueryFeaturesThenEachVotesItsNearestTrainFeatureWithItsSoftRatioWeight) {
@@ -42,12 +60,12 @@ TEST(Vote, GivenTwoQueryFeaturesThenEachVotesItsNearestTrainFeatureWithItsSoftRa
   set_bits(t.desc, 0, 10);
   set_bits(t.desc, 1, 40);
   set_bits(t.desc, 2, 100);
-  fe::VotingOptions o;
+  exabot::teach_replay::ReplayConfig o = fe::vote_defaults();
   o.ratio = 1.0f;
-  o.weight_exponent = 0.5f;
+  fe::set_weight_exponent(o, 0.5f);
   o.peak_by_window = false;
   o.vertical_bin_width_px = 0.0f;  // 1-D, so both votes (dx 30 and -50) are in range
-  o.separation_px = 60.0f;
+  o.second_peak_separation_px = 60.0f;
   const fe::VoteResult r = vote1(q, t, o);
   ASSERT_TRUE(r.ok);
   EXPECT_EQ(r.total_votes, 2);
@@ -61,7 +79,7 @@ TEST(Vote, GivenTwoQueryFeaturesThenEachVotesItsNearestTrainFeatureWithItsSoftRa
   o.ratio = 0.25f;
   EXPECT_FALSE(vote1(q, t, o).ok);
   o.ratio = 1.0f;
-  o.weight_exponent = 0.0f;  // unit weights
+  fe::set_weight_exponent(o, 0.0f);  // unit weights
   EXPECT_FLOAT_EQ(vote1(q, t, o).total_weight, 2.f);
 }
 
@@ -71,7 +89,7 @@ TEST(Vote, GivenEqualDistancesThenThereIsNoVoteAtRatioOne) {
   set_bits(q.desc, 0, 0);
   set_bits(t.desc, 0, 16);
   set_bits(t.desc, 1, 16);
-  fe::VotingOptions o;
+  exabot::teach_replay::ReplayConfig o = fe::vote_defaults();
   o.ratio = 1.0f;
   const fe::VoteResult r = vote1(q, t, o);
   EXPECT_FALSE(r.ok);
@@ -93,8 +111,9 @@ TEST(Vote, GivenTwoChannelsThenTheirVotesShareOneHistogram) {
   set_bits(t1.desc, 0, 3);
   set_bits(t1.desc, 1, 103);
   set_bits(t1.desc, 2, 200);
-  fe::VotingOptions o;
-  o.weight_exponent = 0.0f;
+  exabot::teach_replay::ReplayConfig o = fe::vote_defaults();
+  o.ratio = 1.0f;
+  fe::set_weight_exponent(o, 0.0f);
   EXPECT_FLOAT_EQ(vote1(q0, t0, o).estimate_px, 30.f);
   const FrameChannel a[2] = {q0.channel(), q1.channel()}, b[2] = {t0.channel(), t1.channel()};
   const fe::VoteResult r = fe::vote(std::span<const FrameChannel>(a, 2), std::span<const FrameChannel>(b, 2), o);
@@ -108,16 +127,16 @@ TEST(Vote, GivenMalformedInputThenInvalidArgument) {
   Image q{{cv::KeyPoint(1.f, 1.f, 7.f)}, cv::Mat(1, 32, CV_8U, cv::Scalar(0))};
   Image t16{{cv::KeyPoint(1.f, 1.f, 7.f)}, cv::Mat(1, 16, CV_8U, cv::Scalar(0))};
   Image no_kps{{}, cv::Mat(1, 32, CV_8U, cv::Scalar(0))};
-  EXPECT_THROW(vote1(q, t16, fe::VotingOptions{}), std::invalid_argument);
-  EXPECT_THROW(vote1(no_kps, q, fe::VotingOptions{}), std::invalid_argument);
+  EXPECT_THROW(vote1(q, t16, fe::vote_defaults()), std::invalid_argument);
+  EXPECT_THROW(vote1(no_kps, q, fe::vote_defaults()), std::invalid_argument);
   const FrameChannel a[1] = {q.channel()};
-  EXPECT_THROW(fe::vote(std::span<const FrameChannel>(a, 1), std::span<const FrameChannel>(), fe::VotingOptions{}),
+  EXPECT_THROW(fe::vote(std::span<const FrameChannel>(a, 1), std::span<const FrameChannel>(), fe::vote_defaults()),
                std::invalid_argument);
 }
 
 TEST(Vote, NoVotesNoMode) {
   const Image empty{{}, cv::Mat()};
-  const fe::VoteResult r = vote1(empty, empty, fe::VotingOptions{});
+  const fe::VoteResult r = vote1(empty, empty, fe::vote_defaults());
   EXPECT_FALSE(r.ok);
   for (const auto c : fe::all_confidences()) EXPECT_EQ(fe::confidence(r, c), -1.0);
 }
