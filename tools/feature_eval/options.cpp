@@ -48,7 +48,7 @@ void add_flags(cli::App& app, Options& o) {
   add_alias(r, o, "--ratio", "R", "ratio", "ratio test, (0, 1] (default 0.8; also histogram/epipolar)");
   cli::add_number(r, "--e", o.e, "E", "histogram voting margin: failure when h_max <= h_sec + E (default 2)")
       ->check(cli::in_range(0, 1000));
-  add_alias(r, o, "--bin-width", "PX",  "bin_width_px",
+  add_alias(r, o, "--bin-width", "PX", "bin_width_px",
             "histogram bin width (default 20; histogram/epipolar: a whole number 1..512)");
   r.add_flag("--cross-check", o.cross_check, "keep only mutual nearest neighbours");
   add_alias(r, o, "--max-dy", "PX", "max_vertical_difference_px",

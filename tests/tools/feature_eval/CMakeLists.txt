@@ -17,3 +17,10 @@ add_test(NAME feature_eval_two_way_usage
                  --method histogram --extractor brief --two-way 35)
 set_tests_properties(feature_eval_two_way_usage PROPERTIES
                      PASS_REGULAR_EXPRESSION "--two-way needs --method vote" TIMEOUT 30)
+# The voting configuration is the teach_replay core's replay_table(): an unknown --set key is a
+# usage error (exit 2) naming the key.
+add_test(NAME feature_eval_set_unknown_key
+         COMMAND sh -c "\"$0\" --dataset \"$1\" --method vote --set no_such_key=1 2>&1; echo \"exit $?\""
+                 $<TARGET_FILE:exabot_feature_eval> ${PROJECT_SOURCE_DIR}/../shared/data/stromovka)
+set_tests_properties(feature_eval_set_unknown_key PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--set no_such_key: unknown parameter.*exit 2" TIMEOUT 30)
