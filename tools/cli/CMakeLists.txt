@@ -4,5 +4,5 @@
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 exabot_add_library(exabot_cli
-  SOURCES src/app.cpp src/flags.cpp src/shared_flags.cpp src/json.cpp
+  SOURCES src/app.cpp src/flags.cpp src/shared_flags.cpp src/json.cpp src/param_aliases.cpp
   PUBLIC_LIBS CLI11::CLI11 nlohmann_json::nlohmann_json exabot_atomic_file)

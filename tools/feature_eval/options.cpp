@@ -5,19 +5,6 @@
 
 namespace exabot::feature_eval {
 
-namespace {
-
-// A flag that sets one replay_table() key (its range is the table's; checked in resolve()).
-void add_alias(CLI::App& r, Options& o, const std::string& flag, const std::string& value_name, const std::string& key,
-               const std::string& help) {
-  Options::Alias& a = o.aliases.emplace_back();
-  a.key = key;
-  a.option = r.add_option(flag, a.text, help + " (parameter " + key + ")")->type_name(value_name);
-  a.option->check(cli::number_check<double>());
-}
-
-}  // namespace
-
 void add_flags(cli::App& app, Options& o) {
   auto& r = app.root();
   r.add_option("--dataset", o.dataset,
@@ -45,13 +32,13 @@ void add_flags(cli::App& app, Options& o) {
                          "print every voting parameter (flags and --set applied) with its default, range, unit and "
                          "description, then exit");
   // Short names for replay_table() keys (--set reaches every key).
-  add_alias(r, o, "--ratio", "R", "ratio", "ratio test, (0, 1] (default 0.8; also histogram/epipolar)");
+  o.aliases.add(r, "--ratio", "R", "ratio", "ratio test, (0, 1] (default 0.8; also histogram/epipolar)");
   cli::add_number(r, "--e", o.e, "E", "histogram voting margin: failure when h_max <= h_sec + E (default 2)")
       ->check(cli::in_range(0, 1000));
-  add_alias(r, o, "--bin-width", "PX", "bin_width_px",
+  o.aliases.add(r, "--bin-width", "PX", "bin_width_px",
             "histogram bin width (default 20; histogram/epipolar: a whole number 1..512)");
   r.add_flag("--cross-check", o.cross_check, "keep only mutual nearest neighbours");
-  add_alias(r, o, "--max-dy", "PX", "max_vertical_difference_px",
+  o.aliases.add(r, "--max-dy", "PX", "max_vertical_difference_px",
             "vertical-difference limit for matches (default: none)");
   r.add_option("--grief-pairs", o.grief_pairs, "pair set for --extractor grief (default: the shipped set)")
       ->type_name("FILE");
@@ -64,10 +51,10 @@ void add_flags(cli::App& app, Options& o) {
                   "with --cross-validate: choose e per fold on the training locations so that at most PCT/2 % of "
                   "their comparisons are incorrect")
       ->check(cli::in_range(0.0f, 100.0f));
-  add_alias(r, o, "--weight-exponent", "W",
+  o.aliases.add(r, "--weight-exponent", "W",
             "weight_exponent", "vote: soft ratio weight (1-d1/d2)^W (default 0.5; unit weights: --set vote_weight=none)");
-  add_alias(r, o, "--vertical-bin-px", "PX", "vertical_bin_width_px", "vote: vertical bin (default 20, 0 = 1-D voting)");
-  add_alias(r, o, "--separation-px", "PX", "second_peak_separation_px", "vote: second peak distance (default 60)");
+  o.aliases.add(r, "--vertical-bin-px", "PX", "vertical_bin_width_px", "vote: vertical bin (default 20, 0 = 1-D voting)");
+  o.aliases.add(r, "--separation-px", "PX", "second_peak_separation_px", "vote: second peak distance (default 60)");
   std::vector<std::string> confidences;
   for (const Confidence c : all_confidences()) confidences.push_back(confidence_name(c));
   confidences.push_back("auto");
@@ -107,14 +94,13 @@ void resolve(Options& o) {
   const auto& table = teach_replay::replay_table();
   o.vote = vote_defaults();
   try {
-    for (const Options::Alias& a : o.aliases) {
-      if (a.option->count() == 0) continue;
+    o.aliases.apply([&](const cli::ParamAliases::Alias& a, const std::string& value) {
       try {
-        table.set_text(o.vote, a.key, a.text);
+        table.set_text(o.vote, a.key, value);
       } catch (const config::ConfigError& e) {
         throw cli::UsageError(a.option->get_name() + ": " + e.reason() + " (parameter " + a.key + ")");
       }
-    }
+    });
     for (const std::string& s : o.sets) table.set_assignment(o.vote, s);
     table.validate(o.vote);
   } catch (const config::ConfigError& e) {

@@ -2,7 +2,6 @@
 // checks between flags (a flag that only makes sense in another protocol is a usage error).
 #pragma once
 
-#include <deque>
 #include <string>
 #include <vector>
 
@@ -26,11 +25,7 @@ struct Options {
   teach_replay::ReplayConfig vote;
   std::vector<std::string> sets;
   bool describe = false;
-  struct Alias {  // a flag that is a short name for one replay_table() key
-    std::string key, text;
-    CLI::Option* option = nullptr;
-  };
-  std::deque<Alias> aliases;  // deque: the flags hold pointers into it
+  cli::ParamAliases aliases;  // flags that are short names for one replay_table() key
   // --method vote
   float max_train_incorrect_pct = 0.5f;
   std::string confidence = "auto";

@@ -11,7 +11,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <deque>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -34,16 +33,11 @@ using namespace exabot;
 
 namespace {
 
-// A flag that is a short name for one component parameter: its value is set by key after the
-// profile and before --set, through the same setter (replay_eval::set_*_parameter), so its type
-// and range are the parameter's.
-struct Alias {
-  std::string key;
-  bool mapper = false;     // a landmark_mapper (teach) key; else a landmark_navigator key
-  std::string text;        // the value given
-  std::string flag_value;  // for a switch: the value it sets
-  CLI::Option* option = nullptr;
-};
+// Groups of the parameter aliases (cli::ParamAliases): a flag that is a short name for one
+// component parameter is set by key after the profile and before --set, through the same setter
+// (replay_eval::set_*_parameter), so its type and range are the parameter's.
+constexpr int kNavigatorKey = 0;
+constexpr int kMapperKey = 1;
 
 struct Options {
   std::string teach, repeat, json, save_map, debug_dir, stromovka, grief_pairs;
@@ -56,31 +50,11 @@ struct Options {
   CLI::Option* tracking_option = nullptr;
   std::vector<std::string> sets;
   bool describe = false;
-  std::deque<Alias> aliases;  // deque: the flags hold pointers into it
+  cli::ParamAliases aliases;
   replay_eval::Settings settings;  // resolve(): profile, aliases, --set
 };
 
 const std::vector<std::string> kExtractors{"brief", "grief", "grief_vote", "orb"};
-
-void add_alias(CLI::App& r, Options& o, const std::string& flag, const std::string& value_name, const std::string& key,
-               const std::string& help, bool mapper = false) {
-  Alias& a = o.aliases.emplace_back();
-  a.key = key;
-  a.mapper = mapper;
-  a.option = r.add_option(flag, a.text, help + " (" + (mapper ? "landmark_mapper " : "") + "parameter " + key + ")")
-                 ->type_name(value_name);
-  // Numbers are checked here (a bad one is "--flag: 'x' is not a number"), ranges by the table.
-  if (value_name == "N") a.option->check(cli::number_check<long long>());
-  else if (value_name != "NAME") a.option->check(cli::number_check<double>());
-}
-
-void add_switch_alias(CLI::App& r, Options& o, const std::string& flag, const std::string& key, const std::string& help) {
-  Alias& a = o.aliases.emplace_back();
-  a.key = key;
-  a.flag_value = "true";
-  const std::string description = help + " (parameter " + key + "=true)";
-  a.option = r.add_flag(flag, description);
-}
 
 void add_flags(cli::App& app, Options& o) {
   auto& r = app.root();
@@ -111,39 +85,36 @@ void add_flags(cli::App& app, Options& o) {
   r.add_option("--debug-dir", o.debug_dir, "write the Fig. 5.2 overlay of every repeat frame as PNG")->type_name("DIR");
   // Short names for parameters (the profile's keys); --set KEY=VALUE reaches every key.
   o.features_option = cli::add_features_flag(r, o.features, "strongest keypoints per frame (parameter max_features)");
-  add_alias(r, o, "--detector", "NAME", "detector", "exabot_features detector");
-  Alias& extractor = o.aliases.emplace_back();
-  extractor.key = "extractor";
+  o.aliases.add(r, "--detector", "NAME", "detector", "exabot_features detector");
+  auto& extractor = o.aliases.add_custom("extractor");
   extractor.option = cli::add_extractor_flag(r, extractor.text, kExtractors,
                                              "32-byte binary extractor of channel 0 (parameter extractor)");
-  Alias& extractor2 = o.aliases.emplace_back();
-  extractor2.key = "extractor2";
+  auto& extractor2 = o.aliases.add_custom("extractor2");
   std::vector<std::string> second{"none"};
   second.insert(second.end(), kExtractors.begin(), kExtractors.end());
   extractor2.option = cli::add_choice(r, "--extractor2", extractor2.text, "NAME",
                                       "a second descriptor channel at the same keypoints, its landmarks in the same "
                                       "map, all votes in one histogram; none = one channel (parameter extractor2)",
                                       second);
-  add_alias(r, o, "--clahe", "CLIP", "clahe_clip", "CLAHE with this clip limit before detection (0 = off)");
-  add_alias(r, o, "--clahe-tiles", "N", "clahe_tiles", "CLAHE grid");
-  add_alias(r, o, "--ratio", "R", "ratio", "ratio test of teach", true);
+  o.aliases.add(r, "--clahe", "CLIP", "clahe_clip", "CLAHE with this clip limit before detection (0 = off)");
+  o.aliases.add(r, "--clahe-tiles", "N", "clahe_tiles", "CLAHE grid");
+  o.aliases.add(r, "--ratio", "R", "ratio", "ratio test of teach", kMapperKey, "landmark_mapper");
   o.tracking_option = r.add_flag("--tracking,!--no-tracking", o.tracking,
                                  "thesis landmark tracking, or a keyframe map (every feature of every teach frame its "
                                  "own landmark; landmark_mapper parameter track_landmarks)");
-  add_alias(r, o, "--replay-ratio", "R", "ratio", "ratio test of replay");
-  add_alias(r, o, "--min-landmark-count", "N", "min_landmark_count", "replay ignores landmarks seen in fewer frames");
-  add_alias(r, o, "--max-vertical-px", "PX", "max_vertical_difference_px",
+  o.aliases.add(r, "--replay-ratio", "R", "ratio", "ratio test of replay");
+  o.aliases.add(r, "--min-landmark-count", "N", "min_landmark_count", "replay ignores landmarks seen in fewer frames");
+  o.aliases.add(r, "--max-vertical-px", "PX", "max_vertical_difference_px",
             "replay rejects pairs further apart vertically (< 0 = off)");
-  add_alias(r, o, "--visibility-margin", "M", "visibility_margin_m", "replay uses landmarks seen within M of d");
-  add_alias(r, o, "--vertical-bin-px", "PX", "vertical_bin_width_px", "2-D (dx, dy) voting cell height (0 = 1-D)");
-  add_alias(r, o, "--vertical-bins", "N", "vertical_bins", "2-D voting: vertical cells");
-  add_switch_alias(r, o, "--peak-by-window", "peak_by_window", "choose the histogram peak by its +-window votes");
-  Alias& weight = o.aliases.emplace_back();
-  weight.key = "vote_weight";
+  o.aliases.add(r, "--visibility-margin", "M", "visibility_margin_m", "replay uses landmarks seen within M of d");
+  o.aliases.add(r, "--vertical-bin-px", "PX", "vertical_bin_width_px", "2-D (dx, dy) voting cell height (0 = 1-D)");
+  o.aliases.add(r, "--vertical-bins", "N", "vertical_bins", "2-D voting: vertical cells");
+  o.aliases.add_switch(r, "--peak-by-window", "peak_by_window", "true", "choose the histogram peak by its +-window votes");
+  auto& weight = o.aliases.add_custom("vote_weight");
   weight.option = cli::add_choice(r, "--vote-weight", weight.text, "W",
                                   "none (thesis) | ratio (w = 1 - best/second Hamming distance) (parameter vote_weight)",
                                   teach_replay::vote_weight_names());
-  add_alias(r, o, "--weight-exponent", "G", "weight_exponent", "vote weight w^G");
+  o.aliases.add(r, "--weight-exponent", "G", "weight_exponent", "vote weight w^G");
   app.footer(
       "Teaches a one-segment landmark map from the teach frames (thesis Algorithm 4), replays the repeat frames at\n"
       "the same distances (Algorithm 5) and scores each frame's mode against DIR/displacements.txt of the repeat\n"
@@ -170,10 +141,9 @@ void resolve(Options& o) {
     }
   };
   if (o.features_option->count() > 0) set("--features", "max_features", std::to_string(o.features), false);
-  for (const Alias& a : o.aliases) {
-    if (a.option->count() == 0) continue;
-    set(a.option->get_name(), a.key, a.flag_value.empty() ? a.text : a.flag_value, a.mapper);
-  }
+  o.aliases.apply([&](const cli::ParamAliases::Alias& a, const std::string& value) {
+    set(a.option->get_name(), a.key, value, a.group == kMapperKey);
+  });
   if (o.tracking_option->count() > 0) {
     set(o.tracking ? "--tracking" : "--no-tracking", "track_landmarks", o.tracking ? "true" : "false", true);
   }

@@ -11,6 +11,7 @@
 
 #include "exabot/cmd_mux/cmd_mux.hpp"
 #include "exabot/executor/component.hpp"
+#include "exabot/executor/planar_pose.hpp"
 
 namespace exabot::cmd_mux {
 
@@ -80,12 +81,7 @@ class CmdMuxComponent : public Component {
     publish_twist(s.command);
   }
 
-  void publish_twist(const VelocityCommand& c) {
-    geometry_msgs::msg::Twist t;
-    t.linear().x(c.linear_mps);
-    t.angular().z(c.angular_radps);
-    cmd_pub_->publish(std::move(t));
-  }
+  void publish_twist(const VelocityCommand& c) { cmd_pub_->publish(planar_twist(c.linear_mps, c.angular_radps)); }
 
   Context& ctx_;
   std::unique_ptr<CmdMux> mux_;

@@ -17,6 +17,7 @@
 #include <cmath>
 
 #include "exabot/executor/component.hpp"
+#include "exabot/executor/planar_pose.hpp"
 #include "exabot/landmark_shell/frame_input.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/teach_replay/debug_view.hpp"
@@ -239,12 +240,7 @@ class LandmarkNavigator : public Component {
     status_pub_->publish(std::move(s));
   }
 
-  void publish_twist(double linear_mps, double angular_radps) {
-    geometry_msgs::msg::Twist t;
-    t.linear().x(linear_mps);
-    t.angular().z(angular_radps);
-    cmd_pub_->publish(std::move(t));
-  }
+  void publish_twist(double linear_mps, double angular_radps) { cmd_pub_->publish(planar_twist(linear_mps, angular_radps)); }
 
   Context& ctx_;
   std::string map_path_;

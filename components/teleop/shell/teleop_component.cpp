@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "exabot/executor/component.hpp"
+#include "exabot/executor/planar_pose.hpp"
 #include "exabot/teach_replay/teleop.hpp"
 
 namespace exabot::teleop {
@@ -147,12 +148,7 @@ class Teleop : public Component {
     teach_pub_->publish(std::move(c));
   }
 
-  void publish_twist(double linear_mps, double angular_radps) {
-    geometry_msgs::msg::Twist t;
-    t.linear().x(linear_mps);
-    t.angular().z(angular_radps);
-    cmd_pub_->publish(std::move(t));
-  }
+  void publish_twist(double linear_mps, double angular_radps) { cmd_pub_->publish(planar_twist(linear_mps, angular_radps)); }
 
   Context& ctx_;
   bool keyboard_ = true, teach_commands_ = true;

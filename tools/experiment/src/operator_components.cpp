@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "exabot/executor/component.hpp"
+#include "exabot/executor/planar_pose.hpp"
 #include "exabot/experiment/scenario_core.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/sim/world.hpp"
@@ -213,12 +214,7 @@ class TeachOperator : public OperatorBase {
  private:
   enum class Awaiting { kNone, kFrame, kStarted, kEnded, kSaved };
 
-  void answer(double linear, double angular) {
-    geometry_msgs::msg::Twist t;
-    t.linear().x(linear);
-    t.angular().z(angular);
-    cmd_pub_->publish(std::move(t));
-  }
+  void answer(double linear, double angular) { cmd_pub_->publish(planar_twist(linear, angular)); }
 
   // true when a command was sent (its confirmation is then awaited).
   bool send_command(TeachAction action) {

@@ -5,6 +5,7 @@
 
 #include "geometry_msgs/msg/Pose.h"
 #include "geometry_msgs/msg/Quaternion.h"
+#include "geometry_msgs/msg/Twist.h"
 
 namespace exabot {
 
@@ -23,6 +24,15 @@ inline void set_planar_pose(geometry_msgs::msg::Pose& pose, double x_m, double y
   pose.orientation().y(0.0);
   pose.orientation().z(std::sin(yaw_rad / 2));
   pose.orientation().w(std::cos(yaw_rad / 2));
+}
+
+// A velocity command on the ground plane: linear.x (m/s, forward) and angular.z (rad/s,
+// counter-clockwise), everything else 0.
+inline geometry_msgs::msg::Twist planar_twist(double linear_mps, double angular_radps) {
+  geometry_msgs::msg::Twist t;
+  t.linear().x(linear_mps);
+  t.angular().z(angular_radps);
+  return t;
 }
 
 }  // namespace exabot

@@ -5,5 +5,6 @@
 #include "exabot/cli/app.hpp"
 #include "exabot/cli/errors.hpp"
 #include "exabot/cli/json.hpp"
+#include "exabot/cli/param_aliases.hpp"
 #include "exabot/cli/flags.hpp"
 #include "exabot/cli/shared_flags.hpp"
