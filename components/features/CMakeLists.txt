@@ -10,7 +10,7 @@ exabot_add_library(exabot_features STATIC
     src/matching.cpp
     src/frame_pipeline.cpp
     src/heading.cpp
-  PUBLIC_LIBS ${OpenCV_LIBS}
+  PUBLIC_LIBS ${OpenCV_LIBS} exabot_config
   PRIVATE_LIBS exabot_atomic_file
 )
 # The pair sets are data files compiled in (src/pair_sets.cpp #includes them).

@@ -35,17 +35,19 @@ void validate_edge_kind(const EdgeKind& kind, const std::string& where) {
       const auto& landmarks = c == 0 ? segment->landmarks : segment->extra_channels[c - 1];
       for (std::size_t i = 0; i < landmarks.size(); ++i) {
         const Landmark& l = landmarks[i];
-        const std::string at = where + (c == 0 ? std::string() : ", channel " + std::to_string(c)) + ", landmark " +
-                               std::to_string(i);
-        if (l.count < 1) throw MapError(at + ": count k must be >= 1");
+        // Built only for a message: this runs for every landmark of every map loaded or edited.
+        const auto at = [&] {
+          return where + (c == 0 ? std::string() : ", channel " + std::to_string(c)) + ", landmark " + std::to_string(i);
+        };
+        if (l.count < 1) throw MapError(at() + ": count k must be >= 1");
         if (!std::isfinite(l.first_distance_m) || !std::isfinite(l.last_distance_m) ||
             l.first_distance_m < -slack_m || l.last_distance_m < l.first_distance_m ||
             l.last_distance_m > segment->length_m + slack_m) {
-          throw MapError(at + ": distances must satisfy 0 <= f <= g <= s");
+          throw MapError(at() + ": distances must satisfy 0 <= f <= g <= s");
         }
         for (float v : {l.first_position.x_px, l.first_position.y_px, l.last_position.x_px,
                         l.last_position.y_px}) {
-          if (!std::isfinite(v)) throw MapError(at + ": image positions must be finite");
+          if (!std::isfinite(v)) throw MapError(at() + ": image positions must be finite");
         }
       }
     }

@@ -169,7 +169,7 @@ void validate_settings(const Settings& s) {
     pipeline_config(s).validate();
     s.teach.validate();
     s.navigator.validate();
-  } catch (const std::invalid_argument& e) {  // config::ConfigError, features::ConfigError
+  } catch (const std::invalid_argument& e) {  // config::ConfigError (also the features library's)
     throw UsageError(e.what());
   }
 }

@@ -12,13 +12,13 @@ namespace exabot::features::detail {
 
 PairExtractor::PairExtractor(PairSet pairs, std::string name) : pairs_(std::move(pairs)), name_(std::move(name)) {
   if (pairs_.empty() || pairs_.size() % 8 != 0) {
-    throw ConfigError("pair set for '" + name_ + "': size " + std::to_string(pairs_.size()) +
-                      " is not a positive multiple of 8");
+    throw ConfigError("pair set for '" + name_ + "'", "size " + std::to_string(pairs_.size()) +
+                                                         " is not a positive multiple of 8");
   }
   for (const PairTest& t : pairs_) {
     if (std::abs(t.x1) > kPairOffsetLimit || std::abs(t.y1) > kPairOffsetLimit ||
         std::abs(t.x2) > kPairOffsetLimit || std::abs(t.y2) > kPairOffsetLimit) {
-      throw ConfigError("pair set for '" + name_ + "': an offset exceeds +-" + std::to_string(kPairOffsetLimit));
+      throw ConfigError("pair set for '" + name_ + "'", "an offset exceeds +-" + std::to_string(kPairOffsetLimit));
     }
   }
 }

@@ -7,7 +7,7 @@ namespace exabot::features {
 
 void DetectorConfig::validate() const {
   auto fail = [](const std::string& field, const std::string& why) {
-    throw ConfigError("DetectorConfig." + field + ": " + why);
+    throw ConfigError("DetectorConfig." + field, why);
   };
   if (star_max_size_px < 5 || star_max_size_px > 45) fail("star_max_size_px", "must be in [5, 45]");
   if (!(star_response_threshold >= 0.0f && star_response_threshold <= 255.0f))
@@ -35,7 +35,7 @@ std::unique_ptr<Detector> make_detector(const std::string& name, const DetectorC
   if (name == "sift" || name == "orb" || name == "brisk" || name == "fast") {
     return std::make_unique<detail::OpenCvDetector>(name, config);
   }
-  throw ConfigError("detector name '" + name + "': unknown (star, usurf, sift, orb, brisk, fast)");
+  throw ConfigError("detector name '" + name + "'", "unknown (star, usurf, sift, orb, brisk, fast)");
 }
 
 std::unique_ptr<Extractor> make_extractor(const std::string& name, const ExtractorConfig& config) {
@@ -51,7 +51,7 @@ std::unique_ptr<Extractor> make_extractor(const std::string& name, const Extract
   if (name == "grief_vote") return make_pair_extractor(grief_vote_pairs_builtin(), name);
   if (name == "usurf" || name == "surf") return std::make_unique<detail::UsurfExtractor>();
   if (name == "sift" || name == "orb" || name == "brisk") return std::make_unique<detail::OpenCvExtractor>(name);
-  throw ConfigError("extractor name '" + name + "': unknown (brief, brief16, brief64, grief, grief_vote, usurf, sift, orb, brisk)");
+  throw ConfigError("extractor name '" + name + "'", "unknown (brief, brief16, brief64, grief, grief_vote, usurf, sift, orb, brisk)");
 }
 
 namespace detail {

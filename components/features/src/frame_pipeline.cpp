@@ -8,7 +8,7 @@ namespace exabot::features {
 
 void FramePipelineConfig::validate() const {
   auto fail = [](const std::string& field, const std::string& why) {
-    throw ConfigError("FramePipelineConfig." + field + ": " + why);
+    throw ConfigError("FramePipelineConfig." + field, why);
   };
   if (extractors.empty() || extractors.size() > 4) fail("extractors", "must name 1 to 4 descriptor channels");
   if (max_features < 1 || max_features > 100000) fail("max_features", "must be in [1, 100000]");
@@ -52,16 +52,16 @@ const cv::Mat& FramePipeline::preprocess(const cv::Mat& image, cv::Mat& gray, cv
 }
 
 void FramePipeline::process(const cv::Mat& image) {
-  preprocessed_ = &preprocess(image, gray_, equalized_);
-  if (preprocessed_ == &image) {  // a grey image without CLAHE: used as it is (no copy), held by
-    gray_ = image;                // gray_ so that preprocessed() stays valid after the call
-    preprocessed_ = &gray_;
-  }
-  // One detection for every channel: the keypoints do not depend on the descriptor.
-  detector_->detect(*preprocessed_, detected_, config_.max_features);
+  preprocess(image, converted_, equalized_);
+  gray_ = image.channels() == 3 ? converted_ : image;  // keeps preprocessed() valid after the call
+  const cv::Mat& input = preprocessed();
+  // One detection for every channel: the keypoints do not depend on the descriptor. Channel 0
+  // takes the detection by swap (no copy; both vectors keep their capacity), the others a copy.
+  detector_->detect(input, detected_, config_.max_features);
+  for (std::size_t c = extractors_.size(); c-- > 1;) channels_[c].keypoints.assign(detected_.begin(), detected_.end());
+  channels_[0].keypoints.swap(detected_);
   for (std::size_t c = 0; c < extractors_.size(); ++c) {
-    channels_[c].keypoints.assign(detected_.begin(), detected_.end());
-    extractors_[c]->compute(*preprocessed_, channels_[c].keypoints, channels_[c].descriptors);
+    extractors_[c]->compute(input, channels_[c].keypoints, channels_[c].descriptors);
   }
 }
 

@@ -61,11 +61,11 @@ HistogramVoteResult histogram_vote(const std::vector<float>& dx_px, int bin_widt
 }
 
 void EpipolarConfig::validate() const {
-  if (!(focal_px > 0)) throw ConfigError("EpipolarConfig.focal_px: must be > 0");
-  if (!(ransac_threshold_px > 0)) throw ConfigError("EpipolarConfig.ransac_threshold_px: must be > 0");
+  if (!(focal_px > 0)) throw ConfigError("EpipolarConfig.focal_px", "must be > 0");
+  if (!(ransac_threshold_px > 0)) throw ConfigError("EpipolarConfig.ransac_threshold_px", "must be > 0");
   if (!(ransac_confidence > 0 && ransac_confidence < 1))
-    throw ConfigError("EpipolarConfig.ransac_confidence: must be in (0, 1)");
-  if (min_matches < 8) throw ConfigError("EpipolarConfig.min_matches: must be >= 8");
+    throw ConfigError("EpipolarConfig.ransac_confidence", "must be in (0, 1)");
+  if (min_matches < 8) throw ConfigError("EpipolarConfig.min_matches", "must be >= 8");
 }
 
 namespace {

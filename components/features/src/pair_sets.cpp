@@ -30,7 +30,7 @@ static_assert(sizeof(kGriefVotePairs) / sizeof(kGriefVotePairs[0]) == 256, "grie
 
 PairSet brief_pairs(int bytes) {
   if (bytes != 16 && bytes != 32 && bytes != 64) {
-    throw ConfigError("brief_pairs: bytes = " + std::to_string(bytes) + " (must be 16, 32 or 64)");
+    throw ConfigError("brief_pairs", "bytes = " + std::to_string(bytes) + " (must be 16, 32 or 64)");
   }
   return PairSet(kBriefPairs, kBriefPairs + bytes * 8);
 }

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "exabot/executor/component.hpp"
+#include "exabot/executor/planar_pose.hpp"
 #include "exabot/image_conversion/image_conversion.hpp"
 #include "exabot/path_follower/path_detector.hpp"
 
@@ -95,8 +96,7 @@ class PathFollower : public Component {
     if (result_.found) {
       det.linear_cmd(static_cast<float>(result_.linear));
       det.angular_cmd(static_cast<float>(result_.angular));
-      cmd.linear().x(result_.linear * shell_.max_linear_m_s);
-      cmd.angular().z(result_.angular * shell_.max_angular_rad_s);
+      cmd = planar_twist(result_.linear * shell_.max_linear_m_s, result_.angular * shell_.max_angular_rad_s);
     } else if (!was_lost_) {
       ctx_.logger().warn("no path found: stopping (" + result_.message + ")");
     }

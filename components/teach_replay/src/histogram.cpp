@@ -108,17 +108,21 @@ ModeEstimate DisplacementHistogram::estimate() const {
     return bins2d_.empty() ? weights_[static_cast<std::size_t>(b)]
                            : weights2d_[static_cast<std::size_t>(vb) * bins_.size() + static_cast<std::size_t>(b)];
   };
+  // Summed weight of the cells within rx bins and ry rows of (b, vb).
+  auto box = [&](int b, int vb, int rx, int ry) {
+    float s = 0.0F;
+    for (int y = std::max(0, vb - ry); y <= std::min(vertical_bins_ - 1, vb + ry); ++y) {
+      for (int x = std::max(0, b - rx); x <= std::min(nb - 1, b + rx); ++x) s += cell_weight(x, y);
+    }
+    return s;
+  };
   float best_score = 0.0F;
   for (int vb = 0; vb < vertical_bins_; ++vb) {
     for (int b = 0; b < nb; ++b) {
       const int own = cell(b, vb);
       if (own == 0) continue;
-      float weight = 0.0F;
-      for (int y = std::max(0, vb - rv); y <= std::min(vertical_bins_ - 1, vb + rv); ++y) {
-        for (int x = std::max(0, b - r); x <= std::min(nb - 1, b + r); ++x) weight += cell_weight(x, y);
-      }
-      if (!(weight > 0.0F)) continue;  // only zero-weight votes here
-      const float score = weight;
+      const float score = box(b, vb, r, rv);
+      if (!(score > 0.0F)) continue;  // only zero-weight votes here
       if (m.peak_bin < 0 || score > best_score || (score == best_score && nearer(b, vb))) {
         best_score = score;
         m.peak_votes = own;
@@ -151,11 +155,7 @@ ModeEstimate DisplacementHistogram::estimate() const {
     for (int vb = 0; vb < vertical_bins_; ++vb) {
       for (int b = 0; b < nb; ++b) {
         if (std::abs(bin_centre_px(b) - centre) <= separation_px_) continue;
-        float s = 0.0F;
-        for (int y = std::max(0, vb - wy); y <= std::min(vertical_bins_ - 1, vb + wy); ++y) {
-          for (int x = std::max(0, b - wx); x <= std::min(nb - 1, b + wx); ++x) s += cell_weight(x, y);
-        }
-        second = std::max(second, s);
+        second = std::max(second, box(b, vb, wx, wy));
       }
     }
     m.second_weight = second;

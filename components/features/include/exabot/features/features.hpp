@@ -13,13 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "exabot/config/config_error.hpp"
+
 namespace exabot::features {
 
-// Thrown by validate() and the factories: names the field (or name) and the reason.
-class ConfigError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
+// Thrown by validate() and the factories: the project's one configuration error (the field or
+// name, and the reason).
+using ConfigError = exabot::config::ConfigError;
 
 // Thrown when a pair-set file cannot be read or is malformed.
 class PairSetError : public std::runtime_error {

@@ -71,7 +71,7 @@ class FramePipeline {
   std::vector<ChannelFeatures>& channels() { return channels_; }
   std::size_t channel_count() const { return channels_.size(); }
   // The image the detector and extractors saw (the CLAHE image when clahe_clip > 0).
-  const cv::Mat& preprocessed() const { return *preprocessed_; }
+  const cv::Mat& preprocessed() const { return clahe_ ? equalized_ : gray_; }
   const FramePipelineConfig& config() const { return config_; }
   const Extractor& extractor(std::size_t channel) const { return *extractors_[channel]; }
   // "<detector>_<extractor><bytes>", e.g. "star_brief32": the map descriptor type of a channel.
@@ -87,8 +87,10 @@ class FramePipeline {
   // Grey conversion and CLAHE of `image`; returns the image to detect on (`image` itself,
   // gray or equalized).
   const cv::Mat& preprocess(const cv::Mat& image, cv::Mat& gray, cv::Mat& equalized) const;
-  cv::Mat gray_, equalized_;
-  const cv::Mat* preprocessed_ = &gray_;
+  // gray_: the last frame in grey, either the caller's own grey image (no copy) or converted_
+  // (owned, so that converting a colour frame never writes into a caller's earlier image);
+  // equalized_: its CLAHE image.
+  cv::Mat gray_, converted_, equalized_;
   std::vector<cv::KeyPoint> detected_;
   std::vector<ChannelFeatures> channels_;
 };
