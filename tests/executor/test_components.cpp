@@ -11,6 +11,8 @@ Talker::Talker(Context& ctx) : ctx_(ctx) {
   width_ = ctx.declare<int64_t>("width", 64, {"px", "image width", 1, 4096});
   height_ = ctx.declare<int64_t>("height", 48, {"px", "image height", 1, 4096});
   linear_ = ctx.declare<double>("linear_m_s", 0.25, {"m/s", "linear.x of the Twists", -2.0, 2.0});
+  wait_for_subscribers_ = ctx.declare<bool>(
+      "wait_for_subscribers", false, {"", "publish nothing until both topics have a subscriber (e.g. a recorder)"});
   twist_pub_ = ctx.create_publisher<geometry_msgs::msg::Twist>("cmd_vel");
   image_pub_ = ctx.create_publisher<sensor_msgs::msg::Image>("image_raw", QoS::camera());
   timer_ = ctx.create_wall_timer(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate)), [this] { tick(); });
@@ -21,6 +23,7 @@ void Talker::stop() { stopped = true; }
 
 void Talker::tick() {
   if (count_ > 0 && published >= count_) return;
+  if (wait_for_subscribers_ && (twist_pub_->subscription_count() == 0 || image_pub_->subscription_count() == 0)) return;
   int n = published.load();
   geometry_msgs::msg::Twist t;
   t.linear().x(linear_);

@@ -29,6 +29,7 @@ class Talker : public Component {
   int64_t count_;
   int64_t width_, height_;
   double linear_;
+  bool wait_for_subscribers_ = false;
   Publisher<geometry_msgs::msg::Twist>::SharedPtr twist_pub_;
   Publisher<sensor_msgs::msg::Image>::SharedPtr image_pub_;
   Timer::SharedPtr timer_;

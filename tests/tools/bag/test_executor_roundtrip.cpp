@@ -44,13 +44,16 @@ TEST(BagExecutorRoundTrip, GivenRecordedComposition_WhenPlayedIntoAnotherExecuto
   const std::string file = exabot::testing::temp_dir() + "/composition.mcap";
   std::string talker_yaml = exabot::testing::write_file(
       "talker.yaml", "components:\n  - name: talker\n    plugin: {library: " + lib +
-                         ", class: exabot::testing::Talker}\n    parameters: {rate_hz: 20, count: 20, width: 160, height: 120}\n");
+                         ", class: exabot::testing::Talker}\n    parameters: {rate_hz: 20, count: 20, width: 160, height: 120, "
+                         "wait_for_subscribers: true}\n");
   {
     // GIVEN a recording of executor A's traffic
     Child recorder = Child::spawn({EXABOT_BAG, "record", "-o", file, "/cmd_vel", "/image_raw", "--domain", domain});
     std::this_thread::sleep_for(1500ms);
     Child a = Child::spawn({EXABOT_EXECUTOR, talker_yaml}, {"ROS_DOMAIN_ID=" + domain});
-    std::this_thread::sleep_for(2500ms);  // 20 messages at 20 Hz, plus discovery
+    // The talker starts once the recorder is matched (a loaded machine may take seconds to
+    // discover); then 20 messages at 20 Hz.
+    std::this_thread::sleep_for(4000ms);
     a.signal(SIGINT);
     EXPECT_EQ(a.wait(10000ms), 0) << a.err();
     recorder.signal(SIGINT);
