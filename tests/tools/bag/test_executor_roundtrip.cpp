@@ -51,9 +51,9 @@ TEST(BagExecutorRoundTrip, GivenRecordedComposition_WhenPlayedIntoAnotherExecuto
     Child recorder = Child::spawn({EXABOT_BAG, "record", "-o", file, "/cmd_vel", "/image_raw", "--domain", domain});
     std::this_thread::sleep_for(1500ms);
     Child a = Child::spawn({EXABOT_EXECUTOR, talker_yaml}, {"ROS_DOMAIN_ID=" + domain});
-    // The talker starts once the recorder is matched (a loaded machine may take seconds to
-    // discover); then 20 messages at 20 Hz.
-    std::this_thread::sleep_for(4000ms);
+    // The talker starts once the recorder is matched (beside the walkthrough's simulator under
+    // ctest -j2, discovery has taken more than 3 s); then 20 messages at 20 Hz.
+    std::this_thread::sleep_for(9000ms);
     a.signal(SIGINT);
     EXPECT_EQ(a.wait(10000ms), 0) << a.err();
     recorder.signal(SIGINT);
