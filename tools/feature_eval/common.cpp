@@ -115,7 +115,7 @@ void score_into(const Dataset& ds, const std::vector<int>& cmps, const std::vect
 }
 
 VoteResult vote_comparison(const Comparison& c, const std::vector<const std::vector<FeatureSet>*>& channels,
-                           const teach_replay::ReplayConfig& vo) {
+                           const teach_replay::ReplayConfig& vo, VoteOrientation orientation) {
   std::array<teach_replay::FrameChannel, teach_replay::kMaxChannels> query{}, train{};
   const std::size_t n = std::min(channels.size(), teach_replay::kMaxChannels);
   for (std::size_t k = 0; k < n; ++k) {
@@ -123,7 +123,7 @@ VoteResult vote_comparison(const Comparison& c, const std::vector<const std::vec
     query[k] = teach_replay::FrameChannel{&fs[c.query].kps, &fs[c.query].descriptors};
     train[k] = teach_replay::FrameChannel{&fs[c.train].kps, &fs[c.train].descriptors};
   }
-  return vote(std::span(query.data(), n), std::span(train.data(), n), vo);
+  return vote(std::span(query.data(), n), std::span(train.data(), n), vo, orientation);
 }
 
 bool two_way_consistent(const VoteResult& forward, const VoteResult& backward, float max_px) {

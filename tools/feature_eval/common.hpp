@@ -49,7 +49,8 @@ void score_into(const Dataset& ds, const std::vector<int>& cmps, const std::vect
 // Votes of comparison c: each channel's descriptors (one FeatureSet vector per descriptor), all
 // votes in one histogram.
 VoteResult vote_comparison(const Comparison& c, const std::vector<const std::vector<FeatureSet>*>& channels,
-                           const teach_replay::ReplayConfig& vo);
+                           const teach_replay::ReplayConfig& vo,
+                           VoteOrientation orientation = VoteOrientation::kTruthSign);
 
 // --two-way: a comparison and its reverse (same images swapped) agree when both have a mode and
 // their estimates are opposite within max_px.

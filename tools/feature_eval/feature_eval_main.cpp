@@ -3,6 +3,7 @@
 // atomically. The parts: options.* (flags), folds.* (leave-one-location-out), thesis.cpp,
 // vote.cpp, vote_cv.cpp, vote_grid.* (protocols), report.* (table and JSON).
 #include <iostream>
+#include <string>
 
 #include "exabot/cli/cli.hpp"
 #include "options.hpp"
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
                "Scores heading estimation from matched features (thesis Ch. 6): --dataset DIR (all ordered month\n"
                "pairs per location) or --pairs-dataset DIR (frame i of season_00 against frame i of season_01).");
   Options o;
+  for (int i = 0; i < argc; ++i) o.command_line += (i > 0 ? " " : "") + std::string(argv[i]);
   add_flags(app, o);
   return app.run(argc, argv, [&] { return run(o); });
 }

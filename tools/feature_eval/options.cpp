@@ -85,6 +85,15 @@ void add_flags(cli::App& app, Options& o) {
                "vote --cross-validate: one line per held-out comparison (query, train, truth, estimate, confidence, "
                "accepted), written atomically")
       ->type_name("FILE");
+  r.add_option("--calibrate-threshold", o.calibrate_threshold,
+               "vote: choose the landmark confidence threshold on this data set (the largest one accepting at least "
+               "95 % of the correct estimates, confidence = the navigator's status confidence) and write it, with "
+               "its counts, the configuration and the command, as YAML to FILE (atomically)")
+      ->type_name("FILE");
+  r.add_option("--threshold-file", o.threshold_file,
+               "vote: apply the threshold of FILE (written by --calibrate-threshold with the same configuration): "
+               "accepted / rejected counts and the rates among each")
+      ->type_name("FILE");
   app.footer(
       "Results (Markdown table) on stdout, progress on stderr.\n"
       "Exit status: 0 done, 1 failed (data set or file error), 2 usage error.");
@@ -127,9 +136,34 @@ void check(const Options& o) {
   }
   if (o.two_way_px >= 0.0f && o.method != "vote") throw cli::UsageError("--two-way needs --method vote");
   if (o.method == "vote" && !o.cross_validate && o.all) throw cli::UsageError("--method vote does not combine with --all");
+  if (!o.calibrate_threshold.empty() || !o.threshold_file.empty()) {
+    if (!o.calibrate_threshold.empty() && !o.threshold_file.empty()) {
+      throw cli::UsageError("--calibrate-threshold and --threshold-file do not combine");
+    }
+    const char* flag = o.calibrate_threshold.empty() ? "--threshold-file" : "--calibrate-threshold";
+    if (o.method != "vote" || o.cross_validate || o.two_way_px >= 0.0f || o.all) {
+      throw cli::UsageError(std::string(flag) + " needs --method vote without --cross-validate, --two-way or --all");
+    }
+  }
   if (o.cross_validate && !o.pairs_dataset.empty()) {
     throw cli::UsageError("--cross-validate needs a --dataset with several locations");
   }
+}
+
+}  // namespace exabot::feature_eval
+
+namespace exabot::feature_eval {
+
+std::vector<std::pair<std::string, std::string>> navigator_configuration(const Options& o) {
+  std::vector<std::pair<std::string, std::string>> c = {
+      {"detector", o.detector},
+      {"extractor", o.extractor},
+      {"extractor2", "none"},  // one descriptor channel
+      {"max_features", std::to_string(o.features)},
+      {"clahe_clip", param_to_string(ParamValue(o.clahe))},
+      {"clahe_tiles", std::to_string(o.clahe_tiles)}};
+  for (const auto& d : teach_replay::replay_table().describe(o.vote)) c.emplace_back(d.name, param_to_string(d.value));
+  return c;
 }
 
 }  // namespace exabot::feature_eval

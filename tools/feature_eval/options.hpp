@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "exabot/cli/cli.hpp"
@@ -33,7 +34,16 @@ struct Options {
   bool with_brief = false, config_grid = false;
   double clahe = 0.0;
   int clahe_tiles = 8;
+  // --method vote, issue 13: the landmark confidence threshold (threshold.hpp).
+  std::string calibrate_threshold;  // write the threshold chosen on this data set here
+  std::string threshold_file;       // apply this file's threshold
+  std::string command_line;         // the program's arguments as given (recorded in the file)
 };
+
+// The navigator parameters (landmark_navigator keys: detector .. clahe_tiles and every
+// replay_table() key, value as text) that a vote run's confidences depend on; what a threshold
+// file records and --threshold-file compares.
+std::vector<std::pair<std::string, std::string>> navigator_configuration(const Options& o);
 
 // Every flag of the program, bound to `o`, and the help's footer.
 void add_flags(cli::App& app, Options& o);

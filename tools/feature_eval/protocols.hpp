@@ -3,11 +3,13 @@
 // and writes them. Progress goes to stderr.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "dataset.hpp"
+#include "threshold.hpp"
 #include "exabot/cli/json.hpp"
 #include "options.hpp"
 
@@ -21,6 +23,10 @@ struct RunResult {
   double ms_per_image = 0;                          // detection + description
   std::vector<std::pair<int, double>> by_features;  // features -> percent correct (thesis Fig. 6.18)
   std::string note;                                 // what each fold calibrated
+  // --calibrate-threshold / --threshold-file: the threshold's tallies on this data set and where
+  // the threshold came from ("chosen here by <rule>" or "<file>: chosen on <dataset> by <rule>").
+  std::optional<ThresholdTally> threshold;
+  std::string threshold_origin;
   cli::OrderedJson extra = cli::OrderedJson::object();  // further members of the JSON result
 };
 
@@ -35,7 +41,9 @@ std::vector<RunResult> run_thesis_all(const Dataset& ds, const Options& o);
 // other locations only (and, with --calibrate-e, e chosen on them).
 RunResult run_grief_cross_validation(const Dataset& ds, const Options& o);
 
-// --method vote without --cross-validate: every comparison voted, no confidence threshold.
+// --method vote without --cross-validate: every comparison voted, no confidence threshold; with
+// --calibrate-threshold / --threshold-file also the landmark confidence threshold (threshold.hpp):
+// chosen on ds and written, or read (its configuration must be this run's) and applied.
 RunResult run_vote(const Dataset& ds, const Options& o);
 
 // --method vote --cross-validate: leave-one-location-out; per fold the confidence kind, its

@@ -24,6 +24,8 @@ const std::map<std::string, Thesis> kThesisEpipolar = {{"star+brief", {43.7, 25.
 // The value of fmt(v) as a number (what the JSON had before: one decimal).
 double one_decimal(double v) { return cli::parse_double(fmt(v)).value_or(v); }
 
+double pct_of(int part, int whole) { return whole > 0 ? 100.0 * part / whole : 0.0; }
+
 }  // namespace
 
 std::string fmt(double v) {
@@ -68,6 +70,26 @@ cli::OrderedJson result_json(const Dataset& ds, const RunResult& r, const Option
   j["e"] = o.e;
   if (!r.note.empty()) j["note"] = r.note;
   for (const auto& [key, value] : r.extra.items()) j[key] = value;
+  if (r.threshold) {
+    const ThresholdTally& t = *r.threshold;
+    auto side = [](const ThresholdSide& s) {
+      return cli::OrderedJson{{"comparisons", s.comparisons},
+                              {"correct", s.correct},
+                              {"incorrect", s.incorrect},
+                              {"no_mode", s.no_mode},
+                              {"correct_pct", one_decimal(s.pct(s.correct))},
+                              {"incorrect_pct", one_decimal(s.pct(s.incorrect))},
+                              {"no_mode_pct", one_decimal(s.pct(s.no_mode))}};
+    };
+    j["threshold"] = {{"value", t.threshold},
+                      {"accept", "confidence >= value"},
+                      {"origin", r.threshold_origin},
+                      {"accepted", side(t.accepted)},
+                      {"rejected", side(t.rejected)},
+                      {"correct_accepted_pct", one_decimal(pct_of(t.accepted.correct, t.correct()))},
+                      {"wrong_rejected_pct",
+                       one_decimal(pct_of(t.rejected.incorrect + t.rejected.no_mode, t.wrong()))}};
+  }
   if (!r.by_features.empty()) {
     cli::OrderedJson by = cli::OrderedJson::array();
     for (const auto& [n, pct] : r.by_features) by.push_back({{"features", n}, {"correct", one_decimal(pct)}});
@@ -116,6 +138,21 @@ void print_table(const Dataset& ds, const std::vector<RunResult>& results, const
       std::cout << "| " << ds.locations[l] << " | " << fmt(t.pct(t.correct)) << " | " << fmt(t.pct(t.incorrect))
                 << " | " << fmt(t.pct(t.failure)) << " |\n";
     }
+  }
+  if (results.size() == 1 && results[0].threshold) {
+    const ThresholdTally& t = *results[0].threshold;
+    std::cout << "\nConfidence threshold " << t.threshold << " (accepted: confidence >= threshold; "
+              << results[0].threshold_origin << ")\n\n";
+    std::cout << "| Side | Comparisons | Correct % | Incorrect % | No mode % |\n|---|---|---|---|---|\n";
+    for (const auto& [name, side] : {std::pair<const char*, const ThresholdSide*>{"accepted", &t.accepted},
+                                     std::pair<const char*, const ThresholdSide*>{"rejected", &t.rejected}}) {
+      std::cout << "| " << name << " | " << side->comparisons << " | " << fmt(side->pct(side->correct)) << " | "
+                << fmt(side->pct(side->incorrect)) << " | " << fmt(side->pct(side->no_mode)) << " |\n";
+    }
+    std::cout << "\nCorrect estimates accepted: " << t.accepted.correct << " of " << t.correct() << " ("
+              << fmt(pct_of(t.accepted.correct, t.correct())) << " %); wrong or no estimate rejected: "
+              << t.rejected.incorrect + t.rejected.no_mode << " of " << t.wrong() << " ("
+              << fmt(pct_of(t.rejected.incorrect + t.rejected.no_mode, t.wrong())) << " %)\n";
   }
   if (results.size() == 1 && !results[0].by_features.empty()) {
     std::cout << "\n| Features | Correct % |\n|---|---|\n";

@@ -57,7 +57,8 @@ void check(const teach_replay::FrameChannel& c) {
 }  // namespace
 
 VoteResult vote(std::span<const teach_replay::FrameChannel> query, std::span<const teach_replay::FrameChannel> train,
-                const teach_replay::ReplayConfig& config) {
+                const teach_replay::ReplayConfig& config, VoteOrientation orientation) {
+  const bool as_navigator = orientation == VoteOrientation::kNavigator;
   if (query.size() != train.size() || query.empty() || query.size() > teach_replay::kMaxChannels) {
     throw std::invalid_argument("vote: query and train need the same number (1-4) of channels");
   }
@@ -68,7 +69,11 @@ VoteResult vote(std::span<const teach_replay::FrameChannel> query, std::span<con
   for (std::size_t c = 0; c < query.size(); ++c) {
     check(query[c]);
     check(train[c]);
-    reflect(*query[c].keypoints, query_reflected);
+    if (as_navigator) {
+      query_reflected.assign(query[c].keypoints->begin(), query[c].keypoints->end());
+    } else {
+      reflect(*query[c].keypoints, query_reflected);
+    }
     std::vector<maps::Landmark> landmarks(query_reflected.size());
     const cv::Mat& qd = *query[c].descriptors;
     for (std::size_t i = 0; i < landmarks.size(); ++i) {
@@ -81,7 +86,11 @@ VoteResult vote(std::span<const teach_replay::FrameChannel> query, std::span<con
     } else {
       segment.extra_channels.push_back(std::move(landmarks));
     }
-    reflect(*train[c].keypoints, reflected[c]);
+    if (as_navigator) {
+      reflected[c].assign(train[c].keypoints->begin(), train[c].keypoints->end());
+    } else {
+      reflect(*train[c].keypoints, reflected[c]);
+    }
     frame[c] = teach_replay::FrameChannel{&reflected[c], train[c].descriptors};
   }
   teach_replay::SegmentReplayer replayer(config);
@@ -91,7 +100,7 @@ VoteResult vote(std::span<const teach_replay::FrameChannel> query, std::span<con
   VoteResult r;
   r.mode = rr.mode;
   r.ok = rr.mode.valid;
-  r.estimate_px = rr.mode.mode_px;
+  r.estimate_px = as_navigator ? -rr.mode.mode_px : rr.mode.mode_px;
   r.total_votes = rr.mode.total_votes;
   r.window_votes = rr.mode.window_votes;
   r.total_weight = rr.mode.total_weight;

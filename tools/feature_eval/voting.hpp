@@ -30,11 +30,24 @@ float weight_exponent_of(const teach_replay::ReplayConfig& c);
 
 struct VoteResult {
   bool ok = false;            // a mode exists
-  float estimate_px = 0.0f;   // the mode: estimated x_train - x_query
+  float estimate_px = 0.0f;   // estimated x_train - x_query (the mode, negated in kNavigator)
   int total_votes = 0, window_votes = 0;
   float total_weight = 0.0f, window_weight = 0.0f;
   float second_weight = 0.0f;  // ModeEstimate::second_weight
   teach_replay::ModeEstimate mode;  // all of it
+};
+
+// Which sign the histogram sees. The replayer votes p - u = x_map - x_current.
+enum class VoteOrientation {
+  // Both images point-reflected, so the votes are x_train - x_query, the truth's sign (the
+  // tool's protocol since issue 12; every heading number was measured so).
+  kTruthSign,
+  // The images as they are: the votes are exactly the navigator's x_query - x_train (the query
+  // image is the map), so the histogram, its peak and teach_replay::status_confidence are the
+  // navigator's own; estimate_px is the negated mode. The histogram's bin edges are half-open,
+  // so a vote on an edge (STAR's integer positions hit them) can fall in the other bin than in
+  // kTruthSign: the confidence can differ between the two (issue 13 calibrates in this one).
+  kNavigator,
 };
 
 // One comparison: query[c] and train[c] are channel c's features of the two images (same
@@ -43,7 +56,7 @@ struct VoteResult {
 // d = 0, so every query feature is matched against the train features (ratio test, weight)
 // and all channels vote in one histogram. Throws std::invalid_argument for malformed input.
 VoteResult vote(std::span<const teach_replay::FrameChannel> query, std::span<const teach_replay::FrameChannel> train,
-                const teach_replay::ReplayConfig& config);
+                const teach_replay::ReplayConfig& config, VoteOrientation orientation = VoteOrientation::kTruthSign);
 
 // Confidence scores (teach_replay::Confidence; higher = more trustworthy); a comparison is
 // accepted when score > threshold.

@@ -1,7 +1,9 @@
 // landmark_navigator: replays a taught landmark map (thesis 5.3.4, Algorithm 5).
 //
 // Subscribes `image_raw` (sensor_msgs/Image, camera QoS), `odom` (nav_msgs/Odometry),
-// `/teach/command` (exabot_msgs/TeachCommand: START_REPLAY [argument = map directory], STOP).
+// `/teach/command` (exabot_msgs/TeachCommand: START_REPLAY [argument = map directory; edge_ids =
+// only these landmark edges, in order; azimuth_offset_rad added to every azimuth], STOP; remapped
+// to /mission/navigator_command in hybrid compositions).
 // Publishes `cmd_vel` (geometry_msgs/Twist; remapped to /cmd_vel or /landmark_navigator/cmd_vel),
 // `~/status` (exabot_msgs/LandmarkNavStatus, per processed frame and per phase change) and
 // `~/debug_image` (bgr8, thesis Fig. 5.2; drawn only while someone subscribes).
@@ -15,6 +17,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "exabot/executor/component.hpp"
 #include "exabot/executor/planar_pose.hpp"
@@ -106,7 +111,10 @@ class LandmarkNavigator : public Component {
   }
 
  private:
-  bool load_and_start(const std::string& dir, std::string& reason) {
+  // The map's chain (edge_ids empty) or the edges edge_ids of a hybrid map, azimuths + offset
+  // (teach_replay::landmark_segments); false with the reason (the map, the channels, an edge).
+  bool load_and_start(const std::string& dir, std::string& reason, std::span<const maps::EdgeId> edge_ids = {},
+                      double azimuth_offset_rad = 0.0) {
     try {
       const maps::TopologicalMap map = maps::load_map(dir);
       if (map.descriptor_types() != input_->descriptor_types()) {
@@ -116,7 +124,7 @@ class LandmarkNavigator : public Component {
         reason = "map '" + dir + "' has descriptors " + have + ", the detector/extractor/extractor2 parameters give " + want;
         return false;
       }
-      auto segments = teach_replay::landmark_segments(map);
+      auto segments = teach_replay::landmark_segments(map, edge_ids, azimuth_offset_rad);
       if (segments.empty()) {
         reason = "map '" + dir + "' has no landmark segment";
         return false;
@@ -128,20 +136,37 @@ class LandmarkNavigator : public Component {
       return false;
     }
     last_phase_ = NavigationPhase::kIdle;
-    EXABOT_INFO(ctx_.logger(), "replaying " << dir << ": " << segment_count_ << " segments");
+    EXABOT_INFO(ctx_.logger(), "replaying " << dir << ": " << segment_count_ << " segments"
+                                            << (edge_ids.empty() ? std::string() : " (edges " + edge_list(edge_ids) + ")")
+                                            << ", azimuth offset " << azimuth_offset_rad << " rad");
     return true;
   }
 
+  static std::string edge_list(std::span<const maps::EdgeId> ids) {
+    std::string s;
+    for (const maps::EdgeId id : ids) s += (s.empty() ? "" : ", ") + std::to_string(id);
+    return s;
+  }
+
+  // START_REPLAY that cannot start: whatever was being replayed stops (the command asked for
+  // another replay), an error log with the reason, state "failed".
   void on_command(const exabot_msgs::msg::TeachCommand& c) {
     if (c.command() == TC::START_REPLAY) {
       const std::string dir = c.argument().empty() ? map_path_ : c.argument();
+      const std::vector<maps::EdgeId> edge_ids(c.edge_ids().begin(), c.edge_ids().end());
       std::string reason;
       if (dir.empty()) {
-        ctx_.logger().error("START_REPLAY without argument and parameter map_path is empty");
-      } else if (!load_and_start(dir, reason)) {
-        ctx_.logger().error("cannot replay: " + reason);
-        publish_idle_status("failed");
+        reason = "START_REPLAY without argument and parameter map_path is empty";
+      } else if (load_and_start(dir, reason, edge_ids, static_cast<double>(c.azimuth_offset_rad()))) {
+        return;
       }
+      ctx_.logger().error("cannot replay: " + reason);
+      if (navigator_->phase() != NavigationPhase::kIdle) {
+        navigator_->stop();
+        publish_twist(0.0, 0.0);
+      }
+      last_phase_ = NavigationPhase::kIdle;
+      publish_idle_status("failed");
     } else if (c.command() == TC::STOP && navigator_->phase() != NavigationPhase::kIdle) {
       navigator_->stop();
       publish_twist(0.0, 0.0);
@@ -208,6 +233,9 @@ class LandmarkNavigator : public Component {
     status->angular_cmd(static_cast<float>(out.angular_radps));
     status->processing_ms(static_cast<float>(elapsed_ms));
     status->frames_skipped(skipped_ + input_->replaced());
+    // teach_replay::status_confidence of the frame's histogram (0 without a mode, while turning
+    // and on odometry-only updates): what the mission compares with landmark_min_confidence.
+    status->confidence(out.confidence);
     if (out.replay) {
       const auto& rr = *out.replay;
       status->landmarks_expected(static_cast<uint32_t>(rr.active_landmarks));
@@ -216,7 +244,6 @@ class LandmarkNavigator : public Component {
       const auto& bins = navigator_->replayer().histogram().bins();
       status->histogram().assign(bins.begin(), bins.end());
       status->mode_px(rr.mode.valid ? rr.mode.mode_px : 0.0F);
-      status->confidence(rr.mode.valid ? rr.mode.confidence : 0.0F);
       if (frame != nullptr && debug_pub_->subscription_count() > 0) publish_debug(*frame, rr);
     }
     status_pub_->publish(std::shared_ptr<const exabot_msgs::msg::LandmarkNavStatus>(std::move(status)));

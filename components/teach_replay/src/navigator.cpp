@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "exabot/teach_replay/teacher.hpp"
 
@@ -28,6 +30,41 @@ std::vector<maps::LandmarkSegment> landmark_segments(const maps::TopologicalMap&
   }
   return segments;
 }
+
+std::vector<maps::LandmarkSegment> landmark_segments(const maps::TopologicalMap& map,
+                                                     std::span<const maps::EdgeId> edge_ids,
+                                                     double azimuth_offset_rad) {
+  if (!std::isfinite(azimuth_offset_rad)) {
+    throw std::invalid_argument("azimuth_offset_rad " + std::to_string(azimuth_offset_rad) + " is not finite");
+  }
+  std::vector<maps::LandmarkSegment> segments;
+  if (edge_ids.empty()) {
+    segments = landmark_segments(map);
+  } else {
+    for (std::size_t i = 0; i < edge_ids.size(); ++i) {
+      const maps::Edge& edge = map.edge(edge_ids[i]);  // MapError naming an unknown id
+      const auto* segment = std::get_if<maps::LandmarkSegment>(&edge.kind);
+      if (segment == nullptr) {
+        throw maps::MapError("edge " + std::to_string(edge.id) +
+                             " is a path-following edge, not a landmark segment (edge_ids[" + std::to_string(i) + "])");
+      }
+      if (i > 0) {
+        const maps::Edge& previous = map.edge(edge_ids[i - 1]);
+        if (previous.to != edge.from) {
+          throw maps::MapError("edges " + std::to_string(previous.id) + " and " + std::to_string(edge.id) +
+                               " are not connected: edge " + std::to_string(previous.id) + " ends at node " +
+                               std::to_string(previous.to) + ", edge " + std::to_string(edge.id) +
+                               " starts at node " + std::to_string(edge.from));
+        }
+      }
+      segments.push_back(*segment);
+    }
+  }
+  for (auto& s : segments) s.azimuth_rad = wrap_angle_rad(s.azimuth_rad + azimuth_offset_rad);
+  return segments;
+}
+
+float status_confidence(const ModeEstimate& mode) { return mode.valid ? mode.confidence : 0.0F; }
 
 Navigator::Navigator(const NavigatorConfig& config) : config_(config), replayer_(config.replay) {
   config_.validate();
@@ -106,6 +143,7 @@ NavigationOutput Navigator::update(std::span<const FrameChannel> frame, double o
                                                   -config_.max_angular_speed_radps, config_.max_angular_speed_radps)
                                      : 0.0;
   out.angular_radps = last_angular_radps_;
+  out.confidence = status_confidence(r.mode);
   out.replay = r;
   return out;
 }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <numeric>
 
 #include "../../support/dds_probe.hpp"
@@ -70,13 +71,17 @@ struct Rig {
   exabot::testing::Recorded<exabot_msgs::msg::LandmarkNavStatus>* status = nullptr;
   exabot::testing::Recorded<geometry_msgs::msg::Twist>* cmd = nullptr;
 
-  explicit Rig(const std::string& params) {
+  // extra_remaps: further remappings of the navigator, e.g. its command topic as in the hybrid
+  // compositions ("/teach/command: /mission/navigator_command"); the probe publishes both.
+  explicit Rig(const std::string& params, const std::string& extra_remaps = "") {
     nav = std::make_unique<Executor>(exabot::testing::one_component(
         "landmark_navigator", kLib, "exabot::landmark_navigator::LandmarkNavigator", params,
-        "{image_raw: /camera/image_raw, odom: /odom, cmd_vel: /landmark_navigator/cmd_vel}"));
+        "{image_raw: /camera/image_raw, odom: /odom, cmd_vel: /landmark_navigator/cmd_vel" +
+            (extra_remaps.empty() ? std::string() : ", " + extra_remaps) + "}"));
     probe_ex = std::make_unique<Executor>(exabot::testing::one_component(
         "probe", kLib, "exabot::testing::DdsProbe",
         "{image_pub: [/camera/image_raw], odom_pub: [/odom], twist_sub: [/landmark_navigator/cmd_vel], "
+        "teach_pub: [/teach/command, /mission/navigator_command], "
         "nav_status_sub: [/landmark_navigator/status], image_sub: [/landmark_navigator/debug_image]}"));
     nav->start();
     probe_ex->start();
@@ -98,6 +103,12 @@ struct Rig {
   static bool settle() {
     std::this_thread::sleep_for(300ms);
     return true;
+  }
+  // How many statuses so far had state `state`.
+  std::size_t count_state(const std::string& state) {
+    std::size_t n = 0;
+    for (const auto& s : status->copy()) n += s->state() == state ? 1 : 0;
+    return n;
   }
   std::shared_ptr<const exabot_msgs::msg::LandmarkNavStatus> status_of(int64_t stamp_ns) {
     std::shared_ptr<const exabot_msgs::msg::LandmarkNavStatus> found;
@@ -333,4 +344,110 @@ TEST(LandmarkNavigatorComponent, GivenNoUsableMap_ThenStartFailsNamingTheReason)
       EXPECT_EQ(e.key(), params.substr(1, params.find(':') - 1)) << e.what();  // the key, never a re-parsed what()
     }
   }
+}
+
+// The hybrid mission's use (its /mission/navigator_command remapped onto the navigator's
+// /teach/command): a map of landmark edges 0 and 2 with a path edge 1 between them; START_REPLAY
+// of edge 2 only, with an azimuth offset, turns to edge 2's azimuth + offset and follows it as the
+// only segment; a path edge or edges that are not connected are refused with state "failed".
+TEST(LandmarkNavigatorComponent, GivenAHybridMap_WhenStartReplayNamesTheSecondLandmarkEdgeAndAnOffset_ThenItTurnsToTheShiftedAzimuth) {
+  exabot::testing::claim_domain();
+  // GIVEN start -(0: landmark, 0.5 rad)-> a -(1: path, 3 m)-> b -(2: landmark, -0.3 rad)-> c,
+  // both landmark edges the season_00 segment taught above.
+  const maps::TopologicalMap taught = maps::load_map(taught_map());
+  maps::TopologicalMap map(taught.descriptor_type());
+  const maps::NodeId start = map.add_node("start"), a = map.add_node("a"), b = map.add_node("b"), c = map.add_node("c");
+  maps::LandmarkSegment first = teach_replay::landmark_segments(taught).front();
+  maps::LandmarkSegment second = first;
+  second.azimuth_rad = -0.3;
+  maps::PathFollowingEdge path;
+  path.length_m = 3.0;
+  const maps::EdgeId e0 = map.add_edge(start, a, first), e1 = map.add_edge(a, b, path), e2 = map.add_edge(b, c, second);
+  const std::string dir = exabot::testing::temp_dir() + "/navigator_hybrid_map";
+  maps::save_map(map, dir);
+  constexpr double kOffset = 0.4;  // rad: -0.3 + 0.4 = 0.1 rad to turn to
+  constexpr double kShifted = 0.1;
+
+  Rig rig("{autostart: false, max_features: " + std::to_string(kMaxFeatures) + ", odom_wait_ms: 2000}",
+          "/teach/command: /mission/navigator_command");
+  ASSERT_TRUE(rig.matched());
+  auto& probe = *rig.probe;
+  auto start_replay = [&](std::vector<uint32_t> ids, float offset) {
+    exabot_msgs::msg::TeachCommand cmd;
+    cmd.command(exabot_msgs::msg::TeachCommand_Constants::START_REPLAY);
+    cmd.argument(dir);
+    cmd.edge_ids(std::move(ids));
+    cmd.azimuth_offset_rad(offset);
+    probe.teach_pub["/mission/navigator_command"]->publish(std::move(cmd));
+  };
+  // A refused START_REPLAY gives one more status with state "failed".
+  auto refused = [&](std::vector<uint32_t> ids, float offset) {
+    const std::size_t before = rig.count_state("failed");
+    start_replay(std::move(ids), offset);
+    return eventually([&] { return rig.count_state("failed") > before; }, 10000ms);
+  };
+  // WHEN START_REPLAY names the path edge, or landmark edges with the path edge between them,
+  // or gives a non-finite offset THEN each is refused (error log, state "failed").
+  EXPECT_TRUE(refused({e1}, 0.0F)) << "a path edge";
+  EXPECT_TRUE(refused({e0, e2}, 0.0F)) << "edges 0 and 2 are not connected";
+  EXPECT_TRUE(refused({e2}, std::numeric_limits<float>::quiet_NaN())) << "NaN offset";
+  int step = 0;
+
+  // WHEN START_REPLAY names edge 2 with the offset (the command topic remapped as in a hybrid
+  // composition) THEN from yaw 0 the turn is towards -0.3 + 0.4 = 0.1 rad: omega = 1.5 x 0.1
+  // (not 1.5 x -0.3: offset ignored; not 0.6: edge 0), one segment.
+  start_replay({e2}, static_cast<float>(kOffset));
+  std::shared_ptr<const geometry_msgs::msg::Twist> turn;
+  ASSERT_TRUE(eventually([&] {
+    const std::size_t before = rig.cmd->size();
+    probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step++), 0.0, 0.0, 0.0));
+    if (!eventually([&] { return rig.cmd->size() > before; }, 1000ms)) return false;
+    turn = rig.cmd->last();
+    return turn->angular().z() != 0.0;
+  }, 10000ms)) << "no turn after START_REPLAY";
+  EXPECT_NEAR(turn->angular().z(), 1.5 * kShifted, 1e-6);
+  EXPECT_EQ(turn->linear().x(), 0.0);
+  ASSERT_TRUE(eventually([&] { return rig.count_state("turning") > 0; }, 5000ms));
+  for (const auto& s : rig.status->copy()) {
+    if (s->state() == "turning") {
+      EXPECT_EQ(s->segment_count(), 1u) << "edge 2 only";
+    }
+  }
+  // A frame while turning gets a status too, confidence 0 (no histogram).
+  {
+    const int64_t t = stamp(step++);
+    probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(t, 0.0, 0.0, 0.05));
+    probe.image_pub["/camera/image_raw"]->publish(
+        exabot::testing::image_message(exabot::testing::season_frame("season_01", 0, kScale), t));
+    const auto s = rig.status_of(t);
+    ASSERT_NE(s, nullptr);
+    EXPECT_EQ(s->state(), "turning");
+    EXPECT_EQ(s->confidence(), 0.0F);
+  }
+  // ... and within the tolerance of 0.1 rad it follows the segment at 0.2 m/s.
+  {
+    const std::size_t before = rig.cmd->size();
+    probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step++), 0.0, 0.0, kShifted - 0.01));
+    ASSERT_TRUE(eventually([&] { return rig.cmd->size() > before; }, 5000ms));
+    EXPECT_EQ(rig.cmd->last()->angular().z(), 0.0);
+    EXPECT_NEAR(rig.cmd->last()->linear().x(), 0.2, 1e-9);
+  }
+  // A frame while following: its status carries the histogram's confidence in [0, 1].
+  {
+    const double d = kStepM;
+    const int64_t t = stamp(step++);
+    probe.odom_pub["/odom"]->publish(
+        exabot::testing::odom_message(t, d * std::cos(kShifted), d * std::sin(kShifted), kShifted));
+    probe.image_pub["/camera/image_raw"]->publish(
+        exabot::testing::image_message(exabot::testing::season_frame("season_00", 1, kScale), t));
+    const auto s = rig.status_of(t);
+    ASSERT_NE(s, nullptr);
+    EXPECT_EQ(s->state(), "following");
+    EXPECT_EQ(s->segment_count(), 1u);
+    EXPECT_GT(s->confidence(), 0.3F) << "a taught frame itself: a clear peak";
+    EXPECT_LE(s->confidence(), 1.0F);
+  }
+  // WHEN a refused START_REPLAY arrives while following THEN the replay stops (zero command).
+  EXPECT_TRUE(refused({e1}, 0.0F));
+  EXPECT_TRUE(eventually([&] { auto t = rig.cmd->last(); return t->linear().x() == 0.0 && t->angular().z() == 0.0; }));
 }

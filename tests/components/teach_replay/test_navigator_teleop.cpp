@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "exabot/maps/topological_map.hpp"
 #include "exabot/teach_replay/navigator.hpp"
@@ -109,6 +113,115 @@ TEST(Navigator, GivenAMapWithAPathEdgeThenLandmarkSegmentsThrows) {
   EXPECT_EQ(landmark_segments(map).size(), 1U);
   map.append_edge(maps::PathFollowingEdge{3.0, {}});
   EXPECT_THROW((void)landmark_segments(map), maps::MapError);
+}
+
+// A hybrid map: start -(0: landmark 0.5 rad)-> a -(1: path)-> b -(2: landmark 3.0 rad)-> c
+// -(3: landmark -1.0 rad)-> d.
+maps::TopologicalMap hybrid_map() {
+  maps::TopologicalMap map;
+  const maps::NodeId start = map.add_node("start"), a = map.add_node("a"), b = map.add_node("b"),
+                     c = map.add_node("c"), d = map.add_node("d");
+  map.add_edge(start, a, segment(0.5, 2.0));
+  maps::PathFollowingEdge path;
+  path.length_m = 4.0;
+  map.add_edge(a, b, path);
+  map.add_edge(b, c, segment(3.0, 1.0));
+  map.add_edge(c, d, segment(-1.0, 1.5));
+  return map;
+}
+
+TEST(Navigator, GivenEdgeIdsOfAHybridMap_ThenExactlyThoseSegmentsInOrderWithTheOffsetAddedAndWrapped) {
+  const maps::TopologicalMap map = hybrid_map();
+  const std::vector<maps::EdgeId> ids{2, 3};
+  // An offset of 0.5 rad: 3.0 + 0.5 wraps across pi to 3.5 - 2 pi; -1.0 + 0.5 = -0.5.
+  const auto segments = landmark_segments(map, ids, 0.5);
+  ASSERT_EQ(segments.size(), 2U);
+  EXPECT_NEAR(segments[0].azimuth_rad, 3.5 - 2.0 * std::numbers::pi, 1e-12);
+  EXPECT_DOUBLE_EQ(segments[0].length_m, 1.0);
+  EXPECT_NEAR(segments[1].azimuth_rad, -0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(segments[1].length_m, 1.5);
+  EXPECT_EQ(segments[1].landmarks, std::get<maps::LandmarkSegment>(map.edge(3).kind).landmarks);
+  // One edge, a negative offset; offset 0 leaves the azimuth unchanged.
+  const std::vector<maps::EdgeId> first{0};
+  EXPECT_NEAR(landmark_segments(map, first, -0.75).front().azimuth_rad, -0.25, 1e-12);
+  EXPECT_DOUBLE_EQ(landmark_segments(map, std::vector<maps::EdgeId>{3}, 0.0).front().azimuth_rad, -1.0);
+}
+
+TEST(Navigator, GivenEdgeIdsThatAreNotConsecutiveLandmarkEdges_ThenMapErrorNamesTheEdgeAndTheReason) {
+  const maps::TopologicalMap map = hybrid_map();
+  auto message = [&](std::vector<maps::EdgeId> ids) {
+    try {
+      (void)landmark_segments(map, ids, 0.0);
+    } catch (const maps::MapError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  // A path edge: named with its kind, even as the first of a list.
+  EXPECT_NE(message({1}).find("edge 1 is a path-following edge"), std::string::npos) << message({1});
+  EXPECT_NE(message({0, 1}).find("edge 1 is a path-following edge"), std::string::npos) << message({0, 1});
+  // Landmark edges with the path edge between them, or in the wrong order: not connected.
+  EXPECT_NE(message({0, 2}).find("edges 0 and 2 are not connected: edge 0 ends at node 1, edge 2 starts at node 2"),
+            std::string::npos)
+      << message({0, 2});
+  EXPECT_NE(message({3, 2}).find("edges 3 and 2 are not connected"), std::string::npos) << message({3, 2});
+  EXPECT_NE(message({2, 9}).find("unknown edge id 9"), std::string::npos) << message({2, 9});
+  for (const double offset : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    EXPECT_THROW((void)landmark_segments(map, std::vector<maps::EdgeId>{2}, offset), std::invalid_argument) << offset;
+  }
+}
+
+TEST(Navigator, GivenNoEdgeIds_ThenTheMapsChainWithTheOffset_AndAHybridMapIsRefusedAsBefore) {
+  maps::TopologicalMap chain;
+  chain.append_edge(segment(0.25, 1.0));
+  chain.append_edge(segment(-0.5, 2.0));
+  const auto segments = landmark_segments(chain, {}, 0.25);
+  ASSERT_EQ(segments.size(), 2U);
+  EXPECT_DOUBLE_EQ(segments[0].azimuth_rad, 0.5);
+  EXPECT_DOUBLE_EQ(segments[1].azimuth_rad, -0.25);
+  EXPECT_EQ(landmark_segments(chain, {}, 0.0), landmark_segments(chain));
+  EXPECT_THROW((void)landmark_segments(hybrid_map(), {}, 0.0), maps::MapError);
+}
+
+// The status' confidence: window votes / all votes of a frame with a mode, 0 without one (no
+// votes), 0 while turning.
+TEST(Navigator, GivenFramesWithAndWithoutVotes_ThenTheConfidenceIsTheWindowShareOrZero) {
+  ModeEstimate none;
+  none.confidence = 0.7F;  // not valid: never published
+  EXPECT_EQ(status_confidence(none), 0.0F);
+  ModeEstimate valid = none;
+  valid.valid = true;
+  EXPECT_EQ(status_confidence(valid), 0.7F);
+
+  // Three landmarks at x = 500, 300, 100 voting +40, +40 and (far away) -200 px: 2 of 3 votes
+  // in the window.
+  maps::LandmarkSegment s = segment(0.0, 5.0);
+  s.landmarks.resize(3, s.landmarks.front());
+  s.landmarks[1].first_position = s.landmarks[1].last_position = {300.0F, 100.0F};
+  s.landmarks[2].first_position = s.landmarks[2].last_position = {100.0F, 100.0F};
+  for (std::size_t i = 0; i < 3; ++i) s.landmarks[i].descriptor.fill(static_cast<std::uint8_t>(0x11 * (i + 1)));
+  std::vector<cv::KeyPoint> kps = {cv::KeyPoint(460.0F, 100.0F, 7.0F), cv::KeyPoint(260.0F, 100.0F, 7.0F),
+                                   cv::KeyPoint(300.0F, 100.0F, 7.0F), cv::KeyPoint(5.0F, 5.0F, 7.0F)};
+  cv::Mat desc(4, 32, CV_8U, cv::Scalar(0xFF));
+  for (int i = 0; i < 3; ++i) desc.row(i).setTo(cv::Scalar(0x11 * (i + 1)));
+  Navigator nav;
+  nav.start({s});
+  NavigationOutput out = nav.update(kps, desc, 0.0, 0.5);  // turning: no replay, confidence 0
+  EXPECT_EQ(out.phase, NavigationPhase::kTurning);
+  EXPECT_EQ(out.confidence, 0.0F);
+  ASSERT_EQ(nav.update(0.0, 0.0).phase, NavigationPhase::kFollowing);
+  out = nav.update(kps, desc, 1.0, 0.0);
+  ASSERT_TRUE(out.replay.has_value());
+  EXPECT_EQ(out.replay->mode.total_votes, 3);
+  EXPECT_EQ(out.replay->mode.window_votes, 2);
+  EXPECT_FLOAT_EQ(out.confidence, 2.0F / 3.0F);
+  EXPECT_EQ(out.confidence, status_confidence(out.replay->mode));
+  // A frame whose features match nothing: no votes, confidence 0.
+  const cv::Mat far(4, 32, CV_8U, cv::Scalar(0xFF));  // equal distances: every ratio test fails
+  out = nav.update(kps, far, 1.5, 0.0);
+  ASSERT_TRUE(out.replay.has_value());
+  EXPECT_EQ(out.replay->mode.total_votes, 0);
+  EXPECT_EQ(out.confidence, 0.0F);
 }
 
 TEST(Mapper, GivenTeachCommandsThenTheMapIsAChainOfSegmentsWithOdometricAzimuthAndLength) {

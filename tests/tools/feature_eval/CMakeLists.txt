@@ -1,5 +1,18 @@
 # Tests of tools/feature_eval's voting, confidence scores and per-fold threshold calibration.
 exabot_add_gtest(test_feature_eval_voting SOURCES test_voting.cpp LIBS exabot_feature_eval_voting TIMEOUT 60)
+# The landmark confidence threshold: the pre-registered rule, tallies, the YAML file (issue 13).
+exabot_add_gtest(test_feature_eval_threshold SOURCES test_threshold.cpp LIBS exabot_feature_eval_threshold TIMEOUT 30)
+# The shipped params/calibration/landmark_confidence.yaml: its structure, value range, rule and the
+# navigator configuration of params/replay.yaml (the mission's landmark_min_confidence = its value).
+exabot_add_gtest(test_landmark_confidence_file SOURCES test_landmark_confidence_file.cpp
+  LIBS exabot_feature_eval_threshold exabot_teach_replay yaml-cpp TIMEOUT 30)
+target_compile_definitions(test_landmark_confidence_file PRIVATE EXABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# --calibrate-threshold and --threshold-file run on 8 stromovka images (reads ../shared).
+exabot_add_gtest(test_feature_eval_threshold_flags SOURCES test_threshold_flags.cpp
+  LIBS exabot_feature_eval_threshold exabot_cli TIMEOUT 90)
+target_compile_definitions(test_feature_eval_threshold_flags PRIVATE EXABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  EXABOT_FEATURE_EVAL="$<TARGET_FILE:exabot_feature_eval>")
+add_dependencies(test_feature_eval_threshold_flags exabot_feature_eval)
 # Which locations and comparisons train and which are scored in each leave-one-location-out fold.
 exabot_add_gtest(test_feature_eval_folds SOURCES test_folds.cpp LIBS exabot_feature_eval_folds TIMEOUT 30)
 

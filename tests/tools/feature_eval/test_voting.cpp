@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <span>
 #include <vector>
+
+#include "exabot/teach_replay/navigator.hpp"
 
 namespace fe = exabot::feature_eval;
 
@@ -182,4 +185,53 @@ TEST(Calibrate, TiesMoveTogether) {
   EXPECT_EQ(c.accepted_correct, 0);
   EXPECT_EQ(c.accepted_incorrect, 0);
   EXPECT_THROW(fe::calibrate_threshold({0.1}, {}, 0.0), std::invalid_argument);
+}
+
+// Issue 13: the threshold is calibrated on the navigator's own confidence. In kNavigator
+// orientation the histogram is the navigator's (votes x_query - x_train, the query image as the
+// map): the confidence equals teach_replay::Navigator's status confidence on the same segment
+// and frame. Votes on the half-open bin edges (here 10 and -10 px) make the tool's reflected
+// orientation give another peak and another confidence, so it could not stand in for it.
+TEST(Vote, GivenVotesOnBinEdges_ThenTheNavigatorOrientationGivesTheNavigatorsConfidence) {
+  // Navigator votes x_q - x_t: 10, 10, 29, -10 px (four distinct descriptors, exact matches).
+  Image q{{cv::KeyPoint(200.f, 50.f, 7.f), cv::KeyPoint(300.f, 50.f, 7.f), cv::KeyPoint(400.f, 50.f, 7.f),
+           cv::KeyPoint(500.f, 50.f, 7.f)},
+          cv::Mat(4, 32, CV_8U)};
+  Image t{{cv::KeyPoint(190.f, 50.f, 7.f), cv::KeyPoint(290.f, 50.f, 7.f), cv::KeyPoint(371.f, 50.f, 7.f),
+           cv::KeyPoint(510.f, 50.f, 7.f)},
+          cv::Mat(4, 32, CV_8U)};
+  const int fills[4] = {0x00, 0xFF, 0x0F, 0xF0};
+  for (int i = 0; i < 4; ++i) {
+    q.desc.row(i).setTo(cv::Scalar(fills[i]));
+    t.desc.row(i).setTo(cv::Scalar(fills[i]));
+  }
+  const exabot::teach_replay::ReplayConfig thesis{};  // the navigator's defaults: unit votes, 1-D
+  const FrameChannel a[1] = {q.channel()}, b[1] = {t.channel()};
+  const fe::VoteResult nav = fe::vote(a, b, thesis, fe::VoteOrientation::kNavigator);
+  const fe::VoteResult tool = fe::vote(a, b, thesis, fe::VoteOrientation::kTruthSign);
+  ASSERT_TRUE(nav.ok);
+  ASSERT_TRUE(tool.ok);
+  // Navigator orientation: peak bin [10, 30) (10, 10, 29), -10 is 30 px from its centre: 3 of 4.
+  EXPECT_FLOAT_EQ(exabot::teach_replay::status_confidence(nav.mode), 0.75F);
+  EXPECT_NEAR(nav.estimate_px, -49.0F / 3.0F, 1e-4) << "x_train - x_query: the mode negated";
+  // Reflected: votes -10, -10, -29, 10, peak bin [-10, 10): all four in its window.
+  EXPECT_FLOAT_EQ(exabot::teach_replay::status_confidence(tool.mode), 1.0F);
+  EXPECT_NEAR(tool.estimate_px, -9.75F, 1e-4);
+
+  // The navigator itself on the query image as a one-frame segment, at distance 0.
+  exabot::maps::LandmarkSegment segment;
+  segment.length_m = 1.0;
+  for (int i = 0; i < 4; ++i) {
+    exabot::maps::Landmark l;
+    std::copy_n(q.desc.ptr<std::uint8_t>(i), l.descriptor.size(), l.descriptor.begin());
+    l.first_position = l.last_position = {q.kps[static_cast<std::size_t>(i)].pt.x, q.kps[static_cast<std::size_t>(i)].pt.y};
+    segment.landmarks.push_back(l);
+  }
+  exabot::teach_replay::Navigator navigator;
+  navigator.start({segment});
+  ASSERT_EQ(navigator.update(0.0, 0.0).phase, exabot::teach_replay::NavigationPhase::kFollowing);
+  const auto out = navigator.update(t.kps, t.desc, 0.0, 0.0);
+  ASSERT_TRUE(out.replay.has_value());
+  EXPECT_EQ(out.confidence, exabot::teach_replay::status_confidence(nav.mode));
+  EXPECT_EQ(out.replay->mode.mode_px, nav.mode.mode_px);
 }

@@ -4,6 +4,7 @@
 // says the segment length is done; then the next segment.
 
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "exabot/maps/topological_map.hpp"
@@ -23,11 +24,33 @@ struct NavigationOutput {
   double linear_mps = 0.0;          // command to publish on cmd_vel
   double angular_radps = 0.0;       // counter-clockwise positive
   std::optional<ReplayResult> replay;  // set when a frame was processed while following
+  // status_confidence(replay->mode) when a frame was processed while following, else 0.
+  float confidence = 0.0F;
 };
+
+// The confidence the landmark_navigator publishes (LandmarkNavStatus::confidence) and the
+// hybrid mission compares with landmark_min_confidence (calibrated by exabot_feature_eval
+// --calibrate-threshold through this function, params/calibration/landmark_confidence.yaml):
+// window votes / all votes of the frame's histogram (ModeEstimate::confidence, in [0, 1]) when
+// there is a mode, 0 when there is none (no votes at all, or fewer than min_votes in the window:
+// the navigator then drives straight, thesis 5.3.5).
+float status_confidence(const ModeEstimate& mode);
 
 // The landmark segments of a map's chain, in order. Throws maps::MapError if the map is not
 // a chain or holds a non-landmark edge (the hybrid mission hands those to the path follower).
 std::vector<maps::LandmarkSegment> landmark_segments(const maps::TopologicalMap& map);
+
+// Part of a hybrid map (START_REPLAY with edge_ids): the landmark segments of the edges
+// `edge_ids`, in that order, each azimuth + azimuth_offset_rad wrapped to (-pi, pi] (the
+// mission's offset: odometric heading now minus the heading the map expects here, so the
+// taught azimuths are replayed in the current odometry frame). Empty edge_ids: the map's chain
+// (as landmark_segments(map)), offset applied too. Throws maps::MapError naming the edge and
+// the reason for an unknown edge id, an edge that is not a LandmarkSegment (its kind named),
+// and two consecutive edges that are not connected (edge i's `to` != edge i+1's `from`), and
+// std::invalid_argument for a non-finite offset.
+std::vector<maps::LandmarkSegment> landmark_segments(const maps::TopologicalMap& map,
+                                                     std::span<const maps::EdgeId> edge_ids,
+                                                     double azimuth_offset_rad);
 
 class Navigator {
  public:
