@@ -1,5 +1,6 @@
 #include "exabot/maps/landmark_file.hpp"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstring>
@@ -51,6 +52,15 @@ std::uint32_t crc32(std::span<const std::uint8_t> bytes, std::uint32_t seed) {
   std::uint32_t c = ~seed;
   for (std::uint8_t b : bytes) c = kCrcTable[(c ^ b) & 0xFFU] ^ (c >> 8);
   return ~c;
+}
+
+std::uint32_t landmark_payload_crc32(std::span<const std::uint8_t> file) {
+  constexpr std::size_t kCrcBytes = 4;
+  std::uint32_t c = crc32(file.first(std::min(file.size(), kLandmarkHeaderBytes - kCrcBytes)));
+  for (std::size_t at = kLandmarkHeaderBytes; at + kLandmarkRecordBytes <= file.size(); at += kLandmarkRecordBytes) {
+    c = crc32(file.subspan(at, kLandmarkRecordBytes - kCrcBytes), c);
+  }
+  return c;
 }
 
 std::vector<std::uint8_t> encode_landmarks(const std::vector<Landmark>& landmarks) {

@@ -1,6 +1,6 @@
 #include "exabot/maps/map_storage.hpp"
 
-
+#include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -8,6 +8,7 @@
 #include <iterator>
 #include <regex>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -104,10 +105,14 @@ std::vector<Landmark> load_landmarks(const fs::path& dir, const YAML::Node& entr
     throw MapFormatError(file, -1, "size " + std::to_string(bytes.size()) + " bytes, index says " +
                                        std::to_string(file_bytes));
   }
-  if (hex32(crc32(bytes)) != file_crc) {
-    throw MapFormatError(file, -1, "checksum " + hex32(crc32(bytes)) + ", index says " + file_crc);
+  std::vector<Landmark> landmarks = decode_landmarks(bytes, file);  // header, size, record and file CRCs
+  // file_crc32 = the payload CRC (issue 15). An index written before holds the residue 2144df1c
+  // (the CRC of the whole file, the same for every intact file: decode_landmarks checked it),
+  // accepted with that old meaning.
+  const std::string payload_crc = hex32(landmark_payload_crc32(bytes));
+  if (payload_crc != file_crc && file_crc != hex32(kCrc32Residue)) {
+    throw MapFormatError(file, -1, "payload checksum " + payload_crc + ", index says " + file_crc);
   }
-  std::vector<Landmark> landmarks = decode_landmarks(bytes, file);
   if (landmarks.size() != count) {
     throw MapFormatError(file, -1, std::to_string(landmarks.size()) + " records, index says " +
                                        std::to_string(count));
@@ -123,6 +128,72 @@ std::vector<Landmark> load_landmarks(const fs::path& dir, const YAML::Node& entr
   return landmarks;
 }
 
+// The index's file_crc32 of a landmark file (issue 15).
+std::string index_crc32(const std::vector<std::uint8_t>& bytes) { return hex32(landmark_payload_crc32(bytes)); }
+
+bool has_hybrid_fields(const PathFollowingEdge& path) {
+  return !path.appearance.empty() || path.end_azimuth_rad.has_value();
+}
+
+std::uint32_t index_version_for(const TopologicalMap& map) {
+  for (const Edge& e : map.edges()) {
+    const auto* path = std::get_if<PathFollowingEdge>(&e.kind);
+    if (path != nullptr && has_hybrid_fields(*path)) return kIndexFormatVersionHybrid;
+  }
+  return map.descriptor_types().size() > 1 ? kIndexFormatVersionChannels : kIndexFormatVersionOneChannel;
+}
+
+template <std::size_t N>
+void emit_numbers(YAML::Emitter& out, const std::array<double, N>& values) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (double v : values) out << v;
+  out << YAML::EndSeq;
+}
+
+template <std::size_t N>
+std::array<double, N> numbers(const YAML::Node& parent, const std::string& key, const std::string& where,
+                              const fs::path& file) {
+  const YAML::Node node = parent[key];
+  if (!node) throw MapFormatError(file, -1, where + ": missing field '" + key + "'");
+  if (!node.IsSequence() || node.size() != N) {
+    throw MapFormatError(file, -1, where + ": field '" + key + "' must list " + std::to_string(N) + " numbers");
+  }
+  std::array<double, N> values{};
+  for (std::size_t i = 0; i < N; ++i) {
+    try {
+      values[i] = node[i].as<double>();
+    } catch (const YAML::Exception&) {
+      throw MapFormatError(file, -1, where + ": field '" + key + "' has a bad value");
+    }
+  }
+  return values;
+}
+
+// A path edge's issue-13 fields (format version 3); their keys in an older version are refused.
+void load_path_hybrid_fields(const YAML::Node& y, std::uint32_t version, const std::string& where,
+                             const fs::path& index_path, PathFollowingEdge& path) {
+  for (const char* key : {"appearance", "end_azimuth_rad"}) {
+    if (y[key] && version < kIndexFormatVersionHybrid) {
+      throw MapFormatError(index_path, -1, where + ": '" + key + "' needs format_version " +
+                                               std::to_string(kIndexFormatVersionHybrid) + ", the index says " +
+                                               std::to_string(version));
+    }
+  }
+  if (const YAML::Node list = y["appearance"]) {
+    if (!list.IsSequence()) throw MapFormatError(index_path, -1, where + ": 'appearance' must be a sequence");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string gwhere = where + ".appearance[" + std::to_string(i) + "]";
+      if (!list[i].IsMap()) throw MapFormatError(index_path, -1, gwhere + ": must be a mapping");
+      PathGaussian g;
+      g.weight = field<double>(list[i], "weight", gwhere, index_path);
+      g.mean_hsv = numbers<3>(list[i], "mean_hsv", gwhere, index_path);
+      g.cov_hsv = numbers<9>(list[i], "cov_hsv", gwhere, index_path);
+      path.appearance.push_back(g);
+    }
+  }
+  if (y["end_azimuth_rad"]) path.end_azimuth_rad = field<double>(y, "end_azimuth_rad", where, index_path);
+}
+
 }  // namespace
 
 void save_map(const TopologicalMap& map, const fs::path& dir) {
@@ -136,9 +207,12 @@ void save_map(const TopologicalMap& map, const fs::path& dir) {
   out.SetDoublePrecision(17);
   out << YAML::BeginMap;
   const bool channels = map.descriptor_types().size() > 1;
-  out << YAML::Key << "format_version" << YAML::Value << (channels ? kIndexFormatVersion : kIndexFormatVersionOneChannel);
+  const std::uint32_t version = index_version_for(map);
+  out << YAML::Key << "format_version" << YAML::Value << version;
   out << YAML::Key << "descriptor_type" << YAML::Value << map.descriptor_type();
-  if (channels) out << YAML::Key << "descriptor_types" << YAML::Value << YAML::Flow << map.descriptor_types();
+  if (version >= kIndexFormatVersionChannels) {
+    out << YAML::Key << "descriptor_types" << YAML::Value << YAML::Flow << map.descriptor_types();
+  }
   out << YAML::Key << "descriptor_bytes" << YAML::Value << kDescriptorBytes;
   out << YAML::Key << "generation" << YAML::Value << generation;
   out << YAML::Key << "nodes" << YAML::Value << YAML::BeginSeq;
@@ -165,7 +239,7 @@ void save_map(const TopologicalMap& map, const fs::path& dir) {
       out << YAML::Key << "landmark_count" << YAML::Value << segment->landmarks.size();
       out << YAML::Key << "file" << YAML::Value << name;
       out << YAML::Key << "file_bytes" << YAML::Value << bytes.size();
-      out << YAML::Key << "file_crc32" << YAML::Value << hex32(crc32(bytes));
+      out << YAML::Key << "file_crc32" << YAML::Value << index_crc32(bytes);
       if (channels) {
         out << YAML::Key << "channels" << YAML::Value << YAML::BeginSeq;
         for (std::size_t c = 1; c <= segment->extra_channels.size(); ++c) {
@@ -179,7 +253,7 @@ void save_map(const TopologicalMap& map, const fs::path& dir) {
           out << YAML::Key << "landmark_count" << YAML::Value << segment->extra_channels[c - 1].size();
           out << YAML::Key << "file" << YAML::Value << cname;
           out << YAML::Key << "file_bytes" << YAML::Value << cbytes.size();
-          out << YAML::Key << "file_crc32" << YAML::Value << hex32(crc32(cbytes));
+          out << YAML::Key << "file_crc32" << YAML::Value << index_crc32(cbytes);
           out << YAML::EndMap;
         }
         out << YAML::EndSeq;
@@ -191,6 +265,19 @@ void save_map(const TopologicalMap& map, const fs::path& dir) {
       out << YAML::Key << "parameters" << YAML::Value << YAML::Flow << YAML::BeginMap;
       for (const auto& [key, value] : path.parameters) out << YAML::Key << key << YAML::Value << value;
       out << YAML::EndMap;
+      if (!path.appearance.empty()) {
+        out << YAML::Key << "appearance" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+        for (const PathGaussian& g : path.appearance) {
+          out << YAML::BeginMap << YAML::Key << "weight" << YAML::Value << g.weight;
+          out << YAML::Key << "mean_hsv" << YAML::Value;
+          emit_numbers(out, g.mean_hsv);
+          out << YAML::Key << "cov_hsv" << YAML::Value;
+          emit_numbers(out, g.cov_hsv);
+          out << YAML::EndMap;
+        }
+        out << YAML::EndSeq;
+      }
+      if (path.end_azimuth_rad) out << YAML::Key << "end_azimuth_rad" << YAML::Value << *path.end_azimuth_rad;
     }
     out << YAML::EndMap;
   }
@@ -213,8 +300,10 @@ void save_map(const TopologicalMap& map, const fs::path& dir) {
   }
 }
 
-TopologicalMap load_map(const fs::path& dir) {
-  const fs::path index_path = dir / kIndexFileName;
+namespace {
+
+// The index's YAML after its last-line checksum is checked.
+YAML::Node read_checked_index(const fs::path& index_path) {
   const std::vector<std::uint8_t> raw = read_file(index_path);
   const std::string text(raw.begin(), raw.end());
 
@@ -241,10 +330,45 @@ TopologicalMap load_map(const fs::path& dir) {
     throw MapFormatError(index_path, -1, std::string("not valid YAML: ") + e.what());
   }
   if (!root.IsMap()) throw MapFormatError(index_path, -1, "top level is not a mapping");
+  return root;
+}
+
+}  // namespace
+
+MapIndexSummary read_index_summary(const fs::path& dir) {
+  const fs::path index_path = dir / kIndexFileName;
+  const YAML::Node root = read_checked_index(index_path);
+  MapIndexSummary summary;
+  summary.format_version = field<std::uint32_t>(root, "format_version", "index", index_path);
+  summary.generation = field<std::uint64_t>(root, "generation", "index", index_path);
+  const YAML::Node edges = root["edges"];
+  if (!edges || !edges.IsSequence()) throw MapFormatError(index_path, -1, "'edges' must be a sequence");
+  try {
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      const YAML::Node y = edges[i];
+      const std::string where = "edges[" + std::to_string(i) + "]";
+      if (!y["file"]) continue;  // a path-following edge
+      std::vector<std::string>& files = summary.landmark_files[field<EdgeId>(y, "id", where, index_path)];
+      files.push_back(field<std::string>(y, "file", where, index_path));
+      if (const YAML::Node list = y["channels"]; list && list.IsSequence()) {
+        for (std::size_t c = 0; c < list.size(); ++c) {
+          files.push_back(field<std::string>(list[c], "file", where + ".channels[" + std::to_string(c) + "]", index_path));
+        }
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    throw MapFormatError(index_path, -1, std::string("bad YAML content: ") + e.what());
+  }
+  return summary;
+}
+
+TopologicalMap load_map(const fs::path& dir) {
+  const fs::path index_path = dir / kIndexFileName;
+  const YAML::Node root = read_checked_index(index_path);
   const auto version = field<std::uint32_t>(root, "format_version", "index", index_path);
-  if (version != kIndexFormatVersionOneChannel && version != kIndexFormatVersion) {
+  if (version < kIndexFormatVersionOneChannel || version > kIndexFormatVersion) {
     throw MapFormatError(index_path, -1, "unsupported format_version " + std::to_string(version) + " (this build reads " +
-                                             std::to_string(kIndexFormatVersionOneChannel) + " and " +
+                                             std::to_string(kIndexFormatVersionOneChannel) + " to " +
                                              std::to_string(kIndexFormatVersion) + ")");
   }
   const auto descriptor_bytes = field<std::uint32_t>(root, "descriptor_bytes", "index", index_path);
@@ -255,7 +379,7 @@ TopologicalMap load_map(const fs::path& dir) {
   TopologicalMap map;
   try {
     map.set_descriptor_type(field<std::string>(root, "descriptor_type", "index", index_path));
-    if (version >= 2) {
+    if (version >= kIndexFormatVersionChannels) {
       const auto types = field<std::vector<std::string>>(root, "descriptor_types", "index", index_path);
       if (types.empty() || types.front() != map.descriptor_type()) {
         throw MapFormatError(index_path, -1, "descriptor_types must start with descriptor_type");
@@ -311,6 +435,7 @@ TopologicalMap load_map(const fs::path& dir) {
             path.parameters[key] = field<double>(parameters, key, where + ".parameters", index_path);
           }
         }
+        load_path_hybrid_fields(y, version, where, index_path, path);
         edge.kind = std::move(path);
       } else {
         throw MapFormatError(index_path, -1, where + ": unknown kind '" + kind + "'");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <set>
 #include <utility>
@@ -62,7 +63,67 @@ void validate_edge_kind(const EdgeKind& kind, const std::string& where) {
       }
       if (!std::isfinite(value)) throw MapError(where + ": parameter '" + name + "' must be finite");
     }
+    if (path.appearance.size() > kMaxPathGaussians) {
+      throw MapError(where + ": appearance has " + std::to_string(path.appearance.size()) + " elements, at most " +
+                     std::to_string(kMaxPathGaussians));
+    }
+    for (std::size_t i = 0; i < path.appearance.size(); ++i) {
+      const PathGaussian& g = path.appearance[i];
+      const auto at = [&] { return where + ", appearance element " + std::to_string(i); };
+      if (!std::isfinite(g.weight) || g.weight <= 0.0) throw MapError(at() + ": weight must be finite and > 0");
+      for (double v : g.mean_hsv) {
+        if (!std::isfinite(v)) throw MapError(at() + ": mean_hsv must be finite");
+      }
+      if (g.mean_hsv[0] < 0.0 || g.mean_hsv[0] >= 360.0) throw MapError(at() + ": hue mean must be in [0, 360) deg");
+      for (double v : g.cov_hsv) {
+        if (!std::isfinite(v)) throw MapError(at() + ": cov_hsv must be finite");
+      }
+      for (int r = 0; r < 3; ++r) {
+        if (g.cov_hsv[static_cast<std::size_t>(4 * r)] < 0.0) throw MapError(at() + ": cov_hsv diagonal must be >= 0");
+        for (int c = r + 1; c < 3; ++c) {
+          // The tolerance of path_follower's seed check: a model that went through float32
+          // keeps its symmetry only to float precision.
+          const double a = g.cov_hsv[static_cast<std::size_t>(3 * r + c)];
+          const double b = g.cov_hsv[static_cast<std::size_t>(3 * c + r)];
+          if (std::abs(a - b) > 1e-5 * std::max(1.0, std::abs(a) + std::abs(b))) {
+            throw MapError(at() + ": cov_hsv must be symmetric");
+          }
+        }
+      }
+    }
+    if (path.end_azimuth_rad &&
+        (!std::isfinite(*path.end_azimuth_rad) || std::abs(*path.end_azimuth_rad) > std::numbers::pi + 1e-9)) {
+      throw MapError(where + ": end_azimuth_rad must be finite and within [-pi, pi]");
+    }
   }
+}
+
+NameProblems name_problems(const TopologicalMap& map) {
+  NameProblems problems;
+  std::map<std::string, std::vector<NodeId>> by_name;
+  for (const Node& n : map.nodes()) {
+    if (n.name.empty()) {
+      problems.unnamed.push_back(n.id);
+    } else {
+      by_name[n.name].push_back(n.id);
+    }
+  }
+  for (auto& [name, ids] : by_name) {
+    if (ids.size() > 1) problems.duplicates.emplace(name, std::move(ids));
+  }
+  return problems;
+}
+
+std::vector<std::string> NameProblems::messages() const {
+  const auto list = [](const std::vector<NodeId>& ids) {
+    std::string text;
+    for (NodeId id : ids) text += (text.empty() ? "" : ", ") + std::to_string(id);
+    return text;
+  };
+  std::vector<std::string> out;
+  if (!unnamed.empty()) out.push_back("nodes without a name: " + list(unnamed));
+  for (const auto& [name, ids] : duplicates) out.push_back("name '" + name + "' is used by nodes " + list(ids));
+  return out;
 }
 
 TopologicalMap::TopologicalMap(std::string descriptor_type) {
@@ -101,6 +162,17 @@ void TopologicalMap::check_channels(const EdgeKind& kind, EdgeId id) const {
 NodeId TopologicalMap::add_node(std::string name) {
   insert_node(Node{next_node_id_, std::move(name)});
   return nodes_.back().id;
+}
+
+void TopologicalMap::set_node_name(NodeId id, std::string name) {
+  if (!single_line(name)) throw MapError("node " + std::to_string(id) + ": name must be one line");
+  for (Node& n : nodes_) {
+    if (n.id == id) {
+      n.name = std::move(name);
+      return;
+    }
+  }
+  throw MapError("unknown node id " + std::to_string(id));
 }
 
 EdgeId TopologicalMap::add_edge(NodeId from, NodeId to, EdgeKind kind) {

@@ -1,9 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <numbers>
 #include <random>
+#include <set>
+#include <sstream>
 
 #include "exabot/maps/landmark_file.hpp"
 #include "exabot/maps/map_storage.hpp"
@@ -278,7 +284,7 @@ TEST_F(MapStorageTest, GivenVersionTwoIndexEditsThenTheChannelFieldsAreChecked) 
 
 TEST_F(MapStorageTest, GivenValidChecksumButWrongContentWhenLoadingThenFieldIsNamed) {
   const std::vector<std::pair<std::string, std::string>> edits = {
-      {"format_version: 1", "format_version: 3"},
+      {"format_version: 1", "format_version: 4"},
       {"descriptor_bytes: 32", "descriptor_bytes: 64"},
       {"landmark_count: 2", "landmark_count: 3"},
       {"kind: path_following", "kind: teleport"},
@@ -322,6 +328,283 @@ TEST_F(MapStorageTest, GivenCrashDuringSecondSaveThenTheFirstMapStillLoads) {
     }
   }
   EXPECT_EQ(lmk_files, 2U);
+}
+
+// ---- format version 3: the path edges' appearance and end azimuth (issue 13) --------------
+
+// A path-follower model of `elements` Gaussians whose numbers use all 53 bits (random doubles),
+// plus the edges of the valid ranges.
+std::vector<PathGaussian> make_appearance(std::size_t elements, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<PathGaussian> model;
+  for (std::size_t i = 0; i < elements; ++i) {
+    PathGaussian g;
+    g.weight = 1.0 + unit(rng) * 5000.0;
+    g.mean_hsv = {unit(rng) * 360.0, unit(rng) * 255.0, unit(rng) * 255.0};
+    for (int r = 0; r < 3; ++r) {
+      for (int c = r; c < 3; ++c) {
+        const double v = r == c ? unit(rng) * 900.0 : (unit(rng) - 0.5) * 100.0;
+        g.cov_hsv[static_cast<std::size_t>(3 * r + c)] = v;
+        g.cov_hsv[static_cast<std::size_t>(3 * c + r)] = v;
+      }
+    }
+    model.push_back(g);
+  }
+  if (!model.empty()) {
+    model[0].mean_hsv[0] = std::nextafter(360.0, 0.0);  // the largest hue below 360
+    model[0].weight = std::numeric_limits<double>::denorm_min();
+    model[0].cov_hsv[0] = 0.0;
+  }
+  return model;
+}
+
+TopologicalMap make_hybrid_map(std::size_t channels, unsigned seed) {
+  TopologicalMap map = channels == 1 ? make_map(6, seed) : make_two_channel_map(6, seed);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
+  PathFollowingEdge with_all{3.25, {{"max_speed_mps", 0.25}}, make_appearance(3, seed), angle(rng)};
+  PathFollowingEdge azimuth_only{0.1, {}, {}, std::numbers::pi};
+  PathFollowingEdge appearance_only{1.0 / 3.0, {}, make_appearance(kMaxPathGaussians, seed + 1), std::nullopt};
+  PathFollowingEdge plain{2.0, {}};
+  for (auto* path : {&with_all, &azimuth_only, &appearance_only, &plain}) map.append_edge(*path);
+  return map;
+}
+
+std::string index_text(const fs::path& dir) {
+  const auto bytes = read_bytes(dir / kIndexFileName);
+  return {bytes.begin(), bytes.end()};
+}
+
+TEST_F(MapStorageTest, GivenPathEdgesWithAppearanceOrEndAzimuthThenVersionThreeRoundTripsEveryBit) {
+  for (std::size_t channels : {1U, 2U}) {
+    for (unsigned seed : {11U, 12U, 13U}) {
+      fs::remove_all(dir_);
+      const TopologicalMap map = make_hybrid_map(channels, seed);
+      save_map(map, dir_);
+      EXPECT_EQ(load_map(dir_), map) << channels << " channels, seed " << seed;
+      const std::string text = index_text(dir_);
+      for (const char* expected : {"format_version: 3", "appearance: [{weight: ", "mean_hsv: [", "cov_hsv: [",
+                                   "end_azimuth_rad: 3.141592653589793", "descriptor_types: [star_brief32"}) {
+        EXPECT_NE(text.find(expected), std::string::npos) << "missing '" << expected << "' in\n" << text;
+      }
+      EXPECT_EQ(text.find("channels:") != std::string::npos, channels == 2) << text;
+    }
+  }
+}
+
+TEST_F(MapStorageTest, GivenPathEdgesWithoutTheNewFieldsThenTheOlderVersionsAreWritten) {
+  TopologicalMap one = make_map(3, 20);
+  one.append_edge(PathFollowingEdge{1.0, {}, {}, std::nullopt});
+  save_map(one, dir_);
+  EXPECT_NE(index_text(dir_).find("format_version: 1"), std::string::npos);
+  EXPECT_EQ(index_text(dir_).find("appearance"), std::string::npos);
+  EXPECT_EQ(index_text(dir_).find("end_azimuth_rad"), std::string::npos);
+  fs::remove_all(dir_);
+  save_map(make_two_channel_map(3, 21), dir_);
+  EXPECT_NE(index_text(dir_).find("format_version: 2"), std::string::npos);
+}
+
+TEST_F(MapStorageTest, GivenTheNewKeysInAVersionOneOrTwoIndexThenTheyAreRefused) {
+  for (const char* older : {"format_version: 1", "format_version: 2"}) {
+    for (const bool keep_appearance : {true, false}) {
+      fs::remove_all(dir_);
+      TopologicalMap map = make_map(2, 22);
+      map.append_edge(keep_appearance ? PathFollowingEdge{1.0, {}, make_appearance(1, 3), std::nullopt}
+                                      : PathFollowingEdge{1.0, {}, {}, 0.5});
+      save_map(map, dir_);
+      edit_index(dir_, "format_version: 3", older);
+      try {
+        (void)load_map(dir_);
+        ADD_FAILURE() << older << " with the new keys loaded";
+      } catch (const MapFormatError& e) {
+        EXPECT_EQ(e.file(), dir_ / kIndexFileName);
+        EXPECT_NE(std::string(e.what()).find(keep_appearance ? "'appearance'" : "'end_azimuth_rad'"),
+                  std::string::npos)
+            << e.what();
+      }
+    }
+  }
+}
+
+TEST_F(MapStorageTest, GivenVersionThreeIndexEditsThenTheAppearanceFieldsAreChecked) {
+  // Each edit keeps the checksum valid and breaks one field of the one appearance element.
+  PathGaussian g;
+  g.weight = 2.0;
+  g.mean_hsv = {10.0, 20.0, 30.0};
+  g.cov_hsv = {4.0, 1.0, 0.0, 1.0, 9.0, 0.0, 0.0, 0.0, 16.0};
+  const std::vector<std::pair<std::string, std::string>> edits = {
+      {"weight: 2", "weight: 0"},
+      {"weight: 2", "weight: many"},
+      {"weight: 2,", "weigth: 2,"},
+      {"mean_hsv: [10, 20, 30]", "mean_hsv: [10, 20]"},
+      {"mean_hsv: [10, 20, 30]", "mean_hsv: [360, 20, 30]"},
+      {"mean_hsv: [10, 20, 30]", "mean_hsv: [-1, 20, 30]"},
+      {"mean_hsv: [10, 20, 30]", "mean_hsv: [.nan, 20, 30]"},
+      {"cov_hsv: [4, 1, 0, 1,", "cov_hsv: [4, 2, 0, 1,"},
+      {"cov_hsv: [4, 1,", "cov_hsv: [-4, 1,"},
+      {"cov_hsv: [4, 1, 0,", "cov_hsv: [4, 1, x,"},
+      {"cov_hsv: [4, 1, 0,", "cov_hsv: [4, 1, 0, 0,"},
+      {"appearance: [{", "appearance: [7, {"},
+      {"end_azimuth_rad: 0.5", "end_azimuth_rad: 4"},
+      {"end_azimuth_rad: 0.5", "end_azimuth_rad: east"},
+  };
+  for (const auto& [from, to] : edits) {
+    fs::remove_all(dir_);
+    TopologicalMap map;
+    map.append_edge(PathFollowingEdge{1.0, {}, {g}, 0.5});
+    save_map(map, dir_);
+    ASSERT_EQ(load_map(dir_), map);
+    edit_index(dir_, from, to);
+    try {
+      (void)load_map(dir_);
+      ADD_FAILURE() << "edit '" << to << "' not rejected";
+    } catch (const MapFormatError& e) {
+      EXPECT_EQ(e.file(), dir_ / kIndexFileName) << e.what();
+    }
+  }
+}
+
+// ---- file_crc32 (issue 15): the CRC of each landmark file's content -----------------------
+
+std::map<std::string, std::string> indexed_crcs(const fs::path& dir) {
+  std::map<std::string, std::string> crcs;  // file name -> file_crc32
+  std::istringstream in(index_text(dir));
+  std::string line, file;
+  while (std::getline(in, line)) {
+    if (const auto at = line.find("file: "); at != std::string::npos) {
+      file = line.substr(at + 6, line.find_first_of(",}", at) - (at + 6));  // block or flow style
+    }
+    if (const auto at = line.find("file_crc32: "); at != std::string::npos) crcs[file] = line.substr(at + 12, 8);
+  }
+  return crcs;
+}
+
+std::string hex(std::uint32_t v) {
+  char text[9];
+  std::snprintf(text, sizeof text, "%08x", v);
+  return text;
+}
+
+std::vector<fs::path> landmark_files(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".lmk") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST(LandmarkFile, GivenTwoFilesOfTheSameCountThenACrcOverTheirBytesAgreesButThePayloadCrcDiffers) {
+  // Why file_crc32 is not the CRC of the file's bytes: every block ends in its own CRC, so the
+  // CRC register after each block is the same whatever the block held.
+  std::vector<Landmark> a(5), b(5);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    a[i].count = static_cast<std::uint32_t>(i + 1);
+    b[i].count = static_cast<std::uint32_t>(i + 7);
+    b[i].descriptor[3] = 0x5A;
+  }
+  const auto fa = encode_landmarks(a);
+  const auto fb = encode_landmarks(b);
+  ASSERT_EQ(fa.size(), fb.size());
+  ASSERT_NE(fa, fb);
+  const auto body = [](const std::vector<std::uint8_t>& f) { return std::span(f.data(), f.size() - kLandmarkTrailerBytes); };
+  EXPECT_EQ(crc32(fa), kCrc32Residue);
+  EXPECT_EQ(crc32(fb), kCrc32Residue);
+  EXPECT_EQ(crc32(body(fa)), crc32(body(fb))) << "all but the trailer: the record count only";
+  EXPECT_NE(landmark_payload_crc32(fa), landmark_payload_crc32(fb));
+  // The payload CRC leaves out exactly the checksum fields.
+  std::uint32_t expected = crc32(std::span(fa.data(), 20));
+  for (std::size_t r = 0; r < a.size(); ++r) {
+    expected = crc32(std::span(fa.data() + kLandmarkHeaderBytes + r * kLandmarkRecordBytes, 68), expected);
+  }
+  EXPECT_EQ(landmark_payload_crc32(fa), expected);
+  // Two records swapped: each record, the header and the trailer still check out; the payload
+  // CRC does not.
+  auto swapped = fa;
+  std::swap_ranges(swapped.begin() + kLandmarkHeaderBytes, swapped.begin() + kLandmarkHeaderBytes + kLandmarkRecordBytes,
+                   swapped.begin() + kLandmarkHeaderBytes + kLandmarkRecordBytes);
+  EXPECT_NO_THROW((void)decode_landmarks(swapped, "x.lmk")) << "the file's own checks miss it";
+  EXPECT_NE(landmark_payload_crc32(swapped), landmark_payload_crc32(fa));
+}
+
+TEST_F(MapStorageTest, GivenSavedMapThenEachFileCrcIsThePayloadCrcAndDiffersBetweenFiles) {
+  save_map(make_two_channel_map(5, 30), dir_);
+  const auto crcs = indexed_crcs(dir_);
+  ASSERT_EQ(crcs.size(), 4U) << "two segments, two channels";
+  std::set<std::string> distinct;
+  for (const auto& [name, crc] : crcs) {
+    EXPECT_EQ(crc, hex(landmark_payload_crc32(read_bytes(dir_ / name)))) << name;
+    EXPECT_NE(crc, hex(kCrc32Residue)) << name;
+    distinct.insert(crc);
+  }
+  EXPECT_EQ(distinct.size(), 4U);
+}
+
+TEST_F(MapStorageTest, GivenALandmarkFileReplacedByAnotherIntactOneOrItsRecordsReorderedThenTheIndexCrcCatchesIt) {
+  // Two segments with as many landmarks: the files have the same size and each is intact on its
+  // own; before issue 15 the index could not tell them apart.
+  for (const bool reorder : {false, true}) {
+    fs::remove_all(dir_);
+    save_map(make_map(4, 31), dir_);
+    const std::vector<fs::path> files = landmark_files(dir_);
+    ASSERT_EQ(files.size(), 2U);
+    if (reorder) {
+      auto bytes = read_bytes(files[0]);
+      std::swap_ranges(bytes.begin() + kLandmarkHeaderBytes, bytes.begin() + kLandmarkHeaderBytes + kLandmarkRecordBytes,
+                       bytes.begin() + kLandmarkHeaderBytes + 2 * kLandmarkRecordBytes);
+      write_bytes(files[0], bytes);
+    } else {
+      fs::copy_file(files[1], files[0], fs::copy_options::overwrite_existing);
+    }
+    try {
+      (void)load_map(dir_);
+      ADD_FAILURE() << (reorder ? "reordered records" : "a swapped landmark file") << " loaded";
+    } catch (const MapFormatError& e) {
+      EXPECT_EQ(e.file(), files[0]) << e.what();
+      EXPECT_NE(e.reason().find("payload checksum"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_F(MapStorageTest, GivenAnIndexWrittenBeforeTheCrcFixThenItLoadsAndCorruptionIsStillFound) {
+  // Before issue 15 every file_crc32 was the residue 2144df1c (the CRC of the whole file).
+  const TopologicalMap map = make_map(2, 32);
+  save_map(map, dir_);
+  for (const auto& [name, crc] : indexed_crcs(dir_)) edit_index(dir_, "file_crc32: " + crc, "file_crc32: 2144df1c");
+  ASSERT_EQ(indexed_crcs(dir_).begin()->second, "2144df1c");
+  EXPECT_EQ(load_map(dir_), map);
+  const fs::path file = dir_ / indexed_crcs(dir_).begin()->first;
+  const auto original = read_bytes(file);
+  for (std::size_t i = 0; i < original.size(); ++i) {
+    auto corrupted = original;
+    corrupted[i] ^= 0x01;
+    write_bytes(file, corrupted);
+    EXPECT_THROW((void)load_map(dir_), MapFormatError) << "byte " << i;
+  }
+  // A wrong value that is not the residue is refused.
+  write_bytes(file, original);
+  EXPECT_EQ(load_map(dir_), map);
+  edit_index(dir_, "file_crc32: 2144df1c", "file_crc32: 2144df1d");
+  EXPECT_THROW((void)load_map(dir_), MapFormatError);
+}
+
+TEST_F(MapStorageTest, GivenASavedMapThenTheIndexSummaryNamesVersionGenerationAndEachSegmentsFiles) {
+  save_map(make_two_channel_map(3, 40), dir_);
+  save_map(make_two_channel_map(3, 40), dir_);
+  const MapIndexSummary summary = read_index_summary(dir_);
+  EXPECT_EQ(summary.format_version, 2U);
+  EXPECT_EQ(summary.generation, 2U);
+  ASSERT_EQ(summary.landmark_files.size(), 2U) << "the path edge has no files";
+  EXPECT_EQ(summary.landmark_files.at(0), (std::vector<std::string>{"edge_0.g2.lmk", "edge_0_c1.g2.lmk"}));
+  EXPECT_EQ(summary.landmark_files.at(2), (std::vector<std::string>{"edge_2.g2.lmk", "edge_2_c1.g2.lmk"}));
+  for (const auto& [edge, files] : summary.landmark_files) {
+    for (const std::string& f : files) EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+  }
+  auto bytes = read_bytes(dir_ / kIndexFileName);
+  bytes[10] ^= 0x01;
+  write_bytes(dir_ / kIndexFileName, bytes);
+  EXPECT_THROW((void)read_index_summary(dir_), MapFormatError);
 }
 
 TEST_F(MapStorageTest, GivenInvalidMapWhenSavingThenNothingIsWritten) {

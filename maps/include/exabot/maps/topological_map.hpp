@@ -51,11 +51,30 @@ struct LandmarkSegment {
   friend bool operator==(const LandmarkSegment&, const LandmarkSegment&) = default;
 };
 
-// A stretch traversed by the path follower (thesis Ch. 7): only its odometric length is
-// recorded; optional named numeric parameters (e.g. "max_speed_mps") tune the primitive.
+// One element of the path follower's appearance model (thesis 4.6.2; path_follower's
+// HsvGaussian): a Gaussian in HSV with H in degrees [0, 360), S and V in levels 0..255.
+struct PathGaussian {
+  double weight = 0.0;                  // pixel count of the element's segments, > 0
+  std::array<double, 3> mean_hsv{};     // H deg in [0, 360), S, V; finite
+  std::array<double, 9> cov_hsv{};      // row-major HSV covariance (deg^2, level^2): symmetric, diagonal >= 0
+  friend bool operator==(const PathGaussian&, const PathGaussian&) = default;
+};
+
+// At most this many elements per edge (the path follower keeps a few; a bound keeps a damaged
+// or hand-made index from holding a huge model).
+inline constexpr std::size_t kMaxPathGaussians = 16;
+
+// A stretch traversed by the path follower (thesis Ch. 7): its odometric length; optional named
+// numeric parameters (e.g. "max_speed_mps") tune the primitive. Hybrid navigation (issue 13) adds
+// the path's appearance as the path follower saw it at the entrance while teaching (its seed on
+// replay; empty = none) and the odometric heading at the edge's end while teaching.
 struct PathFollowingEdge {
   double length_m = 0.0;                      // odometric length, > 0
   std::map<std::string, double> parameters;   // names: [A-Za-z0-9_]+, values finite
+  std::vector<PathGaussian> appearance{};     // 0..kMaxPathGaussians elements
+  // Map-frame heading (as LandmarkSegment::azimuth_rad) at the end of the edge while teaching,
+  // radians in [-pi, pi]; nullopt = not recorded.
+  std::optional<double> end_azimuth_rad{};
   friend bool operator==(const PathFollowingEdge&, const PathFollowingEdge&) = default;
 };
 
@@ -98,6 +117,9 @@ class TopologicalMap {
   void set_descriptor_types(std::vector<std::string> types);
 
   NodeId add_node(std::string name = {});
+  // Renames a place; throws MapError for an unknown id or a name of several lines. Uniqueness of
+  // names is the caller's rule (name_problems()).
+  void set_node_name(NodeId id, std::string name);
   // Adds a directed edge; throws MapError if a node is unknown or the edge content is invalid.
   EdgeId add_edge(NodeId from, NodeId to, EdgeKind kind);
   // Teach-and-replay convenience (thesis Ch. 5: a map is a chain of segments): adds a node
@@ -136,5 +158,16 @@ class TopologicalMap {
 
 // Checks one edge's content; throws MapError with `where` as prefix.
 void validate_edge_kind(const EdgeKind& kind, const std::string& where);
+
+// Names that a hybrid map (issue 13: places are addressed by name) must not have. validate() does
+// not ask this: older (landmark-only) maps have unnamed nodes.
+struct NameProblems {
+  std::vector<NodeId> unnamed;                            // nodes with an empty name, in nodes() order
+  std::map<std::string, std::vector<NodeId>> duplicates;  // a name held by several nodes -> those nodes
+  bool any() const { return !unnamed.empty() || !duplicates.empty(); }
+  // One line each: "nodes without a name: 1, 3", "name 'hall' is used by nodes 0, 4".
+  std::vector<std::string> messages() const;
+};
+NameProblems name_problems(const TopologicalMap& map);
 
 }  // namespace exabot::maps
