@@ -75,7 +75,8 @@ add_dependencies(readme_parameter_tables exabot_executor)
 function(exabot_readme_parameter_tables_depends)
   foreach(c exabot_cmd_mux_component exabot_teleop_component exabot_image_source_component
             exabot_path_follower_component exabot_landmark_mapper_component exabot_landmark_navigator_component
-            exabot_simulator_component exabot_robot_io_component exabot_sim_exabot_component)
+            exabot_simulator_component exabot_robot_io_component exabot_sim_exabot_component
+            exabot_mission_component)
     if(TARGET ${c})
       add_dependencies(readme_parameter_tables ${c})
     endif()

@@ -1,7 +1,9 @@
 // cmd_mux: publishes `cmd_vel` (remap to /cmd_vel) from `teleop/cmd_vel` while it is fresh,
 // otherwise from `<primitive>/cmd_vel` of the primitive named on /mission/active_primitive
-// (std_msgs/String), otherwise zero. Publishes `~/selected` (std_msgs/String, latched) when
-// the selected source changes.
+// (std_msgs/String), otherwise zero. The primitive's command is multiplied by the mission's
+// /mission/speed_scale (std_msgs/Float32, latched; clamped to [0, 1], NaN = 0; 1 until the first
+// message); teleop is never scaled. Publishes `~/selected` (std_msgs/String, latched) when the
+// selected source changes.
 //
 // Timing: a command of the selected source is forwarded as soon as it arrives; a wall timer
 // at rate_hz republishes the selection (zero once every input is stale), so the robot stops
@@ -45,6 +47,16 @@ class CmdMuxComponent : public Component {
           if (!mux_->set_active(m->data())) {
             ctx_.logger().warn("unknown primitive '" + m->data() + "' on /mission/active_primitive: none active");
           }
+          publish_selection();
+        });
+    scale_sub_ = ctx.create_subscription<std_msgs::msg::Float32>(
+        "/mission/speed_scale", QoS::transient_local(), [this](std::shared_ptr<const std_msgs::msg::Float32> m) {
+          const SpeedScale s = sanitize_speed_scale(m->data());
+          if (s.adjusted) {
+            ctx_.logger().warn("speed scale " + std::to_string(m->data()) + " on /mission/speed_scale is not in [0, 1]: " +
+                               std::to_string(s.scale) + " used");
+          }
+          mux_->set_speed_scale(s.scale);
           publish_selection();
         });
     timer_ = ctx.create_wall_timer(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_)),
@@ -92,6 +104,7 @@ class CmdMuxComponent : public Component {
   Subscription<geometry_msgs::msg::Twist>::SharedPtr teleop_sub_;
   std::vector<Subscription<geometry_msgs::msg::Twist>::SharedPtr> primitive_subs_;
   Subscription<std_msgs::msg::String>::SharedPtr active_sub_;
+  Subscription<std_msgs::msg::Float32>::SharedPtr scale_sub_;
   Timer::SharedPtr timer_;
   std::string last_selected_;
   bool announced_ = false;

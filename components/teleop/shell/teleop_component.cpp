@@ -6,7 +6,8 @@
 // TTY and `keyboard` is true), and `teleop/key` (std_msgs/String words, for scripts).
 // Outputs: `teleop/cmd_vel` (geometry_msgs/Twist, at publish_rate_hz while moving, one zero
 // command when stopping, so that cmd_mux hands control back after its timeout) and
-// `/teach/command` (exabot_msgs/TeachCommand).
+// `/teach/command` (exabot_msgs/TeachCommand; also the hybrid mission's START_TEACH,
+// START/END_PATH_EDGE and NAME_PLACE).
 #include <poll.h>
 #include <termios.h>
 #include <unistd.h>
@@ -33,6 +34,11 @@ std::optional<uint8_t> command_from_word(const std::string& w) {
   if (w == "save" || w == "save_map") return TC::SAVE_MAP;
   if (w == "start_replay") return TC::START_REPLAY;
   if (w == "stop_all") return TC::STOP;
+  // Hybrid teaching (components/mission): path edges, place names, the start of a teach.
+  if (w == "start_path") return TC::START_PATH_EDGE;
+  if (w == "end_path") return TC::END_PATH_EDGE;
+  if (w == "name_place") return TC::NAME_PLACE;
+  if (w == "start_teach") return TC::START_TEACH;
   return std::nullopt;
 }
 std::optional<uint8_t> command_from_key(char key) {
@@ -40,6 +46,10 @@ std::optional<uint8_t> command_from_key(char key) {
     case 'b': return TC::START_SEGMENT;
     case 'e': return TC::END_SEGMENT;
     case 'm': return TC::SAVE_MAP;
+    case 'p': return TC::START_PATH_EDGE;
+    case 'o': return TC::END_PATH_EDGE;
+    case 'n': return TC::NAME_PLACE;
+    case 't': return TC::START_TEACH;
     default: return std::nullopt;
   }
 }
@@ -78,7 +88,8 @@ class Teleop : public Component {
     }
     running_ = true;
     reader_ = std::thread([this] { read_keys(); });
-    ctx_.logger().info("keys: w forward, a/d turn, s or space stop, +/- speed, b/e start/end segment, m save map");
+    ctx_.logger().info("keys: w forward, a/d turn, s or space stop, +/- speed, b/e start/end segment, m save map; "
+                       "hybrid: t start teach, p/o start/end path edge, n name the place");
   }
 
   void stop() override {
@@ -145,6 +156,10 @@ class Teleop : public Component {
     c.header().stamp(ctx_.now().to_msg());
     c.command(command);
     if (command == TC::SAVE_MAP) c.argument(map_path_);
+    // A name no auto-named place has ("place_<n>" are the mission's): naming twice renames, and
+    // it never closes a loop by accident (components/mission/README.md, NAME_PLACE).
+    if (command == TC::NAME_PLACE) c.argument("mark_" + std::to_string(++places_named_));
+    // START_TEACH without argument: the mission's start_place ("start" by default).
     teach_pub_->publish(std::move(c));
   }
 
@@ -164,6 +179,7 @@ class Teleop : public Component {
   std::thread reader_;
   termios saved_termios_{};
   bool termios_changed_ = false;
+  int places_named_ = 0;
 };
 
 }  // namespace exabot::teleop

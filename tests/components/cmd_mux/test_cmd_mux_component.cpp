@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
+#include <limits>
 #include <thread>
 
 #include "../../executor/test_support.hpp"
@@ -15,6 +17,20 @@ using exabot::testing::eventually;
 namespace {
 const std::string kLib = EXABOT_CMD_MUX_LIB;
 
+// Plays the mission's /mission/speed_scale (std_msgs/Float32, latched); the DDS probe has no
+// Float32 publisher.
+class SpeedScalePublisher : public Component {
+ public:
+  explicit SpeedScalePublisher(Context& ctx)
+      : pub(ctx.create_publisher<std_msgs::msg::Float32>("/mission/speed_scale", QoS::transient_local())) {}
+  void publish(float scale) {
+    std_msgs::msg::Float32 m;
+    m.data(scale);
+    pub->publish(std::move(m));
+  }
+  Publisher<std_msgs::msg::Float32>::SharedPtr pub;
+};
+
 geometry_msgs::msg::Twist twist(double v, double w) {
   geometry_msgs::msg::Twist t;
   t.linear().x(v);
@@ -22,6 +38,8 @@ geometry_msgs::msg::Twist twist(double v, double w) {
   return t;
 }
 }  // namespace
+
+EXABOT_REGISTER_TESTING_COMPONENT(SpeedScalePublisher)
 
 TEST(CmdMuxComponent, GivenTeleopAndPrimitives_ThenTeleopWinsTheActivePrimitiveFollowsAndStaleGivesZero) {
   exabot::testing::claim_domain();
@@ -105,4 +123,62 @@ TEST(CmdMuxComponent, GivenAnUnknownInitialPrimitive_ThenLoadingFails) {
   Executor ex(exabot::testing::one_component("cmd_mux", kLib, "exabot::cmd_mux::CmdMuxComponent",
                                              "{initial_primitive: bogus}"));
   EXPECT_THROW(ex.load(), ParameterError);
+}
+
+TEST(CmdMuxComponent, GivenTheMissionsSpeedScale_ThenThePrimitiveIsScaledAndTeleopIsNot) {
+  exabot::testing::claim_domain();
+  Executor mux(exabot::testing::one_component("cmd_mux", kLib, "exabot::cmd_mux::CmdMuxComponent",
+                                              "{teleop_timeout_s: 0.3, primitive_timeout_s: 0.4, rate_hz: 50, "
+                                              "initial_primitive: path_follower}",
+                                              "{cmd_vel: /cmd_vel}"));
+  Executor probe_ex(exabot::testing::one_component("probe", "builtin", "exabot::testing::DdsProbe",
+                                                   "{twist_pub: [/teleop/cmd_vel, /path_follower/cmd_vel], "
+                                                   "twist_sub: [/cmd_vel]}"));
+  Executor scale_ex(exabot::testing::one_component("scale", "builtin", "SpeedScalePublisher", "{}"));
+  mux.start();
+  probe_ex.start();
+  scale_ex.start();
+  auto& probe = exabot::testing::probe_of(probe_ex);
+  auto* scale = dynamic_cast<SpeedScalePublisher*>(scale_ex.component("scale"));
+  ASSERT_NE(scale, nullptr);
+  ASSERT_TRUE(eventually([&] {
+    return probe.twist_pub["/teleop/cmd_vel"]->subscription_count() > 0 &&
+           probe.twist_pub["/path_follower/cmd_vel"]->subscription_count() > 0 &&
+           scale->pub->subscription_count() > 0 && probe.publishers_of["/cmd_vel"]() > 0;
+  }));
+  auto& out = probe.twists["/cmd_vel"];
+  auto output_is = [&](double v, double w) {
+    return eventually([&] {
+      auto t = out.last();
+      return t && std::abs(t->linear().x() - v) < 1e-6 && std::abs(t->angular().z() - w) < 1e-6;
+    }, 10000ms);
+  };
+  std::atomic<bool> teleop_on{false}, run{true};
+  std::thread sources([&] {
+    while (run) {
+      if (teleop_on) probe.twist_pub["/teleop/cmd_vel"]->publish(twist(0.1, 0.5));
+      probe.twist_pub["/path_follower/cmd_vel"]->publish(twist(0.4, -0.2));
+      std::this_thread::sleep_for(50ms);
+    }
+  });
+  // GIVEN no speed scale yet THEN the primitive drives at full command
+  EXPECT_TRUE(output_is(0.4, -0.2));
+  // WHEN the mission halves the speed THEN both components of the primitive's command halve
+  scale->publish(0.5F);
+  EXPECT_TRUE(output_is(0.2, -0.1));
+  // WHEN teleop drives THEN it is not scaled
+  teleop_on = true;
+  EXPECT_TRUE(output_is(0.1, 0.5));
+  teleop_on = false;
+  EXPECT_TRUE(output_is(0.2, -0.1));
+  // WHEN the scale is NaN or out of range THEN NaN stops and 2 is full speed
+  scale->publish(std::numeric_limits<float>::quiet_NaN());
+  EXPECT_TRUE(output_is(0.0, 0.0));
+  scale->publish(2.0F);
+  EXPECT_TRUE(output_is(0.4, -0.2));
+  run = false;
+  sources.join();
+  scale_ex.shutdown();
+  probe_ex.shutdown();
+  mux.shutdown();
 }

@@ -1,6 +1,8 @@
 // CmdMux: teleop > active primitive > zero, by freshness.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "exabot/cmd_mux/cmd_mux.hpp"
 #include "../../support/param_table_sweep.hpp"
 
@@ -91,4 +93,41 @@ TEST(CmdMux, GivenInvalidPrimitiveNames_ThenConfigErrorNamesPrimitives) {
   MuxConfig c = config();
   c.teleop_timeout_s = 0.0;
   EXPECT_EQ(field_of(c), "teleop_timeout_s");
+}
+
+TEST(CmdMux, GivenSpeedScales_ThenTheyAreClampedToZeroOneAndNanStops) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    double in, out;
+    bool adjusted;
+  };
+  for (const Case& c : {Case{0.0, 0.0, false}, Case{0.5, 0.5, false}, Case{1.0, 1.0, false}, Case{-0.1, 0.0, true},
+                        Case{1.5, 1.0, true}, Case{nan, 0.0, true}, Case{inf, 1.0, true}, Case{-inf, 0.0, true}}) {
+    const SpeedScale s = sanitize_speed_scale(c.in);
+    EXPECT_EQ(s.scale, c.out) << c.in;
+    EXPECT_EQ(s.adjusted, c.adjusted) << c.in;
+  }
+}
+
+TEST(CmdMux, GivenASpeedScale_ThenOnlyThePrimitivesCommandIsScaled) {
+  CmdMux mux(config());
+  EXPECT_EQ(mux.speed_scale(), 1.0) << "1 until the mission says otherwise";
+  mux.set_active("path_follower");
+  mux.primitive("path_follower", {0.4, -0.2}, 1.0);
+  mux.set_speed_scale(0.5);
+  Selection s = mux.select(1.0);
+  EXPECT_EQ(s.name, "path_follower");
+  EXPECT_DOUBLE_EQ(s.command.linear_mps, 0.2);
+  EXPECT_DOUBLE_EQ(s.command.angular_radps, -0.1);
+  mux.set_speed_scale(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(mux.speed_scale(), 0.0);
+  EXPECT_EQ(mux.select(1.0).command.linear_mps, 0.0) << "NaN stops the primitive";
+  // Teleop is never scaled: a person drives at the speed they chose.
+  mux.set_speed_scale(0.25);
+  mux.teleop({0.3, 0.6}, 1.0);
+  s = mux.select(1.0);
+  EXPECT_EQ(s.name, "teleop");
+  EXPECT_EQ(s.command.linear_mps, 0.3);
+  EXPECT_EQ(s.command.angular_radps, 0.6);
 }

@@ -1,6 +1,7 @@
 #include "exabot/cmd_mux/cmd_mux.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace exabot::cmd_mux {
 
@@ -75,8 +76,17 @@ Selection CmdMux::select(double now_s) const {
     s.source = Source::kPrimitive;
     s.name = active_;
     s.command = primitives_[static_cast<std::size_t>(active_index_)].command;
+    s.command.linear_mps *= speed_scale_;
+    s.command.angular_radps *= speed_scale_;
   }
   return s;
+}
+
+SpeedScale sanitize_speed_scale(double value) {
+  if (std::isnan(value)) return {0.0, true};
+  if (value < 0.0) return {0.0, true};
+  if (value > 1.0) return {1.0, true};
+  return {value, false};
 }
 
 const char* to_string(Source source) {

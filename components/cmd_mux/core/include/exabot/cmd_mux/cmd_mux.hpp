@@ -36,8 +36,17 @@ enum class Source { kNone, kTeleop, kPrimitive };
 struct Selection {
   Source source = Source::kNone;
   std::string name;         // "teleop", the primitive's name, or "" (nothing fresh: zero)
-  VelocityCommand command;  // zero when source == kNone
+  VelocityCommand command;  // zero when source == kNone; a primitive's is multiplied by speed_scale()
 };
+
+// The mission's factor on the primitive's command (/mission/speed_scale, "slow down when lost"):
+// the value clamped to [0, 1], NaN as 0 (stop: a broken factor must not drive at full speed);
+// `adjusted` when the value was not already in [0, 1] (the shell warns).
+struct SpeedScale {
+  double scale = 1.0;
+  bool adjusted = false;
+};
+SpeedScale sanitize_speed_scale(double value);
 
 class CmdMux {
  public:
@@ -49,6 +58,10 @@ class CmdMux {
   // "" (or "none") selects no primitive; an unknown name selects none and returns false.
   bool set_active(const std::string& name);
   const std::string& active() const { return active_; }
+  // Multiplies the primitive's command (linear and angular) from now on; teleop is never scaled.
+  // `scale` goes through sanitize_speed_scale. 1 until set.
+  void set_speed_scale(double scale) { speed_scale_ = sanitize_speed_scale(scale).scale; }
+  double speed_scale() const { return speed_scale_; }
 
   Selection select(double now_s) const;
   const MuxConfig& config() const { return config_; }
@@ -63,6 +76,7 @@ class CmdMux {
   std::vector<Input> primitives_;  // parallel to config_.primitives
   std::string active_;
   int active_index_ = -1;
+  double speed_scale_ = 1.0;
 };
 
 const char* to_string(Source source);

@@ -1,0 +1,311 @@
+// mission: the hybrid sequencer of thesis Ch. 7 over DDS (a thin shell over
+// exabot_mission_core's MissionSequencer).
+//
+// Subscribes /teach/command (TeachCommand), /mission/goal (std_msgs/String), `odom`
+// (nav_msgs/Odometry: remap to /odom), /landmark_navigator/status, /path_follower/detection,
+// /path_follower/model, /landmark_mapper/status.
+// Publishes /mission/active_primitive (std_msgs/String) and /mission/speed_scale
+// (std_msgs/Float32), both transient-local; /mission/mapper_command and
+// /mission/navigator_command (TeachCommand); /path_follower/seed_model (PathModel,
+// transient-local: a late path follower still gets the seed; empty = clear); /mission/route
+// (MissionRoute, transient-local); /mission/status (MissionStatus) on every change and at
+// status_rate_hz.
+//
+// Map I/O happens here and only here (save_hybrid_map, load): maps::load_map of the mapper's
+// staging directory, the core's merge, maps::save_map (atomic). Every callback runs on the
+// executor strand, so the core is never entered twice at once.
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "exabot/executor/component.hpp"
+#include "exabot/executor/planar_pose.hpp"
+#include "exabot/maps/map_storage.hpp"
+#include "exabot/mission/mission.hpp"
+
+namespace exabot::mission {
+
+namespace {
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+// Timeouts (lost, mapper save, input warnings) are checked this often: fine enough for
+// lost_timeout_s of a second or more, cheap on the strand.
+constexpr double kTickHz = 10.0;
+
+exabot::LogLevel to_log_level(LogLevel level) {
+  switch (level) {
+    case LogLevel::kDebug: return exabot::LogLevel::Debug;
+    case LogLevel::kInfo: return exabot::LogLevel::Info;
+    case LogLevel::kWarn: return exabot::LogLevel::Warn;
+    case LogLevel::kError: return exabot::LogLevel::Error;
+  }
+  return exabot::LogLevel::Info;
+}
+
+std::chrono::nanoseconds period_of(double hz) { return std::chrono::nanoseconds(static_cast<int64_t>(1e9 / hz)); }
+}  // namespace
+
+class Mission : public Component {
+ public:
+  explicit Mission(Context& ctx) : ctx_(ctx) {
+    const MissionConfig config = ctx.declare_table(mission_table());
+    status_rate_hz_ = ctx.declare<double>("status_rate_hz", 2.0,
+        {"Hz", "rate of /mission/status besides every change", 0.1, 100.0});
+    shutdown_after_save_ = ctx.declare<bool>("shutdown_after_save", false,
+        {"", "end the executor after SAVE_MAP: exit code 0 when the map was saved, 1 when not (scripted teaching)"});
+    status_per_odom_ = ctx.declare<bool>("status_per_odom", false,
+        {"", "also publish /mission/status after every /odom, stamped with it, after the actions it caused (lock-step "
+             "experiments wait for it)"});
+    core_ = std::make_unique<MissionSequencer>(config);  // valid: declare_table checked it
+
+    primitive_pub_ = ctx.create_publisher<std_msgs::msg::String>("/mission/active_primitive", QoS::transient_local());
+    speed_pub_ = ctx.create_publisher<std_msgs::msg::Float32>("/mission/speed_scale", QoS::transient_local());
+    route_pub_ = ctx.create_publisher<exabot_msgs::msg::MissionRoute>("/mission/route", QoS::transient_local());
+    status_pub_ = ctx.create_publisher<exabot_msgs::msg::MissionStatus>("/mission/status");
+    mapper_pub_ = ctx.create_publisher<exabot_msgs::msg::TeachCommand>("/mission/mapper_command");
+    navigator_pub_ = ctx.create_publisher<exabot_msgs::msg::TeachCommand>("/mission/navigator_command");
+    seed_pub_ = ctx.create_publisher<exabot_msgs::msg::PathModel>("/path_follower/seed_model", QoS::transient_local());
+
+    command_sub_ = ctx.create_subscription<exabot_msgs::msg::TeachCommand>(
+        "/teach/command", QoS::default_profile(), [this](std::shared_ptr<const exabot_msgs::msg::TeachCommand> m) {
+          const auto kind = command_kind(m->command());
+          if (!kind) {
+            ctx_.logger().warn("unknown TeachCommand " + std::to_string(m->command()) + " on /teach/command: ignored");
+            return;
+          }
+          apply(core_->command(Command{*kind, m->argument(), m->length_m()}, now_s()));
+        });
+    goal_sub_ = ctx.create_subscription<std_msgs::msg::String>(
+        "/mission/goal", QoS::default_profile(),
+        [this](std::shared_ptr<const std_msgs::msg::String> m) { apply(core_->goal(m->data(), now_s())); });
+    odom_sub_ = ctx.create_subscription<nav_msgs::msg::Odometry>(
+        "odom", QoS::default_profile(), [this](std::shared_ptr<const nav_msgs::msg::Odometry> m) { on_odom(*m); });
+    nav_sub_ = ctx.create_subscription<exabot_msgs::msg::LandmarkNavStatus>(
+        "/landmark_navigator/status", QoS::default_profile(),
+        [this](std::shared_ptr<const exabot_msgs::msg::LandmarkNavStatus> m) {
+          apply(core_->navigator_status(
+              NavigatorStatus{m->state(), m->confidence(), m->segment_index(), m->segment_count(), m->distance_m()},
+              now_s()));
+        });
+    detection_sub_ = ctx.create_subscription<exabot_msgs::msg::PathDetection>(
+        "/path_follower/detection", QoS::default_profile(),
+        [this](std::shared_ptr<const exabot_msgs::msg::PathDetection> m) {
+          apply(core_->path_detection(PathDetection{m->found(), m->confidence(), m->status()}, now_s()));
+        });
+    model_sub_ = ctx.create_subscription<exabot_msgs::msg::PathModel>(
+        "/path_follower/model", QoS::default_profile(),
+        [this](std::shared_ptr<const exabot_msgs::msg::PathModel> m) { on_model(*m); });
+    mapper_sub_ = ctx.create_subscription<exabot_msgs::msg::LandmarkTeachStatus>(
+        "/landmark_mapper/status", QoS::default_profile(),
+        [this](std::shared_ptr<const exabot_msgs::msg::LandmarkTeachStatus> m) {
+          apply(core_->mapper_status(
+              MapperStatus{m->event(), m->learning(), m->segments(), m->frames_processed(), m->saved_path()}, now_s()));
+        });
+    tick_timer_ = ctx.create_timer(period_of(kTickHz), [this] { apply(core_->tick(now_s())); });
+    status_timer_ = ctx.create_timer(period_of(status_rate_hz_), [this] { publish_status(); });
+  }
+
+  void start() override {
+    apply(core_->start(now_s()));
+    if (core_->config().autostart == Autostart::kReplay && core_->state() == State::kFailed) {
+      throw ComponentError("component '" + ctx_.name() + "': parameter 'autostart'", core_->status().message);
+    }
+    EXABOT_INFO(ctx_.logger(), "mission " << to_string(core_->state()) << "; map_path '" << core_->config().map_path
+                                          << "'");
+  }
+
+  void stop() override {
+    // Nothing may keep driving once the sequencer is gone.
+    publish_primitive(Primitive::kNone);
+  }
+
+ private:
+  double now_s() const { return ctx_.now().seconds(); }
+
+  void on_odom(const nav_msgs::msg::Odometry& m) {
+    const double x = m.pose().pose().position().x(), y = m.pose().pose().position().y();
+    if (have_pose_) odometer_m_ += std::hypot(x - last_x_, y - last_y_);
+    have_pose_ = true;
+    last_x_ = x;
+    last_y_ = y;
+    apply(core_->odometry(Odometry{odometer_m_, yaw_of(m.pose().pose().orientation()), x, y}, now_s()));
+    if (status_per_odom_) publish_status(core_->status(), m.header().stamp());
+  }
+
+  void on_model(const exabot_msgs::msg::PathModel& m) {
+    const std::size_t n = m.weight().size();
+    if (m.mean_hsv().size() != 3 * n || m.cov_hsv().size() != 9 * n) {
+      ctx_.logger().throttled(exabot::LogLevel::Warn, "model_sizes", std::chrono::seconds(5),
+                              "PathModel with " + std::to_string(n) + " weights, " + std::to_string(m.mean_hsv().size()) +
+                                  " means and " + std::to_string(m.cov_hsv().size()) + " covariances: ignored");
+      return;
+    }
+    PathModel model(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      model[i].weight = m.weight()[i];
+      for (std::size_t k = 0; k < 3; ++k) model[i].mean_hsv[k] = m.mean_hsv()[3 * i + k];
+      for (std::size_t k = 0; k < 9; ++k) model[i].cov_hsv[k] = m.cov_hsv()[9 * i + k];
+    }
+    apply(core_->path_model(model, now_s()));
+  }
+
+  // Carries out the core's actions in order, then publishes the status if it changed.
+  void apply(Actions actions) {
+    for (Action& a : actions) {
+      std::visit(Overloaded{
+                     [this](const SetPrimitive& p) { publish_primitive(p.primitive); },
+                     [this](const SetSpeedScale& s) {
+                       std_msgs::msg::Float32 msg;
+                       msg.data(static_cast<float>(s.scale));
+                       speed_pub_->publish(std::move(msg));
+                     },
+                     [this](const MapperCommand& c) { publish_command(*mapper_pub_, c.kind, c.argument, {}, 0.0); },
+                     [this](const NavigatorCommand& c) {
+                       if (c.kind == NavigatorCommand::Kind::kStop) {
+                         publish_command(*navigator_pub_, CommandKind::kStop, "", {}, 0.0);
+                       } else {
+                         publish_command(*navigator_pub_, CommandKind::kStartReplay, c.map_dir, c.edge_ids,
+                                         c.azimuth_offset_rad);
+                       }
+                     },
+                     [this](const SeedModel& s) { publish_seed(s.model); },
+                     [this](const PlannedRoute& r) { publish_route(r); },
+                     [this](const LogLine& l) { ctx_.logger().log(to_log_level(l.level), l.text); },
+                     [this](const SaveHybridMap& s) { save_hybrid_map(s); },
+                     [this](const LoadMap& l) { load(l.dir); },
+                 },
+                 a);
+    }
+    const Status s = core_->status();
+    if (!published_ || status_changed(last_status_, s)) publish_status(s);
+  }
+
+  // The one place of file I/O for saving: the mapper's staging map in, the hybrid map out.
+  void save_hybrid_map(const SaveHybridMap& s) {
+    std::optional<maps::TopologicalMap> map;
+    std::string error;
+    try {
+      std::optional<maps::TopologicalMap> staging;
+      if (!s.staging_dir.empty()) staging = maps::load_map(s.staging_dir);
+      map = core_->build_hybrid_map(staging ? &*staging : nullptr);
+      maps::save_map(*map, s.dir);
+    } catch (const std::exception& e) {  // MapStorageError (files), MissionError / MapError (content)
+      error = e.what();
+    }
+    const bool saved = error.empty();
+    apply(saved ? core_->map_saved(s.dir, std::move(*map), now_s()) : core_->map_save_failed(s.dir, error, now_s()));
+    if (shutdown_after_save_) {
+      ctx_.request_shutdown(saved ? "map saved to " + s.dir : "the map was not saved", saved ? 0 : 1);
+    }
+  }
+
+  void load(const std::string& dir) {
+    std::optional<maps::TopologicalMap> map;
+    try {
+      map = maps::load_map(dir);
+    } catch (const std::exception& e) {
+      apply(core_->map_load_failed(dir, e.what(), now_s()));
+      return;
+    }
+    apply(core_->map_loaded(dir, std::move(*map), now_s()));
+  }
+
+  void publish_primitive(Primitive p) {
+    std_msgs::msg::String msg;
+    msg.data(to_string(p));
+    primitive_pub_->publish(std::move(msg));
+  }
+
+  void publish_command(Publisher<exabot_msgs::msg::TeachCommand>& pub, CommandKind kind, const std::string& argument,
+                       const std::vector<maps::EdgeId>& edge_ids, double azimuth_offset_rad) {
+    exabot_msgs::msg::TeachCommand c;
+    c.header().stamp(ctx_.now().to_msg());
+    c.command(static_cast<uint8_t>(kind));
+    c.argument(argument);
+    c.edge_ids().assign(edge_ids.begin(), edge_ids.end());
+    c.azimuth_offset_rad(static_cast<float>(azimuth_offset_rad));
+    pub.publish(std::move(c));
+  }
+
+  void publish_seed(const PathModel& model) {
+    exabot_msgs::msg::PathModel m;
+    m.header().stamp(ctx_.now().to_msg());
+    for (const maps::PathGaussian& g : model) {
+      m.weight().push_back(static_cast<float>(g.weight));
+      for (double v : g.mean_hsv) m.mean_hsv().push_back(static_cast<float>(v));
+      for (double v : g.cov_hsv) m.cov_hsv().push_back(static_cast<float>(v));
+    }
+    seed_pub_->publish(std::move(m));
+  }
+
+  void publish_route(const PlannedRoute& r) {
+    exabot_msgs::msg::MissionRoute m;
+    m.header().stamp(ctx_.now().to_msg());
+    m.goal(r.goal);
+    m.edge_ids().assign(r.edge_ids.begin(), r.edge_ids.end());
+    m.places(r.places);
+    for (Primitive p : r.primitives) m.primitives().push_back(to_string(p));
+    m.length_m(static_cast<float>(r.length_m));
+    m.replans(r.replans);
+    route_pub_->publish(std::move(m));
+  }
+
+  void publish_status() { publish_status(core_->status()); }
+
+  // `stamp`: of the input the status answers (status_per_odom); otherwise now.
+  void publish_status(const Status& s, const std::optional<builtin_interfaces::msg::Time>& stamp = std::nullopt) {
+    exabot_msgs::msg::MissionStatus m;
+    m.header().stamp(stamp ? *stamp : ctx_.now().to_msg());
+    m.state(to_string(s.state));
+    m.active_primitive(to_string(s.primitive));
+    m.edge_index(s.edge_index);
+    m.edge_count(s.edge_count);
+    m.edge_id(s.edge_id);
+    m.from_place(s.from_place);
+    m.to_place(s.to_place);
+    m.edge_distance_m(static_cast<float>(s.edge_distance_m));
+    m.edge_length_m(static_cast<float>(s.edge_length_m));
+    m.distance_left_m(static_cast<float>(s.distance_left_m));
+    m.confidence(static_cast<float>(s.confidence));
+    m.loop(s.loop);
+    m.replans(s.replans);
+    m.goal(s.goal);
+    m.message(s.message);
+    status_pub_->publish(std::move(m));
+    last_status_ = s;
+    published_ = true;
+  }
+
+  Context& ctx_;
+  std::unique_ptr<MissionSequencer> core_;
+  double status_rate_hz_ = 2.0;
+  bool shutdown_after_save_ = false;
+  bool status_per_odom_ = false;
+  Publisher<std_msgs::msg::String>::SharedPtr primitive_pub_;
+  Publisher<std_msgs::msg::Float32>::SharedPtr speed_pub_;
+  Publisher<exabot_msgs::msg::MissionRoute>::SharedPtr route_pub_;
+  Publisher<exabot_msgs::msg::MissionStatus>::SharedPtr status_pub_;
+  Publisher<exabot_msgs::msg::TeachCommand>::SharedPtr mapper_pub_, navigator_pub_;
+  Publisher<exabot_msgs::msg::PathModel>::SharedPtr seed_pub_;
+  Subscription<exabot_msgs::msg::TeachCommand>::SharedPtr command_sub_;
+  Subscription<std_msgs::msg::String>::SharedPtr goal_sub_;
+  Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
+  Subscription<exabot_msgs::msg::LandmarkNavStatus>::SharedPtr nav_sub_;
+  Subscription<exabot_msgs::msg::PathDetection>::SharedPtr detection_sub_;
+  Subscription<exabot_msgs::msg::PathModel>::SharedPtr model_sub_;
+  Subscription<exabot_msgs::msg::LandmarkTeachStatus>::SharedPtr mapper_sub_;
+  Timer::SharedPtr tick_timer_, status_timer_;
+  bool have_pose_ = false;
+  double last_x_ = 0.0, last_y_ = 0.0, odometer_m_ = 0.0;
+  Status last_status_;
+  bool published_ = false;
+};
+
+}  // namespace exabot::mission
+
+EXABOT_REGISTER_COMPONENT(exabot::mission::Mission)
