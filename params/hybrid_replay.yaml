@@ -1,5 +1,5 @@
 # Driving a hybrid topological map on the real ExaBot (thesis Ch. 7; components/mission/README.md):
-# the camera, robot_io over UDP, the path follower and the landmark navigator as the two motion
+# the path follower and the landmark navigator as the two motion
 # primitives behind cmd_mux (teleop wins; /mission/speed_scale slows the primitive when it is
 # unsure), and the mission sequencer. The mission waits: START_REPLAY on /teach/command (teleop
 # word start_replay) replays the map's chain from place "start" (a loop map mission.loops times),
@@ -9,35 +9,13 @@
 # Start where teaching started, facing the same way (the map frame). The navigator hears only the
 # mission (its /teach/command is remapped to /mission/navigator_command) and starts idle.
 # Features: params/profiles/thesis.yaml, as params/hybrid_teach.yaml taught them.
+# The robot side (camera and robot_io) runs in another executor: params/exabot_robot_udp.yaml on the
+# real ExaBot, params/sim_park.yaml in the simulator (README, "Hybrid navigation").
 name: hybrid_replay
 profiles: [thesis]
 threads: 3
 transport: camera
 components:
-  - name: image_source
-    plugin: {library: exabot_image_source_component, class: exabot::image_source::ImageSource}
-    parameters:
-      path: "0"
-      rate_hz: 10.0
-      width: 320
-      height: 240
-      encoding: rgb8
-    remappings:
-      image_raw: /camera/image_raw
-  - name: robot_io
-    plugin: {library: exabot_robot_io_component, class: exabot::robot_io::RobotIo}
-    parameters:
-      link: udp
-      robot_address: 192.168.0.50
-      robot_port: 7654
-      local_port: 0
-      track_width_m: 0.18
-      max_speed_m_s: 0.5
-      max_accel_m_s2: 1.0
-      dead_band_pulses: 6
-      cmd_timeout_ms: 250.0
-      telemetry_timeout_ms: 500.0
-      command_rate_hz: 20.0
   - name: path_follower
     plugin: {library: exabot_path_follower_component, class: exabot::path_follower::PathFollower}
     parameters:
@@ -52,6 +30,11 @@ components:
       map_path: ""            # the mission names the map in each START_REPLAY
       autostart: false
       frame_deadline_ms: 100.0
+      # Do not wait for the /odom sample after the frame: with telemetry at 10 Hz the wait made the
+      # frame-to-datagram latency p99 46-54 ms (> one 30 Hz frame period); with 0 it is 24.5 ms and
+      # every frame is processed (exabot_bench_graph, tools/bench_graph/README.md). The cost: odometry
+      # up to one telemetry period old (~2 cm at 0.2 m/s).
+      odom_wait_ms: 0
       forward_speed_mps: 0.2
       steering_gain_radps_per_px: 0.03   # the closed-loop experiments' gain (params/replay.yaml)
       max_angular_speed_radps: 0.6

@@ -1,6 +1,5 @@
 # Teaching a hybrid topological map on the real ExaBot (thesis Ch. 7; components/mission/README.md,
-# "Teaching"): the camera, robot_io over UDP to the PC104 (as params/exabot_udp.yaml), the keyboard
-# of this terminal (teleop), the path follower, the landmark mapper and the mission sequencer.
+# "Teaching"): the keyboard of this terminal (teleop), the path follower, the landmark mapper and the mission sequencer.
 # The mission starts teaching at once at place "start" (the map frame is the heading there); per
 # stretch the operator either drives a landmark segment turn-move style (w .. s: START/END_SEGMENT,
 # taught by the landmark_mapper) or lets the path follower drive a path (p .. o: START/END_PATH_EDGE,
@@ -11,35 +10,13 @@
 # The landmark_mapper hears only the mission (its /teach/command is remapped to
 # /mission/mapper_command); cmd_mux lets teleop win over the path follower and scales nothing here.
 # Features: params/profiles/thesis.yaml (STAR/BRIEF 1000), the same for params/hybrid_replay.yaml.
+# The robot side (camera and robot_io) runs in another executor: params/exabot_robot_udp.yaml on the
+# real ExaBot, params/sim_park.yaml in the simulator (README, "Hybrid navigation").
 name: hybrid_teach
 profiles: [thesis]
 threads: 3
 transport: camera
 components:
-  - name: image_source
-    plugin: {library: exabot_image_source_component, class: exabot::image_source::ImageSource}
-    parameters:
-      path: "0"          # the first camera (a device index; or /dev/video0, or a folder of images)
-      rate_hz: 10.0
-      width: 320         # the thesis' 320 x 240 for both primitives (path following at >= 4 Hz, Ch. 4)
-      height: 240
-      encoding: rgb8
-    remappings:
-      image_raw: /camera/image_raw
-  - name: robot_io
-    plugin: {library: exabot_robot_io_component, class: exabot::robot_io::RobotIo}
-    parameters:
-      link: udp
-      robot_address: 192.168.0.50
-      robot_port: 7654
-      local_port: 0
-      track_width_m: 0.18
-      max_speed_m_s: 0.5
-      max_accel_m_s2: 1.0
-      dead_band_pulses: 6
-      cmd_timeout_ms: 250.0
-      telemetry_timeout_ms: 500.0
-      command_rate_hz: 20.0
   - name: teleop
     plugin: {library: exabot_teleop_component, class: exabot::teleop::Teleop}
     parameters:

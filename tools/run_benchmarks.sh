@@ -28,5 +28,26 @@ run exabot_bench_replay
 run exabot_bench_sim_render
 run exabot_bench_transport
 run exabot_bench_bag
+# exabot_bench_graph (tools/bench_graph/README.md): camera frame stamp -> the UDP datagram robot_io
+# sends for it, the whole graph in one process, 300 frames at 30 Hz, robot_io ticking at 100 Hz.
+# Shared 2-core VM, load 1.7-2.9, 18 Dec 2026: path_follower p50 9.7-10.4 / p99 14.8-18.3 ms (goal
+# p99 < 33.3 ms: met); landmark_navigator p50 27.7-30.4 / p99 46-54 ms, 1 frame in 3 processed (not
+# met: each frame waits for the next 10 Hz /odom); with odom_wait_ms=0 p50 12.6 / p99 24.5 ms.
+bench_graph() {
+  local tag="$1"; shift
+  local bin="$build/bin/exabot_bench_graph"
+  if [ ! -x "$bin" ]; then
+    echo "skip exabot_bench_graph $tag (not built)" >&2
+    return
+  fi
+  echo "== exabot_bench_graph $*" >&2
+  if ! "$bin" "$@" --json "$out/exabot_bench_graph_$tag.json"; then
+    echo "FAILED: exabot_bench_graph $tag" >&2
+    status=1
+  fi
+}
+bench_graph path_follower --primitive path_follower
+bench_graph landmark_navigator --primitive landmark_navigator
+bench_graph landmark_navigator_no_odom_wait --primitive landmark_navigator --set landmark_navigator.odom_wait_ms=0
 echo "results in $out" >&2
 exit $status

@@ -9,7 +9,8 @@ function(exabot_cli_add_tool_test)
   foreach(t IN ITEMS exabot_topic exabot_bag exabot_bag_test_pub exabot_bench_bag exabot_sim_render
                      exabot_bench_sim_render exabot_sim_crop_texture exabot_bench_transport exabot_sim_robot
                      exabot_path_eval exabot_bench_path exabot_experiment exabot_replay_eval
-                     exabot_bench_replay exabot_feature_eval exabot_train_grief exabot_bench_features)
+                     exabot_bench_replay exabot_feature_eval exabot_train_grief exabot_bench_features
+                     exabot_map exabot_bench_graph)
     if(TARGET ${t})
       list(APPEND _tools ${t})
     endif()

@@ -70,6 +70,8 @@ const std::map<std::string, BadNumber>& bad_numbers() {
       {"exabot_feature_eval", {{"--dataset", "d", "--features", "many"}, "--features"}},
       {"exabot_train_grief", {{"--dataset", "d", "--out", "o", "--generations", "lots"}, "--generations"}},
       {"exabot_bench_features", {{"--passes", "three"}, "--passes"}},
+      {"exabot_map", {{"add-path", "d", "a", "b", "--length-m", "far"}, "--length-m"}},
+      {"exabot_bench_graph", {{"--frames", "many"}, "--frames"}},
   };
   return m;
 }
