@@ -1,8 +1,11 @@
 // path_follower: segmentation-based path following (thesis Ch. 4) as a component. Subscribes
 // camera images, runs the middleware-free PathDetector on the newest frame, publishes the
-// velocity command, the detection and (only while someone subscribes) the Fig. 4.5 overlay.
+// velocity command, the detection, the learned appearance model and (only while someone
+// subscribes) the Fig. 4.5 overlay. A seed model on ~/seed_model starts a path entrance
+// (issue 13): frames are classified against it until the robot is on the path.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -10,6 +13,7 @@
 #include "exabot/executor/planar_pose.hpp"
 #include "exabot/image_conversion/image_conversion.hpp"
 #include "exabot/path_follower/path_detector.hpp"
+#include "path_model_message.hpp"
 
 namespace exabot::path_follower {
 
@@ -47,6 +51,10 @@ class PathFollower : public Component {
     detector_ = std::make_unique<PathDetector>(config_);
     cmd_pub_ = ctx.create_publisher<geometry_msgs::msg::Twist>("cmd_vel");
     detection_pub_ = ctx.create_publisher<exabot_msgs::msg::PathDetection>("~/detection");
+    model_pub_ = ctx.create_publisher<exabot_msgs::msg::PathModel>("~/model");
+    seed_sub_ = ctx.create_subscription<exabot_msgs::msg::PathModel>(
+        "~/seed_model", QoS::default_profile(),
+        [this](std::shared_ptr<const exabot_msgs::msg::PathModel> m) { on_seed(*m); });
     debug_pub_ = ctx.create_publisher<sensor_msgs::msg::Image>("~/debug_image", QoS::camera());
     image_sub_ = ctx.create_subscription<sensor_msgs::msg::Image>(
         "image_raw", QoS::camera(), [this](std::shared_ptr<const sensor_msgs::msg::Image> m) { on_image(*m); });
@@ -62,6 +70,25 @@ class PathFollower : public Component {
              std::to_string(shell_.min_width_px) + "x16";
     }
     return image_conversion::to_mat(m, image_conversion::Target::Bgr, bgr_);
+  }
+
+  // Non-empty: start (or restart) a path entrance with this seed; empty: end it. A bad model is
+  // ignored with one warning per reason; the detector keeps its state.
+  void on_seed(const exabot_msgs::msg::PathModel& m) {
+    std::vector<HsvGaussian> model;
+    const std::string problem = from_message(m, model);
+    if (!problem.empty()) {
+      ctx_.logger().once(LogLevel::Warn, "seed:" + problem,
+                         "seed model on " + seed_sub_->topic() + " ignored: " + problem);
+      return;
+    }
+    if (model.empty()) {
+      if (detector_->seeded()) ctx_.logger().info("seed cleared: learning the path model in the ROI");
+      detector_->clear_seed();
+      return;
+    }
+    detector_->seed(std::move(model));
+    ctx_.logger().info("path entrance: seed model of " + std::to_string(m.weight().size()) + " elements");
   }
 
   void on_image(const sensor_msgs::msg::Image& m) {
@@ -82,7 +109,11 @@ class PathFollower : public Component {
     }
     detector_->process(bgr_, result_);
     det.found(result_.found);
-    det.status(result_.found ? "ok" : std::string("no_path") + (result_.message.empty() ? "" : ": " + result_.message));
+    // "entrance": found while classifying against the seed (found and confidence keep their
+    // meaning; confidence is then the share of the bottom band's rows the region reaches).
+    const char* found_status = result_.seeded ? "entrance" : "ok";
+    det.status(result_.found ? std::string(found_status)
+                             : std::string("no_path") + (result_.message.empty() ? "" : ": " + result_.message));
     det.horizon_row(result_.horizon_row);
     for (const auto& p : result_.contour) {
       det.contour_x().push_back(p.x);
@@ -106,8 +137,14 @@ class PathFollower : public Component {
       det.step_names().push_back(kStepNames[i]);
       det.step_ms().push_back(static_cast<float>(result_.timings_ms[i]));
     }
+    if (result_.entrance_ended) ctx_.logger().info("path entrance done: on the path, seed cleared");
     cmd_pub_->publish(cmd);
     detection_pub_->publish(std::move(det));
+    // The model learned in the ROI; none while seeded (nothing is learned then).
+    if (result_.found && !result_.seeded) {
+      const std::vector<HsvGaussian> model = detector_->model();
+      if (!model.empty()) model_pub_->publish(to_message(model, m.header()));
+    }
     if (debug_pub_->subscription_count() > 0) publish_debug(m);
   }
 
@@ -128,6 +165,8 @@ class PathFollower : public Component {
   bool was_lost_ = false;
   Publisher<geometry_msgs::msg::Twist>::SharedPtr cmd_pub_;
   Publisher<exabot_msgs::msg::PathDetection>::SharedPtr detection_pub_;
+  Publisher<exabot_msgs::msg::PathModel>::SharedPtr model_pub_;
+  Subscription<exabot_msgs::msg::PathModel>::SharedPtr seed_sub_;
   Publisher<sensor_msgs::msg::Image>::SharedPtr debug_pub_;
   Subscription<sensor_msgs::msg::Image>::SharedPtr image_sub_;
 };

@@ -64,7 +64,8 @@ TEST(PathFollowerTable, GivenTheTable_ThenEveryFieldOnceWithADescription) {
       "model.classify_min_variance", "model.group_threshold", "model.classify_threshold",
       "model.saturation_weighted_hue", "contour.opening_diameter_fraction", "contour.fill_holes",
       "contour.require_roi_contact", "contour.min_area_fraction", "control.alpha", "control.beta",
-      "control.row_step_px"};
+      "control.row_step_px", "entrance.bottom_band_fraction", "entrance.min_area_fraction",
+      "entrance.confirm_roi_fraction", "entrance.confirm_frames"};
   std::vector<std::string> keys;
   for (const auto& e : path_follower_table().entries()) {
     keys.push_back(e.key);

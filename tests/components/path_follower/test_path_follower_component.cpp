@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <thread>
 
 #include <opencv2/imgproc.hpp>
 
@@ -11,6 +15,8 @@
 #include "../../support/dds_probe.hpp"
 #include "../../support/test_domain.hpp"
 #include "exabot/path_follower/config.hpp"
+#include "path_model_message.hpp"
+#include "sim_frames.hpp"
 #include "synthetic_scene.hpp"
 
 using namespace exabot;
@@ -253,6 +259,220 @@ TEST(PathFollowerParams, GivenAConfigOnlyField_ThenSettableAndOutOfRangeRefusedW
       EXPECT_EQ(e.key(), "horizon.erosion_size_px") << e.what();
     }
   }
+}
+
+// ---- Path entrances (issue 13): ~/model out, ~/seed_model in ------------------------------
+
+}  // namespace
+
+namespace exabot::testing {
+
+// The mission's side of the path model topics: publishes seeds on /path_follower/seed_model and
+// records /path_follower/model. Run in an executor of its own, so the models cross DDS.
+class PathModelProbe : public Component {
+ public:
+  explicit PathModelProbe(Context& ctx)
+      : seed_pub(ctx.create_publisher<exabot_msgs::msg::PathModel>("/path_follower/seed_model")),
+        model_sub_(ctx.create_subscription<exabot_msgs::msg::PathModel>(
+            "/path_follower/model", QoS::default_profile(),
+            [this](std::shared_ptr<const exabot_msgs::msg::PathModel> m) { models.record(std::move(m)); })) {}
+  bool matched() const { return seed_pub->subscription_count() > 0 && model_sub_->publisher_count() > 0; }
+
+  Publisher<exabot_msgs::msg::PathModel>::SharedPtr seed_pub;
+  Recorded<exabot_msgs::msg::PathModel> models;
+
+ private:
+  Subscription<exabot_msgs::msg::PathModel>::SharedPtr model_sub_;
+};
+
+}  // namespace exabot::testing
+
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::testing::PathModelProbe)
+
+namespace {
+
+using exabot::path_follower::test::along_polyline;
+using exabot::path_follower::test::beside;
+
+// A path_follower with the park's V floor (params/experiments/path_recovery.yaml) and the image
+// probe in one executor, the model probe in a second one (its own participant).
+class PathFollowerEntrance : public PathFollowerComponent {
+ protected:
+  void SetUp() override {
+    exabot::testing::claim_domain();
+    ex_ = std::make_unique<Executor>(parse_composition(
+        std::string("components:\n") + "  - name: path_follower\n    plugin: {library: " + EXABOT_PATH_FOLLOWER_LIB +
+            ", class: exabot::path_follower::PathFollower}\n"
+            "    parameters: {model.classify_min_variance: [400.0, 400.0, 12000.0]}\n"
+            "    remappings: {image_raw: /camera/image_raw, cmd_vel: /cmd_vel}\n" + kProbe,
+        "entrance.yaml"));
+    ex_->start();
+    probe_ = &exabot::testing::probe_of(*ex_);
+    mission_ = std::make_unique<Executor>(exabot::testing::one_component(
+        "mission", "builtin", "exabot::testing::PathModelProbe", "{}"));
+    mission_->start();
+    models_ = dynamic_cast<exabot::testing::PathModelProbe*>(mission_->component("mission"));
+    ASSERT_NE(models_, nullptr);
+    for (int i = 0; i < 1000 && !models_->matched(); ++i) std::this_thread::sleep_for(10ms);
+    ASSERT_TRUE(models_->matched()) << "the model topics of the two participants never matched";
+  }
+  void TearDown() override {
+    if (mission_) mission_->shutdown();
+    PathFollowerComponent::TearDown();
+  }
+  cv::Mat frame(const sim::Pose2D& pose) { return park_.render(pose, 0.0, 1).bgr; }
+  sim::Pose2D on_loop(double lateral_m, double yaw_offset_deg) {
+    return beside(along_polyline(park_.region("loop"), 38.0), lateral_m, yaw_offset_deg);
+  }
+  // Sends `bgr` stamped with the next second (1, 2, ...) and waits for its detection.
+  exabot_msgs::msg::PathDetection stamped(const cv::Mat& bgr) {
+    auto m = std::make_shared<sensor_msgs::msg::Image>();
+    m->header().stamp().sec(++stamp_sec_);
+    m->width(static_cast<uint32_t>(bgr.cols));
+    m->height(static_cast<uint32_t>(bgr.rows));
+    m->encoding("bgr8");
+    m->step(static_cast<uint32_t>(bgr.cols * 3));
+    m->data().assign(bgr.data, bgr.data + bgr.total() * 3);
+    auto& detections = probe_->path_detections["/path_follower/detection"];
+    const std::size_t before = detections.size();
+    probe_->image_pub["/camera/image_raw"]->publish(std::shared_ptr<const sensor_msgs::msg::Image>(m));
+    EXPECT_TRUE(detections.wait_for(before + 1, 5000ms));
+    auto last = detections.last();
+    return last ? *last : exabot_msgs::msg::PathDetection{};
+  }
+  // The seed and the frames travel on different topics, so a frame may overtake a seed: send
+  // `bgr` until its detection's status begins with `status` (at most 50 frames).
+  exabot_msgs::msg::PathDetection until_status(const cv::Mat& bgr, const std::string& status) {
+    exabot_msgs::msg::PathDetection det;
+    for (int i = 0; i < 50; ++i) {
+      det = stamped(bgr);
+      if (det.status().rfind(status, 0) == 0) break;
+    }
+    return det;
+  }
+  // True once a ~/model with stamp `sec` arrived (false after 5 s).
+  bool model_for(int sec) {
+    for (int i = 0; i < 500; ++i) {
+      for (const auto& m : models_->models.copy()) {
+        if (m->header().stamp().sec() == sec) return true;
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    return false;
+  }
+
+  exabot::path_follower::test::Park park_;
+  int stamp_sec_ = 0;
+  std::unique_ptr<Executor> mission_;
+  exabot::testing::PathModelProbe* models_ = nullptr;
+};
+
+// GIVEN the robot on the path WHEN a frame is processed THEN ~/model carries the kept
+//       elements (1 weight, 3 means, 9 covariances each) with the frame's stamp;
+// GIVEN that model as the seed and a frame with the ROI on grass (0.5 m outside the edge,
+//       heading 30 deg towards the path on the left) THEN status "entrance", found, a left
+//       turn, and no model published while seeded;
+// GIVEN a meadow frame THEN no path with the seed's reason and a zero command;
+// GIVEN an empty seed (clear) THEN the off-path frame is processed as in the thesis again: "ok",
+//       following the grass (a right turn).
+TEST_F(PathFollowerEntrance, GivenTheLearnedModelAsSeed_ThenThePathIsEnteredAndClearedAgain) {
+  auto det = stamped(frame(on_loop(0.0, 0.0)));
+  ASSERT_TRUE(det.found()) << det.status();
+  EXPECT_EQ(det.status(), "ok");
+  ASSERT_TRUE(model_for(det.header().stamp().sec())) << "no ~/model for a frame with found == true";
+  const auto model = *models_->models.last();
+  const std::size_t n = model.weight().size();
+  ASSERT_GE(n, 1u);
+  EXPECT_EQ(model.mean_hsv().size(), 3 * n);
+  EXPECT_EQ(model.cov_hsv().size(), 9 * n);
+  EXPECT_GT(model.weight()[0], 0.0f);
+
+  const cv::Mat off_path = frame(on_loop(-1.3, 30.0));
+  EXPECT_EQ(stamped(off_path).status(), "ok") << "unseeded, the grass in the ROI is followed";
+  EXPECT_LT(last_cmd().angular().z(), 0.0) << "unseeded: a right turn, away from the path";
+
+  std::set<int> seeded_stamps;
+  models_->seed_pub->publish(model);
+  det = until_status(off_path, "entrance");
+  ASSERT_EQ(det.status(), "entrance");
+  seeded_stamps.insert(det.header().stamp().sec());
+  EXPECT_TRUE(det.found());
+  EXPECT_GT(det.confidence(), 0.0f);
+  EXPECT_GT(det.angular_cmd(), 0.2f) << "the path is on the left";
+  EXPECT_GT(last_cmd().angular().z(), 0.0);
+  EXPECT_GT(last_cmd().linear().x(), 0.0);
+
+  det = stamped(frame({0.0, -14.0, -M_PI / 2}));
+  seeded_stamps.insert(det.header().stamp().sec());
+  EXPECT_FALSE(det.found());
+  EXPECT_EQ(det.status(), "no_path: no path-like region (seed model)");
+  EXPECT_EQ(last_cmd().linear().x(), 0.0);
+  EXPECT_EQ(last_cmd().angular().z(), 0.0);
+
+  models_->seed_pub->publish(exabot_msgs::msg::PathModel{});
+  det = until_status(off_path, "ok");
+  EXPECT_EQ(det.status(), "ok") << "an empty seed ends the entrance";
+  EXPECT_LT(last_cmd().angular().z(), 0.0);
+  // ~/model comes from one writer in order: once the model of this frame is in, every earlier
+  // one is, and none may carry a seeded frame's stamp.
+  ASSERT_TRUE(model_for(det.header().stamp().sec())) << "learning (and ~/model) resumes";
+  for (const auto& m : models_->models.copy()) {
+    EXPECT_EQ(seeded_stamps.count(m->header().stamp().sec()), 0u) << "a ~/model for a seeded frame";
+  }
+}
+
+// GIVEN malformed seeds (sizes that do not match the weights, a NaN mean) WHEN published THEN
+// the component ignores them (it keeps following the grass in the ROI) and a good seed after
+// them still starts the entrance.
+TEST_F(PathFollowerEntrance, GivenMalformedSeeds_ThenIgnoredAndAGoodSeedStillWorks) {
+  const auto det = stamped(frame(on_loop(0.0, 0.0)));
+  ASSERT_TRUE(det.found());
+  ASSERT_TRUE(model_for(det.header().stamp().sec()));
+  const auto good = *models_->models.last();
+  auto sizes = good;
+  sizes.mean_hsv().pop_back();
+  auto nan = good;
+  nan.mean_hsv()[1] = std::numeric_limits<float>::quiet_NaN();
+  models_->seed_pub->publish(sizes);
+  models_->seed_pub->publish(nan);
+  const cv::Mat off_path = frame(on_loop(-1.3, 30.0));
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(stamped(off_path).status(), "ok");
+  models_->seed_pub->publish(good);  // after the bad ones on the same writer: delivered in order
+  EXPECT_EQ(until_status(off_path, "entrance").status(), "entrance");
+}
+
+// GIVEN models as messages WHEN converted THEN a round trip keeps every value (to float
+// precision) and malformed messages are refused with the reason, sizes first.
+TEST(PathModelMessage, GivenModels_ThenRoundTripAndRefusals) {
+  using exabot::path_follower::HsvGaussian;
+  const std::vector<HsvGaussian> model = {{1200.0, {35.5, 70.0, 180.0}, cv::Matx33d(90, 2, 3, 2, 80, 4, 3, 4, 300)},
+                                          {300.0, {20.0, 40.0, 120.0}, cv::Matx33d::eye() * 50.0}};
+  std_msgs::msg::Header header;
+  header.stamp().sec(12);
+  const auto m = exabot::path_follower::to_message(model, header);
+  ASSERT_EQ(m.weight().size(), 2u);
+  ASSERT_EQ(m.mean_hsv().size(), 6u);
+  ASSERT_EQ(m.cov_hsv().size(), 18u);
+  EXPECT_EQ(m.header().stamp().sec(), 12);
+  EXPECT_EQ(m.cov_hsv()[1], 2.0f);  // row-major: (0, 1)
+  EXPECT_EQ(m.cov_hsv()[9 + 8], 50.0f);
+  std::vector<HsvGaussian> back;
+  EXPECT_EQ(exabot::path_follower::from_message(m, back), "");
+  ASSERT_EQ(back.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(back[i].pixel_count, model[i].pixel_count);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(back[i].mean[c], model[i].mean[c], 1e-4);
+    for (int k = 0; k < 9; ++k) EXPECT_NEAR(back[i].cov.val[k], model[i].cov.val[k], 1e-3);
+  }
+  EXPECT_EQ(exabot::path_follower::from_message(exabot_msgs::msg::PathModel{}, back), "");
+  EXPECT_TRUE(back.empty()) << "an empty message is the empty model (clear)";
+  auto short_cov = m;
+  short_cov.cov_hsv().resize(17);
+  EXPECT_EQ(exabot::path_follower::from_message(short_cov, back),
+            "2 weights need 6 mean_hsv and 18 cov_hsv values, got 6 and 17");
+  auto inf = m;
+  inf.cov_hsv()[4] = std::numeric_limits<float>::infinity();
+  EXPECT_EQ(exabot::path_follower::from_message(inf, back), "element 0: covariance not finite");
 }
 
 }  // namespace

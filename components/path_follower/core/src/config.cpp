@@ -120,6 +120,30 @@ const ParamTable<ControlConfig>& control_table() {
   return table;
 }
 
+const ParamTable<EntranceConfig>& entrance_table() {
+  // Defaults measured on rendered park frames (README "Path entrances"), never on the trails.
+  static const auto table =
+      ParamTable<EntranceConfig>()
+          .add("entrance.bottom_band_fraction", [](auto& c) -> auto& { return c.bottom_band_fraction; },
+               ParamInfo("", "seeded: the path region must reach the lowest this fraction of the rows (ours (issue "
+                             "13))")
+                   .above(0.0)
+                   .at_most(1.0))
+          .add("entrance.min_area_fraction", [](auto& c) -> auto& { return c.min_area_fraction; },
+               ParamInfo("", "seeded: less seed-classified area (of the image below the horizon) is no path "
+                             "(ours (issue 13))")
+                   .at_least(0.0)
+                   .below(1.0))
+          .add("entrance.confirm_roi_fraction", [](auto& c) -> auto& { return c.confirm_roi_fraction; },
+               ParamInfo("", "seeded: a region covering this much of the ROI means on the path (ours (issue 13))")
+                   .above(0.0)
+                   .at_most(1.0))
+          .add("entrance.confirm_frames", [](auto& c) -> auto& { return c.confirm_frames; },
+               {"", "seeded: consecutive on-path frames that end the entrance, seed cleared (ours (issue 13))", 1,
+                1000});
+  return table;
+}
+
 const ParamTable<PathFollowerConfig>& path_follower_table() {
   // The sections' keys already carry their prefix, so they are included with none.
   static const auto table = ParamTable<PathFollowerConfig>()
@@ -128,7 +152,8 @@ const ParamTable<PathFollowerConfig>& path_follower_table() {
                                 .include("", segmentation_table(), [](auto& c) -> auto& { return c.segmentation; })
                                 .include("", path_model_table(), [](auto& c) -> auto& { return c.model; })
                                 .include("", contour_table(), [](auto& c) -> auto& { return c.contour; })
-                                .include("", control_table(), [](auto& c) -> auto& { return c.control; });
+                                .include("", control_table(), [](auto& c) -> auto& { return c.control; })
+                                .include("", entrance_table(), [](auto& c) -> auto& { return c.entrance; });
   return table;
 }
 
@@ -138,6 +163,7 @@ void SegmentationConfig::validate() const { segmentation_table().validate(*this)
 void PathModelConfig::validate() const { path_model_table().validate(*this); }
 void ContourConfig::validate() const { contour_table().validate(*this); }
 void ControlConfig::validate() const { control_table().validate(*this); }
+void EntranceConfig::validate() const { entrance_table().validate(*this); }
 void PathFollowerConfig::validate() const { path_follower_table().validate(*this); }
 
 }  // namespace exabot::path_follower

@@ -50,7 +50,8 @@ cv::Mat draw_debug(const cv::Mat& bgr, const PathResult& result) {
   // Positive angular = turn left: the bar grows to the left.
   cv::rectangle(out, cv::Rect(std::min(centre, centre - len), y1, std::abs(len) + 1, bar_h), yellow, cv::FILLED);
   char text[96];
-  std::snprintf(text, sizeof(text), "%s conf %.2f", to_string(result.status), result.confidence);
+  std::snprintf(text, sizeof(text), "%s%s conf %.2f", to_string(result.status), result.seeded ? " (seed)" : "",
+                result.confidence);
   cv::putText(out, text, {x0, y1 + bar_h + static_cast<int>(14 * scale)}, cv::FONT_HERSHEY_SIMPLEX, 0.4 * scale,
               result.found ? white : red, thick);
   return out;

@@ -187,6 +187,22 @@ void classify_segments(const std::vector<HsvGaussian>& segments, const std::vect
   }
 }
 
+void classify_segments_against(const std::vector<HsvGaussian>& segments, const std::vector<HsvGaussian>& models,
+                               const PathModelConfig& config, std::vector<std::uint8_t>& is_path) {
+  const int count = static_cast<int>(segments.size());
+  is_path.assign(count, 0);
+  for (int i = 0; i < count; ++i) {
+    if (segments[i].pixel_count <= 0.0) continue;
+    for (const HsvGaussian& model : models) {
+      if (gaussian_distance(segments[i], model, config.classify_min_variance, config.saturation_weighted_hue) <=
+          config.classify_threshold) {
+        is_path[i] = 1;
+        break;
+      }
+    }
+  }
+}
+
 void paint_mask(const cv::Mat& labels, const std::vector<std::uint8_t>& is_path, cv::Mat& mask) {
   CV_Assert(labels.type() == CV_32SC1);
   mask.create(labels.size(), CV_8UC1);

@@ -107,6 +107,26 @@ struct ControlConfig {
   void validate() const;
 };
 
+// Ours (issue 13): path entrance. While PathDetector holds a seed (the appearance model kept
+// while teaching the path edge), each frame is classified against the seed instead of the
+// mixture learned in the ROI, because at an entrance the ROI may be on grass (the robot arrives
+// from an open area at an angle). Unseeded processing never reads these fields. Defaults
+// measured on rendered park frames (components/path_follower/README.md, "Path entrances").
+struct EntranceConfig {
+  // The path region must reach the lowest this fraction of the image rows (the ground right in
+  // front of the robot, any column): the ROI may not be on the path yet.
+  double bottom_band_fraction = 0.5;
+  // Seed-classified area / image area below the horizon under this: "no path" (nothing
+  // path-like in view, e.g. a meadow), zero command.
+  double min_area_fraction = 0.02;
+  // The entrance ends (seed cleared, the next frame learns from the ROI as in thesis 4.6.2)
+  // when the region covers at least confirm_roi_fraction of the ROI on confirm_frames
+  // consecutive frames, i.e. the robot is on the path.
+  double confirm_roi_fraction = 0.8;
+  int confirm_frames = 3;
+  void validate() const;
+};
+
 struct PathFollowerConfig {
   HorizonConfig horizon;
   BlurConfig blur;
@@ -114,6 +134,7 @@ struct PathFollowerConfig {
   PathModelConfig model;
   ContourConfig contour;
   ControlConfig control;
+  EntranceConfig entrance;
   void validate() const;  // path_follower_table().validate(*this)
 };
 
@@ -125,6 +146,7 @@ const config::ParamTable<SegmentationConfig>& segmentation_table();
 const config::ParamTable<PathModelConfig>& path_model_table();
 const config::ParamTable<ContourConfig>& contour_table();
 const config::ParamTable<ControlConfig>& control_table();
+const config::ParamTable<EntranceConfig>& entrance_table();
 // Every field of PathFollowerConfig, in declaration order, with the cross-field rules.
 const config::ParamTable<PathFollowerConfig>& path_follower_table();
 

@@ -132,6 +132,13 @@ void classify_segments(const std::vector<HsvGaussian>& segments, const std::vect
                        const PathModelScratch& model_scratch, const PathModelConfig& config,
                        std::vector<std::uint8_t>& is_path);
 
+// Ours (issue 13), the entrance classification: eq. 4.3 of every segment against each of
+// `models` (a seed: the kept elements of another frame) under the classification minimums:
+// is_path[i] = 1 when segment i is within classify_threshold of any of them. Unlike
+// classify_segments, no segment is path for lying in the ROI.
+void classify_segments_against(const std::vector<HsvGaussian>& segments, const std::vector<HsvGaussian>& models,
+                               const PathModelConfig& config, std::vector<std::uint8_t>& is_path);
+
 // Paints mask(y, x) = 255 where is_path[labels(y, x)].
 void paint_mask(const cv::Mat& labels, const std::vector<std::uint8_t>& is_path, cv::Mat& mask);
 
