@@ -71,7 +71,7 @@ const std::map<std::string, BadNumber>& bad_numbers() {
       {"exabot_train_grief", {{"--dataset", "d", "--out", "o", "--generations", "lots"}, "--generations"}},
       {"exabot_bench_features", {{"--passes", "three"}, "--passes"}},
       {"exabot_map", {{"add-path", "d", "a", "b", "--length-m", "far"}, "--length-m"}},
-      {"exabot_bench_graph", {{"--frames", "many"}, "--frames"}},
+      {"exabot_bench_graph", {{"--primitive", "path_follower", "--frames", "many"}, "--frames"}},
   };
   return m;
 }
@@ -125,6 +125,8 @@ TEST(ToolExitStatus, GivenAnUnknownFlagThenEveryToolExitsTwoNamingIt) {
     // the unknown flag: a missing required flag is reported first.
     std::vector<std::string> args = bad_numbers().at(tool).args;
     args.resize(args.size() - 2);
+    // exabot_map's only number is its required --length-m: keep it, with a good value.
+    if (tool == "exabot_map") args.insert(args.end(), {"--length-m", "1"});
     args.push_back("--no-such-flag");
     const ToolRun r = run_tool(tool, args);
     EXPECT_EQ(r.status, 2) << tool << ": " << r.err;
