@@ -11,3 +11,15 @@ target_link_libraries(test_walkthrough PRIVATE util)
 add_dependencies(test_walkthrough exabot_executor exabot_simulator_component exabot_robot_io_component
   exabot_teleop_component exabot_cmd_mux_component exabot_landmark_mapper_component exabot_landmark_navigator_component)
 set_tests_properties(test_walkthrough PROPERTIES RESOURCE_LOCK exabot_sim_park_port)
+# test_hybrid_walkthrough: the top README's "Hybrid navigation: teach and replay a mixed route",
+# command for command (hybrid_teach.yaml keys p o n a w s m through a pseudo-terminal, then
+# hybrid_replay.yaml with mission.autostart=replay; realtime simulator: about 60 s). The same
+# fixed UDP port as test_walkthrough: the same lock.
+exabot_add_gtest(test_hybrid_walkthrough SOURCES test_hybrid_walkthrough.cpp LIBS exabot_runtime TIMEOUT 240 LABELS walkthrough)
+target_compile_definitions(test_hybrid_walkthrough PRIVATE EXABOT_EXECUTOR="$<TARGET_FILE:exabot_executor>"
+  EXABOT_MAP_TOOL="$<TARGET_FILE:exabot_map>")
+target_link_libraries(test_hybrid_walkthrough PRIVATE util)
+add_dependencies(test_hybrid_walkthrough exabot_executor exabot_map exabot_simulator_component exabot_robot_io_component
+  exabot_teleop_component exabot_cmd_mux_component exabot_landmark_mapper_component exabot_landmark_navigator_component
+  exabot_path_follower_component exabot_mission_component)
+set_tests_properties(test_hybrid_walkthrough PROPERTIES RESOURCE_LOCK exabot_sim_park_port)
