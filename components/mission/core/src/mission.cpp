@@ -620,13 +620,13 @@ void MissionSequencer::check_teach_inputs(double now_s) {
       camera_warning_ = true;
       message_ = mapper_ ? "no camera frame processed by the landmark_mapper for " + fmt(now_s - mapper_frames_s_, 1) +
                                " s (frames_processed stays " + std::to_string(mapper_->frames_processed) + ")"
-                         : "no status from the landmark_mapper for " + fmt(now_s - mapper_frames_s_, 1) +
-                               " s: is it running?";
+                         : "no camera frame reached the landmark_mapper for " + fmt(now_s - mapper_frames_s_, 1) +
+                               " s (it has sent no status: no frames on its image topic, or it is not running)";
       log(LogLevel::kWarn, message_);
     }
   } else if (camera_warning_) {
     camera_warning_ = false;
-    if (message_.rfind("no camera", 0) == 0 || message_.rfind("no status from", 0) == 0) message_.clear();
+    if (message_.rfind("no camera", 0) == 0) message_.clear();
   }
 }
 
