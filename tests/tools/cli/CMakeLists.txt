@@ -10,7 +10,7 @@ function(exabot_cli_add_tool_test)
                      exabot_bench_sim_render exabot_sim_crop_texture exabot_bench_transport exabot_sim_robot
                      exabot_path_eval exabot_bench_path exabot_experiment exabot_replay_eval
                      exabot_bench_replay exabot_feature_eval exabot_train_grief exabot_bench_features
-                     exabot_map exabot_bench_graph)
+                     exabot_map exabot_bench_graph exabot_mission)
     if(TARGET ${t})
       list(APPEND _tools ${t})
     endif()

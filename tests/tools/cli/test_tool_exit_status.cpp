@@ -72,6 +72,7 @@ const std::map<std::string, BadNumber>& bad_numbers() {
       {"exabot_bench_features", {{"--passes", "three"}, "--passes"}},
       {"exabot_map", {{"add-path", "d", "a", "b", "--length-m", "far"}, "--length-m"}},
       {"exabot_bench_graph", {{"--primitive", "path_follower", "--frames", "many"}, "--frames"}},
+      {"exabot_mission", {{"status", "--wait-s", "soon"}, "--wait-s"}},
   };
   return m;
 }
