@@ -358,6 +358,8 @@ Time Context::now() const { return node_.runtime().clock().now(); }
 const Clock& Context::clock() const { return node_.runtime().clock(); }
 const Logger& Context::logger() const { return node_.logger; }
 std::string Context::resolve_topic(const std::string& topic) const { return node_.resolve(topic); }
+void Context::report_failure(const std::string& reason) { node_.runtime().report_failure(node_.name + ": " + reason); }
+
 void Context::request_shutdown(const std::string& reason, int exit_code) {
   node_.runtime().request_shutdown(node_.name + ": " + reason, exit_code);
 }

@@ -132,6 +132,8 @@ void Executor::request_shutdown(const std::string& reason, int exit_code) {
   if (runtime_) runtime_->request_shutdown(reason, exit_code);
 }
 
+bool Executor::failed() const { return failed_ || (runtime_ && runtime_->failed()); }
+
 void Executor::shutdown() {
   if (shut_down_ || !runtime_) return;
   shut_down_ = true;
@@ -150,6 +152,7 @@ void Executor::shutdown() {
     runtime_->close_entities(*(*it)->node);
   }
   loaded_.clear();
+  failed_ = runtime_->failed();
   runtime_.reset();
 }
 

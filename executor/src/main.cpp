@@ -175,7 +175,8 @@ int main(int argc, char** argv) {
     executor.start();
     int code = executor.spin();
     executor.shutdown();
-    return code;
+    // A failure reported while stopping (e.g. a save at shutdown) still fails the run.
+    return code == 0 && executor.failed() ? 1 : code;
   } catch (const std::exception& e) {
     std::cerr << "exabot_executor: " << e.what() << "\n";
     return 1;

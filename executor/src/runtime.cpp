@@ -276,7 +276,12 @@ void Runtime::request_shutdown(const std::string& reason, int exit_code) {
 int Runtime::wait_for_shutdown() {
   std::unique_lock<std::mutex> lock(shutdown_mutex_);
   shutdown_cv_.wait(lock, [this] { return shutdown_.load(); });
-  return exit_code_;
+  return failed_ && exit_code_ == 0 ? 1 : exit_code_;
+}
+
+void Runtime::report_failure(const std::string& reason) {
+  failed_ = true;
+  Logger("executor").error("run failed: " + reason);
 }
 
 void Runtime::close_entities(ComponentNode& node) {

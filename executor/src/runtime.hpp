@@ -220,6 +220,14 @@ class Runtime {
   void announce_graph(const std::vector<ComponentNode*>& nodes);
 
   void request_shutdown(const std::string& reason, int exit_code);
+
+  // A component's run has failed (e.g. its output was not saved): logged as an error; the exit
+
+  // status of wait_for_shutdown() / the executor becomes 1 however it ends (Ctrl-C included).
+
+  void report_failure(const std::string& reason);
+
+  bool failed() const { return failed_.load(); }
   // Blocks until request_shutdown or a signal; returns the exit code.
   int wait_for_shutdown();
   bool shutdown_requested() const { return shutdown_.load(); }
@@ -243,6 +251,7 @@ class Runtime {
   std::condition_variable shutdown_cv_;
   std::atomic<bool> shutdown_{false};
   int exit_code_ = 0;
+  std::atomic<bool> failed_{false};  // report_failure(): the exit status is 1 however the run ends
 };
 
 // data_sharing: allow Fast DDS data sharing (only for a bounded frame type; see TopicEntry).

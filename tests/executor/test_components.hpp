@@ -86,6 +86,17 @@ class FailingStart : public Component {
 };
 
 // Counts timer ticks on the context clock (simulated time tests).
+// Reports a failed job (Context::report_failure) in stop(): the executor's exit status is 1 although
+// the run ended normally (as the mission does when its last SAVE_MAP failed).
+class FailingStop : public Component {
+ public:
+  explicit FailingStop(Context& ctx) : ctx_(ctx) {}
+  void stop() override { ctx_.report_failure("the map was not saved"); }
+
+ private:
+  Context& ctx_;
+};
+
 class Ticker : public Component {
  public:
   explicit Ticker(Context& ctx);

@@ -57,6 +57,23 @@ TEST(Runtime, GivenTalkerAndListenerInOneExecutor_ThenListenerGetsThePublishedBu
   EXPECT_TRUE(talker == nullptr || true);
 }
 
+TEST(Runtime, GivenAFailureReportedInStop_ThenTheRunHasFailedAfterAClean0Shutdown) {
+  exabot::testing::claim_domain();
+  Executor ex(parse_composition("components:\n" + component_yaml("talker", "Talker"), "t.yaml"));
+  ex.start();
+  ex.request_shutdown("test");
+  EXPECT_EQ(ex.spin(), 0);
+  ex.shutdown();
+  EXPECT_FALSE(ex.failed()) << "nothing reported";
+
+  Executor failing(parse_composition("components:\n" + component_yaml("saver", "FailingStop"), "t.yaml"));
+  failing.start();
+  failing.request_shutdown("test");
+  EXPECT_EQ(failing.spin(), 0) << "the failure comes in stop(), after spin";
+  failing.shutdown();
+  EXPECT_TRUE(failing.failed()) << "kept after shutdown() released the runtime";
+}
+
 TEST(Runtime, GivenShutdown_ThenComponentsAreStoppedInReverseOrder) {
   exabot::testing::claim_domain();
   std::string yaml = "components:\n" + component_yaml("talker", "Talker") + component_yaml("listener", "Listener");

@@ -122,6 +122,7 @@ class Mission : public Component {
   void stop() override {
     // Nothing may keep driving once the sequencer is gone.
     publish_primitive(Primitive::kNone);
+    if (!core_->save_failure().empty()) ctx_.report_failure("the last SAVE_MAP failed: " + core_->save_failure());
   }
 
  private:

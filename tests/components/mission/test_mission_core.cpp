@@ -588,8 +588,11 @@ TEST(Mission, GivenAPathOnlyTeach_WhenSaved_ThenTheMapIsWrittenWithoutTheMapper)
   EXPECT_TRUE(contains(error_text(r.last), "cannot save the hybrid map to '/maps/hybrid': map.yaml.tmp: permission"))
       << error_text(r.last);
   EXPECT_EQ(r.state(), State::kTeaching) << "the operator can save again";
+  EXPECT_TRUE(contains(r.m.save_failure(), "permission denied")) << "the shell fails the run with it at stop";
   r.command(K::kSaveMap, "/maps/second");
   EXPECT_TRUE(last_of<SaveHybridMap>(r.last));
+  r.last = r.m.map_saved("/maps/second", r.m.build_hybrid_map(nullptr), r.t);
+  EXPECT_EQ(r.m.save_failure(), "") << "the last save succeeded";
 }
 
 TEST(Mission, GivenAnOpenStretch_WhenSaveMap_ThenItEndsFirst) {
@@ -621,6 +624,7 @@ TEST(Mission, GivenTheMapperFailsOrIsSilent_WhenSaving_ThenErrorAndNoMap) {
         << error_text(r.last);
     EXPECT_FALSE(last_of<SaveHybridMap>(r.last));
     EXPECT_FALSE(r.m.map());
+    EXPECT_TRUE(contains(r.m.save_failure(), "could not save its segments"));
   }
   {
     Rig r;

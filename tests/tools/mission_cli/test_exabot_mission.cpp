@@ -47,8 +47,11 @@ fs::path write_map() {
   const auto start = map.add_node("start");
   const auto mid = map.add_node("mid");
   const auto far = map.add_node("far");
-  map.add_edge(start, mid, maps::PathFollowingEdge{2.0});
-  map.add_edge(mid, far, maps::PathFollowingEdge{3.0});
+  maps::PathFollowingEdge two_m, three_m;
+  two_m.length_m = 2.0;
+  three_m.length_m = 3.0;
+  map.add_edge(start, mid, two_m);
+  map.add_edge(mid, far, three_m);
   maps::save_map(map, dir);
   return dir;
 }

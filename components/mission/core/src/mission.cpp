@@ -35,6 +35,11 @@ Actions MissionSequencer::take() {
 
 void MissionSequencer::log(LogLevel level, const std::string& text) { out_.push_back(LogLine{level, text}); }
 
+void MissionSequencer::save_failed(const std::string& what, const std::string& reason) {
+  save_failure_ = reason;
+  reject(what, reason);
+}
+
 void MissionSequencer::reject(const std::string& what, const std::string& reason) {
   message_ = what + ": " + reason;
   log(LogLevel::kError, message_);
@@ -301,7 +306,7 @@ Actions MissionSequencer::mapper_status(const MapperStatus& s, double now_s) {
     } else if (s.event == "save_failed") {
       const std::string staging = pending_save_->staging_dir;
       pending_save_.reset();
-      reject("SAVE_MAP", "the landmark_mapper could not save its segments to " + quoted(staging) +
+      save_failed("SAVE_MAP", "the landmark_mapper could not save its segments to " + quoted(staging) +
                              " (see its log): map not saved");
     }
   }
@@ -313,7 +318,7 @@ Actions MissionSequencer::tick(double now_s) {
       now_s >= pending_save_->deadline_s) {
     const std::string staging = pending_save_->staging_dir;
     pending_save_.reset();
-    reject("SAVE_MAP", "the landmark_mapper did not report saving to " + quoted(staging) + " within " +
+    save_failed("SAVE_MAP", "the landmark_mapper did not report saving to " + quoted(staging) + " within " +
                            fmt(config_.mapper_save_timeout_s, 1) + " s (is it running, with /teach/command remapped "
                            "to /mission/mapper_command?): map not saved");
   }
@@ -369,6 +374,7 @@ maps::TopologicalMap MissionSequencer::build_hybrid_map(const maps::TopologicalM
 Actions MissionSequencer::map_saved(const std::string& dir, maps::TopologicalMap map, double now_s) {
   (void)now_s;
   pending_save_.reset();
+  save_failure_.clear();
   std::size_t landmark = 0;
   for (const maps::Edge& e : map.edges()) landmark += primitive_of(e) == Primitive::kLandmarkNavigator ? 1 : 0;
   map_ = std::move(map);
@@ -389,7 +395,7 @@ Actions MissionSequencer::map_saved(const std::string& dir, maps::TopologicalMap
 Actions MissionSequencer::map_save_failed(const std::string& dir, const std::string& reason, double now_s) {
   (void)now_s;
   pending_save_.reset();
-  reject("SAVE_MAP", "cannot save the hybrid map to " + quoted(dir) + ": " + reason);
+  save_failed("SAVE_MAP", "cannot save the hybrid map to " + quoted(dir) + ": " + reason);
   return take();
 }
 
@@ -570,18 +576,18 @@ bool MissionSequencer::end_path_edge(double now_s) {
 
 void MissionSequencer::save_map(const std::string& argument, double now_s) {
   if (pending_save_) {
-    reject("SAVE_MAP", "a save to " + quoted(pending_save_->dir) + " is in progress");
+    save_failed("SAVE_MAP", "a save to " + quoted(pending_save_->dir) + " is in progress");
     return;
   }
   if (stretch_ == Stretch::kSegment) end_segment(now_s);
   if (stretch_ == Stretch::kPath) end_path_edge(now_s);
   if (draft_->edges().empty()) {
-    reject("SAVE_MAP", "nothing taught yet (no edge from " + quoted(draft_->node(draft_->current()).name) + ")");
+    save_failed("SAVE_MAP", "nothing taught yet (no edge from " + quoted(draft_->node(draft_->current()).name) + ")");
     return;
   }
   const std::string dir = argument.empty() ? config_.map_path : argument;
   if (dir.empty()) {
-    reject("SAVE_MAP", "no argument and parameter map_path is empty: map not saved");
+    save_failed("SAVE_MAP", "no argument and parameter map_path is empty: map not saved");
     return;
   }
   if (draft_->landmark_count() == 0) {
@@ -591,7 +597,7 @@ void MissionSequencer::save_map(const std::string& argument, double now_s) {
   }
   const std::string staging = config_.staging_for(dir);
   if (staging == dir) {
-    reject("SAVE_MAP", "staging_dir " + quoted(staging) + " is the map directory itself: map not saved");
+    save_failed("SAVE_MAP", "staging_dir " + quoted(staging) + " is the map directory itself: map not saved");
     return;
   }
   pending_save_ = PendingSave{dir, staging, now_s + config_.mapper_save_timeout_s, false};

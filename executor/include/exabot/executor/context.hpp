@@ -193,6 +193,10 @@ class Context {
 
   // Asks the executor to shut down (e.g. a scripted experiment has finished). Non-blocking.
   void request_shutdown(const std::string& reason, int exit_code = 0);
+  // The component's job has failed (e.g. the map it was asked to save was not written): logged
+  // as an error, and the executor exits with status 1 however the run ends (also on Ctrl-C, or
+  // when the failure is reported from stop()). Non-blocking; the run goes on.
+  void report_failure(const std::string& reason);
 
  private:
   std::shared_ptr<detail::PublisherImpl> make_publisher(const std::string& topic, const QoS& qos,

@@ -143,6 +143,8 @@ class Executor {
   // Stops callbacks, calls stop() in reverse load order, destroys components. Idempotent.
   void shutdown();
   void request_shutdown(const std::string& reason, int exit_code = 0);
+  // True once a component called Context::report_failure (also from stop(): valid after shutdown()).
+  bool failed() const;
 
   const CompositionSpec& spec() const { return spec_; }
   // Declared parameters per component, in load order (valid after load()).
@@ -160,6 +162,7 @@ class Executor {
   std::vector<std::unique_ptr<Loaded>> loaded_;
   bool started_ = false;
   bool shut_down_ = false;
+  bool failed_ = false;  // runtime_->failed() kept when shutdown() releases the runtime
 };
 
 }  // namespace exabot

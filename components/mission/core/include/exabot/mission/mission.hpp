@@ -66,6 +66,10 @@ class MissionSequencer {
   std::optional<maps::NodeId> current_place() const { return current_; }
   double azimuth_offset_rad() const { return azimuth_offset_rad_; }
 
+  // Why the last SAVE_MAP failed ("" when it succeeded or none was asked): the shell fails the
+  // executor's run with it at stop (a save that fails is a non-zero exit).
+  const std::string& save_failure() const { return save_failure_; }
+
  private:
   enum class Mode { kIdle, kTeaching, kDriving, kDone, kFailed, kStopped, kLost };
   enum class Stretch { kNone, kSegment, kPath };
@@ -82,6 +86,7 @@ class MissionSequencer {
 
   Actions take();
   void log(LogLevel level, const std::string& text);
+  void save_failed(const std::string& what, const std::string& reason);  // reject + save_failure_
   void reject(const std::string& what, const std::string& reason);  // a bad command: error + message
   void set_primitive(Primitive p);
   void set_speed(double scale);
@@ -178,6 +183,7 @@ class MissionSequencer {
   std::optional<double> below_since_s_;
   bool slowed_ = false;
   double drive_odom_warned_s_ = -1e300;
+  std::string save_failure_;
 };
 
 }  // namespace exabot::mission
