@@ -1,9 +1,14 @@
 #!/usr/bin/env bash
-# `make demo`: the park world (params/worlds/park.yaml), robot_io over UDP to the simulated
-# ExaBot inside the simulator component, a scripted teach of a 13 m route from the path spur into
-# the plaza (3 segments, STAR/BRIEF landmarks, distances from /odom) and its replay started 0.3 m
-# to the right, in lock-step simulated time. Prints the end errors and writes the trajectories
-# (CSV) and the plot to $build/demo/plot.svg. Usage: tools/demo.sh [BUILD_DIR]
+# `make demo`: the hybrid navigation of thesis Ch. 7 in simulation (tools/experiment/README.md,
+# scenario hybrid_demo): the world params/worlds/hybrid_loop.yaml, robot_io over UDP to the
+# simulated ExaBot inside the simulator component, the mission, cmd_mux, path_follower and
+# landmark_mapper/landmark_navigator, in lock-step simulated time. A scripted operator teaches
+# 22 m from the middle of a gravel path into a plaza (one path edge: the path follower drives and
+# its odometric length is kept; two landmark edges: STAR/BRIEF landmarks, distances from /odom);
+# the mission replays the map started 0.3 m to the right, then goes to the named place plaza_se.
+# Prints the errors and writes the trajectories (CSV), the result (JSON) and the plot (SVG:
+# the route, the primitive that drove each stretch, the errors) to $build/demo.
+# Usage: tools/demo.sh [BUILD_DIR]
 set -euo pipefail
 build="${1:-build}"
 cd "$(dirname "$0")/.."
@@ -15,17 +20,24 @@ fi
 out="$build/demo"
 mkdir -p "$out"
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-42}"
-echo "demo: teaching and replaying a route in the simulated park (10-30 s)..." >&2
-"$tool" --scenario park_demo --json "$out/result.json" --out "$out" > /dev/null
+echo "demo: teaching a hybrid route, replaying it and going to a named place (20-40 s)..." >&2
+# The components' logs go to $out/demo.log; its end is shown when the run fails.
+if ! "$tool" --scenario hybrid_demo --json "$out/result.json" --out "$out" > /dev/null 2> "$out/demo.log"; then
+  tail -20 "$out/demo.log" >&2
+  echo "demo: failed (log: $out/demo.log)" >&2
+  exit 1
+fi
 python3 - "$out/result.json" <<'PY' 2>/dev/null || cat "$out/result.json"
 import json, sys
 r = json.load(open(sys.argv[1]))
 e = r["odometry_errors"]
-print(f"route {r['route_length_m']:.1f} m in the park, odometry errors: right wheel x{e['right_wheel_scale']}, "
+m = r["hybrid_map"]
+print(f"route {r['route_length_m']:.1f} m in hybrid_loop.yaml, odometry errors: right wheel x{e['right_wheel_scale']}, "
       f"track x{e['track_width_scale']}, slip {e['slip_stddev_per_pid_period']}")
-t = r["phases"]["teach"]["result"]
-print(f"teach: {t['segments']} segments, {t['landmarks']} landmarks, odometer {t['odometer_m']:.2f} m")
-print(f"replay from 0.3 m right: end error {r['end_error_m'][0]:.3f} m ({r['end_error_percent']:.2f} % of the route)")
+print(f"teach: {m['path_edges']} path edge ({m['path_length_m']:.2f} m by odometry), {m['segments']} landmark edges "
+      f"({m['landmarks']} landmarks), {m['nodes']} places, map {m['map_bytes'] / 1e6:.2f} MB")
+print(f"replay from 0.3 m right: {r['replay_end_state']}, end error {r['replay_end_error_m']:.3f} m")
+print(f"go to {r['goal']}: {'arrived' if r['goal_arrived'] else 'not arrived'}, error {r['goal_end_error_m']:.3f} m")
 print(f"wall time {r['wall_s']:.1f} s")
 PY
-echo "demo: trajectories and plot in $out (plot.svg, *_true.csv, *_odom.csv)"
+echo "demo: result $out/result.json, plot $out/plot.svg (trajectories: $out/*_true.csv, *_odom.csv, *_mission.csv; log: $out/demo.log)"

@@ -45,7 +45,8 @@ const char* kDescription =
     "Runs one of the thesis' closed-loop experiments in simulation: simulator (lock-step simulated\n"
     "time, rendered camera, simulated ExaBot firmware answering on loopback UDP), robot_io over UDP,\n"
     "the components under test (teach: a scripted driver and landmark_mapper; replay:\n"
-    "landmark_navigator; path_recovery: path_follower) and a scoring operator, as written in the\n"
+    "landmark_navigator; path_recovery: path_follower; hybrid scenarios: the mission, cmd_mux,\n"
+    "path_follower and landmark_mapper/landmark_navigator) and a scoring operator, as written in the\n"
     "compositions of params/experiments/. Distances used by the navigators come from /odom.\n"
     "The defaults of the overrides (--fps, --speed, --steering-gain, --path-*, --duration-s) are the\n"
     "compositions' values.";
@@ -74,7 +75,7 @@ CLI::Option* add_flags(cli::App& app, Options& o) {
                "keep the outputs here: trajectories (CSV: taught, replayed (odometry), true), plot.svg, the taught "
                "map (default: a temporary folder, removed afterwards)")
       ->type_name("DIR");
-  cli::add_number(r, "--loops", o.loops, "N", "square_convergence: replay loops, 1..100 (default 3)")
+  cli::add_number(r, "--loops", o.loops, "N", "square_convergence, hybrid_loop: replay loops, 1..100 (default 3)")
       ->check(cli::in_range(1, 100));
   cli::add_number(r, "--side", o.side_m, "M", "square_convergence: square side, 1..20 m (default 5)")
       ->check(cli::in_range(1.0, 20.0));
@@ -84,6 +85,13 @@ CLI::Option* add_flags(cli::App& app, Options& o) {
       ->check(cli::in_range(0.2, 1.0));
   cli::add_duration_flag(r, o.duration_s, "path_recovery: simulated seconds, 2..3600 (path_recovery.yaml: 40)")
       ->check(cli::in_range(2.0, 3600.0));
+  r.add_option("--goal", o.goal, "route: the place to go to (default plaza_ne; the map's places: start, plaza_sw, "
+                                 "plaza_se, plaza_ne, plaza_nw, hall_door)")
+      ->type_name("NAME");
+  r.add_flag("--skip-landmark-only", o.skip_landmark_only,
+             "hybrid_loop: do not teach the loop as a pure landmark route (landmark_only_map_bytes null)");
+  cli::add_choice(r, "--lost-on", o.lost_on, "KIND", "lost: the camera goes dark in the middle of a landmark edge "
+                  "(default) or of a path edge", {"landmark", "path"});
   add_override(r, "--fps", o.fps, "F", "camera frames per simulated second, 1..60 (robot.yaml: 10)", 1, 60);
   add_override(r, "--speed", o.speed_mps, "MPS",
                "forward speed of teach and replay, path_follower's maximum, 0.05..1 m/s (0.3)", 0.05, 1.0);
@@ -99,9 +107,11 @@ CLI::Option* add_flags(cli::App& app, Options& o) {
                "800, tuned on camvid_val, loses the shaded path)",
                1, 1e6);
   cli::add_number(r, "--max-error", o.max_error_m, "M",
-                  "exit 1 unless the scenario's main error is below M, 0.001..1000 m (ctest bound): square: last "
-                  "loop_end_error_m; long_route: worst end_error_m; path_recovery: largest |lateral error| after "
-                  "first coming within 0.25 m of the centreline (never recovering fails)")
+                  "exit 1 unless the scenario's main error is below M, 0.001..1000 m (ctest bound): square, "
+                  "hybrid_loop: last loop_end_error_m; long_route: worst end_error_m; path_recovery: largest "
+                  "|lateral error| after first coming within 0.25 m of the centreline (never recovering fails); "
+                  "route: end_error_m (not arriving, or arriving without a replan, fails); path_entrance: max_offset_m (never on the path fails); "
+                  "lost: distance_driven_lost_m (not stopping fails); hybrid_demo: the larger end error")
       ->check(cli::in_range(0.001, 1000.0));
   r.add_flag("--no-odometry-errors", [&o](std::int64_t) { o.odometry_errors = false; },
              "ideal wheels (default: robot.yaml's right wheel 1.5% larger, track 1% wider, slip)");
@@ -185,7 +195,7 @@ std::pair<cli::OrderedJson, bool> run_scenario(const Options& o, const fs::path&
   scenario(o.scenario).run(o, dir, report);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   const cli::OrderedJson json = run_json(o, report, wall_s, keep ? &dir : nullptr);
-  if (keep) write_file_atomic(dir / "plot.svg", svg_plot("exabot_experiment " + o.scenario, report.series, report.reference));
+  if (keep) write_file_atomic(dir / "plot.svg", svg_plot("exabot_experiment " + o.scenario, report.series, report.reference, report.markers));
   cli::write_json(o.json, json);
   const bool pass = passes(o, report);
   if (!pass) {

@@ -16,6 +16,9 @@ struct Options {
   double side_m = 5.0;   // square_convergence: square side
   double route_scale = 1.0;  // long_route: scale of the 32 m route
   double duration_s = 0.0;   // path_recovery: simulated s; 0 = path_recovery.yaml's
+  std::string goal;          // route: the goal place ("" = the scenario's)
+  bool skip_landmark_only = false;  // hybrid_loop: no landmark-only teach (landmark_only_map_bytes null)
+  std::string lost_on = "landmark";  // lost: the camera fault on a landmark edge or a path edge
   std::optional<double> fps, speed_mps, steering_gain_radps_per_px, path_max_angular_radps, path_v_floor;
   double max_error_m = 0.0;  // > 0: exit 1 unless the scenario's checked error is below it
   bool odometry_errors = true;

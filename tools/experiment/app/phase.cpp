@@ -30,7 +30,8 @@ void apply_overrides(const Options& o, CompositionSpec& spec) {
   if (o.speed_mps) {
     if (has_component(spec, "landmark_navigator")) set(spec, "landmark_navigator", "forward_speed_mps", number(*o.speed_mps));
     if (has_component(spec, "path_follower")) set(spec, "path_follower", "max_linear_m_s", number(*o.speed_mps));
-    if (class_of(spec, "operator") == "exabot::experiment::TeachOperator") {
+    if (class_of(spec, "operator") == "exabot::experiment::TeachOperator" ||
+        class_of(spec, "operator") == "exabot::experiment::HybridTeachOperator") {
       set(spec, "operator", "forward_speed_mps", number(*o.speed_mps));
     }
   }

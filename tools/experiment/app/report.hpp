@@ -20,6 +20,7 @@ struct Report {
   double checked_error_m = 0.0;  // the scenario's main error, checked by --max-error
   std::vector<PlotSeries> series;
   std::vector<Point2> reference;
+  std::vector<PlotMarker> markers;
   // As the scenario's controller composition has them (head of the JSON).
   cli::OrderedJson odometry_errors;
   double fps = 0.0, forward_speed_mps = 0.0;

@@ -8,6 +8,7 @@
 #include "exabot/sim/world.hpp"
 #include "exabot/teach_replay/navigator.hpp"
 #include "exabot/teach_replay/teacher.hpp"
+#include "hybrid_scenarios.hpp"
 #include "phase.hpp"
 
 namespace fs = std::filesystem;
@@ -301,9 +302,34 @@ const std::vector<Scenario>& scenarios() {
        "end_error_m and end_error_percent.",
        route(kLongRoute)},
       {"park_demo",
-       "`make demo`: teach a 13 m route of 3 segments from the park's path spur into the plaza, replay it from "
-       "0.3 m to the right; JSON end_error_m.",
+       "teach a 13 m route of 3 segments from the park's path spur into the plaza, replay it from 0.3 m to the "
+       "right; JSON end_error_m (the landmark-only demo; `make demo` runs hybrid_demo).",
        route(kParkDemo)},
+      {"hybrid_loop",
+       "thesis 7.4: the 68 m indoor/outdoor loop of hybrid_loop.yaml (path A, plaza legs, path B, hall legs) taught "
+       "once, replayed --loops times in a row from 0.6 m to the right; JSON loop_end_error_m (thesis 0.12, 0.075, "
+       "0.03 m; goal each at or below), map_bytes (the hybrid map) and landmark_only_map_bytes (the same loop taught "
+       "as a pure landmark route; --skip-landmark-only: null).",
+       run_hybrid_loop},
+      {"route",
+       "a hybrid map of 6 places (path A, the plaza's edge and a diagonal shortcut across it, path B), then go from "
+       "start to --goal (plaza_ne); the shortcut plaza_sw -> plaza_ne is blocked (camera dark while the mission "
+       "drives it), so the mission must mark it and plan again; JSON arrived, replans, end_error_m, route_m.",
+       run_route_replan},
+      {"path_entrance",
+       "the first 12 m of path A taught; the mission replays them started 0.5 m aside and 30 deg off, path_follower seeded with the taught "
+       "edge's appearance; JSON found_path_after_s (first within 0.25 m of the centreline), max_offset_m (largest "
+       "|lateral| after that, on the edge).",
+       run_path_entrance},
+      {"lost",
+       "path A and two plaza legs taught; replayed, the camera goes dark in the middle of the 8 m plaza leg (--lost-on "
+       "path: of path A); the robot must slow and stop, never drive on blind; JSON stopped_after_s, "
+       "distance_driven_lost_m (true distance from the fault to the stop).",
+       run_lost},
+      {"hybrid_demo",
+       "`make demo`: teach 22 m from the middle of path A into the plaza (path edge + 2 landmark legs), replay it from "
+       "0.3 m to the right, then go to the named place plaza_se; JSON the errors; plot.svg coloured by primitive.",
+       run_hybrid_demo},
   };
   return table;
 }

@@ -36,117 +36,9 @@
 #include "exabot/experiment/scenario_core.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/sim/world.hpp"
+#include "operator_base.hpp"
 
 namespace exabot::experiment {
-
-namespace {
-
-namespace TC = exabot_msgs::msg::TeachCommand_Constants;
-
-double yaw_of(double qz, double qw) { return 2.0 * std::atan2(qz, qw); }
-
-std::string json_array(const std::vector<double>& v) {
-  std::ostringstream s;
-  s << std::setprecision(6) << '[';
-  for (std::size_t i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
-  s << ']';
-  return s.str();
-}
-
-// Shared plumbing: true and odometric trajectories, the result file, the time limit.
-class OperatorBase : public Component {
- public:
-  explicit OperatorBase(Context& ctx) : ctx_(ctx) {
-    result_path_ = ctx.declare<std::string>("result_path", "", ParamInfo("", "JSON written at the end (atomic)").names(PathRole::kOutput));
-    truth_csv_ = ctx.declare<std::string>("truth_csv", "", ParamInfo("", "true trajectory CSV written at the end").names(PathRole::kOutput));
-    odom_csv_ = ctx.declare<std::string>("odom_csv", "", ParamInfo("", "odometric trajectory CSV written at the end").names(PathRole::kOutput));
-    max_sim_time_s_ = ctx.declare<double>("max_sim_time_s", 600.0, {"s", "give up (exit code 2) after this", 1, 1e6});
-    odom_sub_ = ctx.create_subscription<nav_msgs::msg::Odometry>(
-        "odom", QoS::default_profile(), [this](std::shared_ptr<const nav_msgs::msg::Odometry> m) { on_odom(*m); });
-    truth_sub_ = ctx.create_subscription<geometry_msgs::msg::PoseStamped>(
-        "sim/ground_truth", QoS::default_profile(),
-        [this](std::shared_ptr<const geometry_msgs::msg::PoseStamped> m) { on_truth(*m); });
-  }
-
- protected:
-  // The true pose of a camera frame (the simulator publishes it just before the frame).
-  virtual void on_frame_truth(double time_s) = 0;
-  virtual void on_odom_sample() {}
-
-  // Writes CSVs and the result, then asks the executor to stop.
-  void finish(const std::string& fields, int exit_code, const std::string& reason) {
-    if (finished_) return;
-    finished_ = true;
-    try {
-      if (!truth_csv_.empty()) write_trajectory_csv(truth_csv_, truth_);
-      if (!odom_csv_.empty()) write_trajectory_csv(odom_csv_, odom_);
-      if (!result_path_.empty()) {
-        std::ostringstream s;
-        s << std::setprecision(9) << "{\"exit_code\": " << exit_code << ", \"reason\": \"" << reason << "\""
-          << ", \"sim_time_s\": " << last_time_s_ << (fields.empty() ? "" : ", ") << fields << "}\n";
-        write_file_atomic(result_path_, s.str());
-      }
-    } catch (const ExperimentError& e) {
-      ctx_.logger().error(e.what());
-      exit_code = 4;
-    }
-    ctx_.request_shutdown(reason, exit_code);
-  }
-
-  // The latest true pose at or before `time_s` (the true pose of that frame).
-  const TrajectorySample& truth_at(double time_s) const {
-    for (auto it = truth_.rbegin(); it != truth_.rend(); ++it) {
-      if (it->time_s <= time_s + 1e-9) return *it;
-    }
-    return truth_.front();
-  }
-
-  Context& ctx_;
-  bool finished_ = false;
-  // Trajectories are recorded until this is cleared (the end of the run as scripted, so that
-  // what follows it while files are written does not depend on the wall clock).
-  bool recording_ = true;
-  bool have_truth_ = false, have_odom_ = false;
-  TrajectorySample truth_now_, odom_now_;
-  std::int64_t truth_stamp_ns_ = 0;  // stamp of truth_now_ (= its camera frame's)
-  double odometer_m_ = 0.0;  // path length integrated from /odom positions
-  double last_time_s_ = 0.0;
-  std::vector<TrajectorySample> truth_, odom_;
-
- private:
-  void on_odom(const nav_msgs::msg::Odometry& m) {
-    const auto& p = m.pose().pose();
-    TrajectorySample s{Time::from_msg(m.header().stamp()).seconds(), p.position().x(), p.position().y(),
-                       yaw_of(p.orientation().z(), p.orientation().w())};
-    if (have_odom_) odometer_m_ += std::hypot(s.x_m - odom_now_.x_m, s.y_m - odom_now_.y_m);
-    odom_now_ = s;
-    have_odom_ = true;
-    if (recording_) odom_.push_back(s);
-    if (!finished_) on_odom_sample();
-  }
-  void on_truth(const geometry_msgs::msg::PoseStamped& m) {
-    const auto& p = m.pose();
-    truth_now_ = TrajectorySample{Time::from_msg(m.header().stamp()).seconds(), p.position().x(), p.position().y(),
-                                  yaw_of(p.orientation().z(), p.orientation().w())};
-    truth_stamp_ns_ = Time::from_msg(m.header().stamp()).ns;
-    have_truth_ = true;
-    if (recording_) truth_.push_back(truth_now_);
-    if (finished_) return;
-    last_time_s_ = truth_now_.time_s;
-    if (last_time_s_ > max_sim_time_s_) {
-      finish("", 2, "time limit of " + std::to_string(max_sim_time_s_) + " s simulated reached");
-      return;
-    }
-    on_frame_truth(last_time_s_);
-  }
-
-  std::string result_path_, truth_csv_, odom_csv_;
-  double max_sim_time_s_ = 600;
-  Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
-  Subscription<geometry_msgs::msg::PoseStamped>::SharedPtr truth_sub_;
-};
-
-}  // namespace
 
 class TeachOperator : public OperatorBase {
  public:
@@ -257,7 +149,8 @@ class TeachOperator : public OperatorBase {
   void on_status(const exabot_msgs::msg::LandmarkTeachStatus& s) {
     if (finished_) return;
     const std::string& event = s.event();
-    const bool frame_event = event == "idle" || event == "frame" || event == "before_segment";
+    const bool frame_event =
+        event == "idle" || event == "frame" || event == "before_segment" || event == "keyframe_skipped";
     if (event == "frame") ++frames_learned_;
     if (awaiting_ == Awaiting::kFrame && frame_event && Time::from_msg(s.header().stamp()).ns == frame_stamp_ns_) {
       if (!send_command(step_.action)) complete_frame();

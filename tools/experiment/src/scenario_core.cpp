@@ -189,7 +189,7 @@ std::vector<TrajectorySample> read_trajectory_csv(const std::filesystem::path& p
 }
 
 std::string svg_plot(const std::string& title, const std::vector<PlotSeries>& series,
-                     const std::vector<Point2>& reference) {
+                     const std::vector<Point2>& reference, const std::vector<PlotMarker>& markers) {
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   auto grow = [&](double x, double y) {
     x0 = std::min(x0, x);
@@ -200,12 +200,22 @@ std::string svg_plot(const std::string& title, const std::vector<PlotSeries>& se
   for (const auto& s : series)
     for (const auto& p : s.samples) grow(p.x_m, p.y_m);
   for (const auto& p : reference) grow(p.x_m, p.y_m);
+  for (const auto& m : markers) grow(m.at.x_m, m.at.y_m);
   if (x0 > x1) x0 = y0 = 0, x1 = y1 = 1;
   const double margin = 0.05 * std::max(x1 - x0, y1 - y0) + 0.2;
   x0 -= margin, y0 -= margin, x1 += margin, y1 += margin;
   const double size_px = 640, pad = 50;
   const double scale = size_px / std::max(x1 - x0, y1 - y0);
-  const double w = (x1 - x0) * scale + 2 * pad, h = (y1 - y0) * scale + 2 * pad + 20.0 * series.size();
+  // One legend row per distinct (name, colour, dash); unnamed series have none.
+  std::vector<const PlotSeries*> legend;
+  for (const auto& ser : series) {
+    if (ser.name.empty()) continue;
+    const bool seen = std::any_of(legend.begin(), legend.end(), [&](const PlotSeries* l) {
+      return l->name == ser.name && l->colour == ser.colour && l->dashed == ser.dashed;
+    });
+    if (!seen) legend.push_back(&ser);
+  }
+  const double w = (x1 - x0) * scale + 2 * pad, h = (y1 - y0) * scale + 2 * pad + 20.0 * legend.size();
   auto X = [&](double x) { return pad + (x - x0) * scale; };
   auto Y = [&](double y) { return pad + (y1 - y) * scale; };  // y up
   std::ostringstream s;
@@ -228,13 +238,28 @@ std::string svg_plot(const std::string& title, const std::vector<PlotSeries>& se
     for (const auto& p : reference) s << X(p.x_m) << ',' << Y(p.y_m) << ' ';
     s << "\"/>\n";
   }
-  int row = 0;
   for (const auto& ser : series) {
     s << "<polyline fill=\"none\" stroke=\"" << ser.colour << "\" stroke-width=\"1.5\""
       << (ser.dashed ? " stroke-dasharray=\"6,4\"" : "") << " points=\"";
     std::size_t step = std::max<std::size_t>(1, ser.samples.size() / 4000);
     for (std::size_t i = 0; i < ser.samples.size(); i += step) s << X(ser.samples[i].x_m) << ',' << Y(ser.samples[i].y_m) << ' ';
     s << "\"/>\n";
+  }
+  for (std::size_t i = 0; i < markers.size(); ++i) {
+    const PlotMarker& m = markers[i];
+    // Labels of markers at the same place (e.g. every loop's end) are stacked, not overprinted.
+    int same = 0;
+    for (std::size_t k = 0; k < i; ++k) {
+      if (std::abs(X(markers[k].at.x_m) - X(m.at.x_m)) < 2 && std::abs(Y(markers[k].at.y_m) - Y(m.at.y_m)) < 2) ++same;
+    }
+    s << "<circle cx=\"" << X(m.at.x_m) << "\" cy=\"" << Y(m.at.y_m) << "\" r=\"4\" fill=\"none\" stroke=\"" << m.colour
+      << "\" stroke-width=\"1.5\"/>\n";
+    s << "<text x=\"" << X(m.at.x_m) + 6 << "\" y=\"" << Y(m.at.y_m) - 6 - 13.0 * same << "\" font-size=\"11\" fill=\""
+      << m.colour << "\">" << m.label << "</text>\n";
+  }
+  int row = 0;
+  for (const PlotSeries* l : legend) {
+    const PlotSeries& ser = *l;
     const double ly = Y(y0) + 36 + 20.0 * row++;
     s << "<line x1=\"" << pad << "\" y1=\"" << ly - 4 << "\" x2=\"" << pad + 30 << "\" y2=\"" << ly - 4 << "\" stroke=\""
       << ser.colour << "\" stroke-width=\"2\"" << (ser.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/>\n";

@@ -88,13 +88,19 @@ void write_trajectory_csv(const std::filesystem::path& path, const std::vector<T
 std::vector<TrajectorySample> read_trajectory_csv(const std::filesystem::path& path);  // throws ExperimentError
 
 struct PlotSeries {
-  std::string name;
+  std::string name;    // legend entry; several series with the same name and colour share one, "" none
   std::string colour;  // SVG colour, e.g. "#1f77b4"
   std::vector<TrajectorySample> samples;
   bool dashed = false;
 };
-// An x-y plot of trajectories (equal axes, metres, grid, legend) as an SVG document.
+// A labelled point (e.g. a loop end and its error).
+struct PlotMarker {
+  Point2 at;
+  std::string label;
+  std::string colour = "#000000";
+};
+// An x-y plot of trajectories (equal axes, metres, grid, legend, markers) as an SVG document.
 std::string svg_plot(const std::string& title, const std::vector<PlotSeries>& series,
-                     const std::vector<Point2>& reference = {});
+                     const std::vector<Point2>& reference = {}, const std::vector<PlotMarker>& markers = {});
 
 }  // namespace exabot::experiment
