@@ -55,7 +55,7 @@ bool is_numeric(const ParamValue& v) {
 // description (the keys path_eval's --set table and the shell's declarations had, together).
 TEST(PathFollowerTable, GivenTheTable_ThenEveryFieldOnceWithADescription) {
   const std::vector<std::string> expected = {
-      "horizon.enabled", "horizon.stripe_count", "horizon.erosion_size_px", "horizon.search_fraction",
+      "frame.min_intensity_stddev", "horizon.enabled", "horizon.stripe_count", "horizon.erosion_size_px", "horizon.search_fraction",
       "horizon.row_in_stripe", "blur.median_kernel_px", "blur.passes", "segmentation.method",
       "segmentation.graph_k", "segmentation.graph_min_size_px", "segmentation.graph_grid_step",
       "segmentation.quickshift_sigma", "segmentation.quickshift_tau", "segmentation.quickshift_ratio",

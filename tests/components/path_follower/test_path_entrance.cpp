@@ -81,6 +81,30 @@ TEST_F(PathEntrance, GivenOnThePath_WhenProcessed_ThenTheModelIsLearned) {
   }
 }
 
+// GIVEN the on-path frame and the same frame with the lights out (every byte x 0.05, the
+//       hybrid `lost` experiment's camera fault) WHEN processed THEN the first finds the path
+//       and the dark one is rejected (found false, zero command, the reason names the
+//       parameter): the thesis' ROI model alone would "find" a path in it. With the check off
+//       (0) the dark frame is processed again, so the check is what rejects it.
+TEST_F(PathEntrance, GivenTheLightsOut_ThenTheFrameIsRejectedNotFollowed) {
+  const SimFrame on = park_.render(beside(along_polyline(park_.region("loop"), kPlaceArcM), 0.0, 0.0));
+  cv::Mat dark;
+  on.bgr.convertTo(dark, -1, 0.05);
+  PathDetector detector{config_};
+  const PathResult lit = detector.process(on.bgr);
+  EXPECT_TRUE(lit.found) << lit.message;
+  const PathResult r = detector.process(dark);
+  EXPECT_FALSE(r.found);
+  EXPECT_EQ(r.status, PathStatus::kBadInput);
+  EXPECT_EQ(r.linear, 0.0);
+  EXPECT_EQ(r.angular, 0.0);
+  EXPECT_NE(r.message.find("frame.min_intensity_stddev"), std::string::npos) << r.message;
+  PathFollowerConfig off = config_;
+  off.frame.min_intensity_stddev = 0.0;
+  PathDetector unchecked{off};
+  EXPECT_NE(unchecked.process(dark).status, PathStatus::kBadInput) << "without the check the dark frame is processed";
+}
+
 struct EntrancePose {
   const char* what;
   double lateral_m;       // left of the centreline (negative: right, outside the loop)

@@ -51,12 +51,17 @@ if(TARGET exabot_experiment)
   add_test(NAME experiment_lost
     COMMAND exabot_with_test_domain $<TARGET_FILE:exabot_experiment> --scenario lost --max-error 1.0
             --json ${_out}/lost.json --out ${_out}/lost)
+  # The same on a path edge (9 m into path A): the path follower's frame check rejects the dark
+  # frames, so the mission stops; without it the robot drove 10.5 m blind.
+  add_test(NAME experiment_lost_path
+    COMMAND exabot_with_test_domain $<TARGET_FILE:exabot_experiment> --scenario lost --lost-on path --max-error 1.0
+            --json ${_out}/lost_path.json --out ${_out}/lost_path)
   # `make demo`'s scenario: teach, replay from 0.3 m right, go to plaza_se; both within 0.3 m.
   add_test(NAME experiment_hybrid_demo
     COMMAND exabot_with_test_domain $<TARGET_FILE:exabot_experiment> --scenario hybrid_demo --max-error 0.3
             --json ${_out}/hybrid_demo.json --out ${_out}/hybrid_demo)
   set_tests_properties(experiment_hybrid_loop experiment_route experiment_path_entrance experiment_lost
-    experiment_hybrid_demo PROPERTIES TIMEOUT 400 LABELS experiment)
+    experiment_lost_path experiment_hybrid_demo PROPERTIES TIMEOUT 400 LABELS experiment)
   set_tests_properties(experiment_repeatability PROPERTIES TIMEOUT 240 LABELS experiment)
   set_tests_properties(experiment_square_convergence PROPERTIES TIMEOUT 240 LABELS experiment)
   set_tests_properties(experiment_path_recovery PROPERTIES TIMEOUT 240 LABELS experiment)

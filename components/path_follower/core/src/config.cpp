@@ -23,6 +23,18 @@ const ParamTable<HorizonConfig>& horizon_table() {
   return table;
 }
 
+const ParamTable<FrameCheckConfig>& frame_check_table() {
+  static const auto table = ParamTable<FrameCheckConfig>().add(
+      "frame.min_intensity_stddev", [](auto& c) -> auto& { return c.min_intensity_stddev; },
+      {"grey levels",
+       "frames whose V standard deviation is below this are rejected as too dark or flat (a covered or failed "
+       "camera: no path is claimed); 0 = off (ours, issue 13)",
+       0.0, 128.0});
+  return table;
+}
+
+void FrameCheckConfig::validate() const { frame_check_table().validate(*this); }
+
 const ParamTable<BlurConfig>& blur_table() {
   static const auto table =
       ParamTable<BlurConfig>()
@@ -147,6 +159,7 @@ const ParamTable<EntranceConfig>& entrance_table() {
 const ParamTable<PathFollowerConfig>& path_follower_table() {
   // The sections' keys already carry their prefix, so they are included with none.
   static const auto table = ParamTable<PathFollowerConfig>()
+                                .include("", frame_check_table(), [](auto& c) -> auto& { return c.frame; })
                                 .include("", horizon_table(), [](auto& c) -> auto& { return c.horizon; })
                                 .include("", blur_table(), [](auto& c) -> auto& { return c.blur; })
                                 .include("", segmentation_table(), [](auto& c) -> auto& { return c.segmentation; })

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -136,6 +138,19 @@ void PathDetector::process(const cv::Mat& bgr, PathResult& r) {
   bgr_to_hsv(bgr, hsv_full_);
   cv::extractChannel(hsv_full_, intensity_, 2);
   timer.lap(kRgb2Hsv);
+  if (config_.frame.min_intensity_stddev > 0.0) {
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(intensity_, mean, stddev);
+    if (stddev[0] < config_.frame.min_intensity_stddev) {
+      std::ostringstream m;
+      m << "frame too dark or flat: intensity standard deviation " << std::fixed << std::setprecision(1) << stddev[0]
+        << " < frame.min_intensity_stddev " << config_.frame.min_intensity_stddev << " (mean " << mean[0] << ")";
+      r.message = m.str();
+      r.path_mask.release();
+      r.total_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+      return;
+    }
+  }
 
   // 2. Horizon (4.4); the crop never starts below the ROI top.
   r.roi = roi_rect(frame, config_.model);

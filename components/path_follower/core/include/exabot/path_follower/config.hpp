@@ -127,7 +127,19 @@ struct EntranceConfig {
   void validate() const;
 };
 
+// Ours (issue 13, "knowing when it is lost"): a frame with almost no intensity variation (a
+// covered, failed or dark camera) cannot show a path. The thesis' model is learned in the ROI of
+// every frame, so it "finds" a path in any image, also a black one; such frames are rejected
+// (kBadInput, found = false), so the mission sees the primitive lose the path and stops.
+struct FrameCheckConfig {
+  // Standard deviation of the V channel over the whole frame, grey levels; below it the frame
+  // is rejected. 0 = off. Daylight scenes lie far above (README "Frame check").
+  double min_intensity_stddev = 4.0;
+  void validate() const;
+};
+
 struct PathFollowerConfig {
+  FrameCheckConfig frame;
   HorizonConfig horizon;
   BlurConfig blur;
   SegmentationConfig segmentation;
@@ -140,6 +152,7 @@ struct PathFollowerConfig {
 
 // The parameter tables. Keys are the field paths of PathFollowerConfig ("horizon.stripe_count"),
 // also in the sections' tables, so that a section's validate() names the same key as the whole.
+const config::ParamTable<FrameCheckConfig>& frame_check_table();
 const config::ParamTable<HorizonConfig>& horizon_table();
 const config::ParamTable<BlurConfig>& blur_table();
 const config::ParamTable<SegmentationConfig>& segmentation_table();
