@@ -28,6 +28,7 @@
 
 #include "../support/child_process.hpp"
 #include "../support/dds_probe.hpp"
+#include "../support/terminal_executor.hpp"
 #include "../support/test_domain.hpp"
 
 namespace fs = std::filesystem;
@@ -40,81 +41,13 @@ namespace {
 const std::string kExecutor = EXABOT_EXECUTOR;
 
 bool eventually(const std::function<bool()>& f, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (f()) return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return f();
+  return exabot::testing::eventually_true(f, timeout);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  const std::string t = s.str();
-  return t.size() > 3000 ? t.substr(t.size() - 3000) : t;
-}
-
-// An exabot_executor in a terminal: stdin is a pseudo-terminal (its teleop reads the keys),
-// stdout and stderr go to `log`.
-class TerminalExecutor {
- public:
-  TerminalExecutor(const std::vector<std::string>& args, const fs::path& log) : log_(log) {
-    pid_ = ::forkpty(&master_, nullptr, nullptr, nullptr);
-    if (pid_ < 0) throw std::runtime_error("forkpty failed");
-    if (pid_ == 0) {
-      if (!std::freopen(log.c_str(), "w", stdout)) ::_exit(126);
-      ::dup2(1, 2);
-      std::vector<char*> argv{const_cast<char*>(kExecutor.c_str())};
-      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-  }
-  ~TerminalExecutor() {
-    if (pid_ > 0 && !exited_) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-    if (master_ >= 0) ::close(master_);
-  }
-  TerminalExecutor(const TerminalExecutor&) = delete;
-  TerminalExecutor& operator=(const TerminalExecutor&) = delete;
-
-  // The teleop switched the terminal to raw mode: single keys act.
-  bool raw() const {
-    termios t{};
-    return ::tcgetattr(master_, &t) == 0 && (t.c_lflag & (ICANON | ECHO)) == 0;
-  }
-  void type(char c) const {
-    if (::write(master_, &c, 1) != 1) throw std::runtime_error("cannot write to the terminal");
-  }
-  bool running() {
-    if (exited_) return false;
-    if (::waitpid(pid_, &status_, WNOHANG) == pid_) exited_ = true;
-    return !exited_;
-  }
-  // Ctrl-C, as a person ends it; the exit code (-1 when it had to be killed).
-  int interrupt(std::chrono::milliseconds grace = 15s) {
-    if (running()) type('\x03');
-    if (!eventually([&] { return !running(); }, grace)) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-      exited_ = true;
-      return -1;
-    }
-    return WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
-  }
-  std::string output() const { return slurp(log_); }
-
- private:
-  fs::path log_;
-  int master_ = -1;
-  pid_t pid_ = -1;
-  bool exited_ = false;
-  int status_ = 0;
+// An exabot_executor in a terminal (tests/support/terminal_executor.hpp).
+struct TerminalExecutor : exabot::testing::TerminalExecutor {
+  TerminalExecutor(const std::vector<std::string>& args, const fs::path& log)
+      : exabot::testing::TerminalExecutor(EXABOT_EXECUTOR, args, log) {}
 };
 
 struct Pose2 {
