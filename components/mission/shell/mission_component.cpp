@@ -58,9 +58,6 @@ class Mission : public Component {
         {"Hz", "rate of /mission/status besides every change", 0.1, 100.0});
     shutdown_after_save_ = ctx.declare<bool>("shutdown_after_save", false,
         {"", "end the executor after SAVE_MAP: exit code 0 when the map was saved, 1 when not (scripted teaching)"});
-    status_per_odom_ = ctx.declare<bool>("status_per_odom", false,
-        {"", "also publish /mission/status after every /odom, stamped with it, after the actions it caused (lock-step "
-             "experiments wait for it)"});
     core_ = std::make_unique<MissionSequencer>(config);  // valid: declare_table checked it
 
     primitive_pub_ = ctx.create_publisher<std_msgs::msg::String>("/mission/active_primitive", QoS::transient_local());
@@ -135,7 +132,6 @@ class Mission : public Component {
     last_x_ = x;
     last_y_ = y;
     apply(core_->odometry(Odometry{odometer_m_, yaw_of(m.pose().pose().orientation()), x, y}, now_s()));
-    if (status_per_odom_) publish_status(core_->status(), m.header().stamp());
   }
 
   void on_model(const exabot_msgs::msg::PathModel& m) {
@@ -258,10 +254,9 @@ class Mission : public Component {
 
   void publish_status() { publish_status(core_->status()); }
 
-  // `stamp`: of the input the status answers (status_per_odom); otherwise now.
-  void publish_status(const Status& s, const std::optional<builtin_interfaces::msg::Time>& stamp = std::nullopt) {
+  void publish_status(const Status& s) {
     exabot_msgs::msg::MissionStatus m;
-    m.header().stamp(stamp ? *stamp : ctx_.now().to_msg());
+    m.header().stamp(ctx_.now().to_msg());
     m.state(to_string(s.state));
     m.active_primitive(to_string(s.primitive));
     m.edge_index(s.edge_index);
@@ -286,7 +281,6 @@ class Mission : public Component {
   std::unique_ptr<MissionSequencer> core_;
   double status_rate_hz_ = 2.0;
   bool shutdown_after_save_ = false;
-  bool status_per_odom_ = false;
   Publisher<std_msgs::msg::String>::SharedPtr primitive_pub_;
   Publisher<std_msgs::msg::Float32>::SharedPtr speed_pub_;
   Publisher<exabot_msgs::msg::MissionRoute>::SharedPtr route_pub_;
