@@ -595,21 +595,7 @@ class HybridScorer : public HybridOperatorBase {
 
   void start() override {
     if (world_.empty()) return;
-    try {
-      for (const auto& r : sim::load_world(world_).regions) {
-        if (r.label != sim::GroundLabel::kPath || r.shape != sim::RegionShape::kPolyline) continue;
-        if (!path_region_.empty() && r.name != path_region_) continue;
-        for (const auto& p : r.points_m) centreline_.push_back({p.x, p.y});
-        closed_ = r.closed;
-        break;
-      }
-    } catch (const std::exception& e) {
-      throw ComponentError("component '" + ctx_.name() + "': parameter 'world'", e.what());
-    }
-    if (centreline_.size() < 2) {
-      throw ComponentError("component '" + ctx_.name() + "': parameter 'path_region'",
-                           "no path polyline '" + path_region_ + "' in '" + world_ + "'");
-    }
+    load_path_centreline(ctx_, world_, path_region_, centreline_, closed_);
   }
 
  protected:

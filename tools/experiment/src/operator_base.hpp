@@ -11,10 +11,33 @@
 
 #include "exabot/executor/component.hpp"
 #include "exabot/experiment/scenario_core.hpp"
+#include "exabot/sim/world.hpp"
 
 namespace exabot::experiment {
 
 namespace TC = exabot_msgs::msg::TeachCommand_Constants;
+
+// The centreline of a scoring operator's path: the first path polyline of the world file
+// `world_path` (named `region`, unless empty). ComponentError naming the parameter when the world
+// does not load or holds no such polyline.
+inline void load_path_centreline(const Context& ctx, const std::string& world_path, const std::string& region,
+                                 std::vector<Point2>& centreline, bool& closed) {
+  try {
+    for (const auto& r : sim::load_world(world_path).regions) {
+      if (r.label != sim::GroundLabel::kPath || r.shape != sim::RegionShape::kPolyline) continue;
+      if (!region.empty() && r.name != region) continue;
+      for (const auto& p : r.points_m) centreline.push_back({p.x, p.y});
+      closed = r.closed;
+      break;
+    }
+  } catch (const std::exception& e) {
+    throw ComponentError("component '" + ctx.name() + "': parameter 'world'", e.what());
+  }
+  if (centreline.size() < 2) {
+    throw ComponentError("component '" + ctx.name() + "': parameter 'path_region'",
+                         "no path polyline '" + region + "' in '" + world_path + "'");
+  }
+}
 
 inline double yaw_of(double qz, double qw) { return 2.0 * std::atan2(qz, qw); }
 

@@ -307,22 +307,7 @@ class PathScorer : public OperatorBase {
   }
 
   void start() override {
-    try {
-      const sim::World world = sim::load_world(world_path_);
-      for (const auto& r : world.regions) {
-        if (r.label != sim::GroundLabel::kPath || r.shape != sim::RegionShape::kPolyline) continue;
-        if (!region_.empty() && r.name != region_) continue;
-        for (const auto& p : r.points_m) centreline_.push_back({p.x, p.y});
-        closed_ = r.closed;
-        break;
-      }
-    } catch (const std::exception& e) {
-      throw ComponentError("component '" + ctx_.name() + "': parameter 'world'", e.what());
-    }
-    if (centreline_.size() < 2) {
-      throw ComponentError("component '" + ctx_.name() + "': parameter 'path_region'",
-                           "no path polyline '" + region_ + "' in '" + world_path_ + "'");
-    }
+    load_path_centreline(ctx_, world_path_, region_, centreline_, closed_);
   }
 
  protected:
