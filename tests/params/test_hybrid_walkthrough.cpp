@@ -130,7 +130,18 @@ TEST(HybridWalkthrough, GivenTheShippedHybridCompositions_WhenAPathEdgeAndALandm
     TerminalExecutor teach({"params/hybrid_teach.yaml", "--set", map_arg}, tmp / "teach.log");
     ASSERT_TRUE(eventually([&] { return teach.raw() && status_is([](const auto& s) { return s.state() == "teaching"; }); }, 30s))
         << describe(status.last()) << "\n" << teach.output();
-    std::this_thread::sleep_for(1s);  // the teach components discover the simulator's topics
+    // The teach components discover the simulator's topics: the mapper of this process reports
+    // "idle" only for a frame that odometry covers, so then /odom and the camera both arrive here
+    // (a fixed wait was too short under load: the mission refused `p` with "no /odom received yet").
+    auto& mapper_status = probe.teach_status["/landmark_mapper/status"];
+    const std::size_t mapper_before = mapper_status.size();
+    ASSERT_TRUE(eventually([&] {
+      const auto all = mapper_status.copy();
+      for (std::size_t i = mapper_before; i < all.size(); ++i)
+        if (all[i]->event() == "idle") return true;
+      return false;
+    }, 30s)) << "the teach process gets no camera frames with odometry\n" << teach.output();
+    std::this_thread::sleep_for(500ms);  // the mission's /odom subscription matched with the mapper's
     start = pose_now();
     ASSERT_TRUE(start);
     const auto teaching_at = [&](const std::string& place, std::uint32_t edges) {

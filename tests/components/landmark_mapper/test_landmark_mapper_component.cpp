@@ -244,10 +244,12 @@ TEST(LandmarkMapperComponent, GivenFramesOdometryAndCommands_WhenSaved_ThenTheMa
   for (int k = 1; k <= kBurst; ++k) {
     probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(first + k), end.x, end.y + kBurstStepM * k, M_PI / 2));
   }
-  for (int k = 1; k <= kBurst; ++k) {
-    probe.image_pub["/camera/image_raw"]->publish(
-        exabot::testing::image_message(exabot::testing::season_frame("season_00", k, 1.0), stamp(first + k)));
-  }
+  // The frames are read and converted before the burst: reading one from disk took about as long
+  // as the mapper takes for it, so on a fast machine a read-as-you-go burst was processed whole.
+  std::vector<sensor_msgs::msg::Image> burst;
+  for (int k = 1; k <= kBurst; ++k)
+    burst.push_back(exabot::testing::image_message(exabot::testing::season_frame("season_00", k, 1.0), stamp(first + k)));
+  for (const auto& frame : burst) probe.image_pub["/camera/image_raw"]->publish(frame);
   std::map<std::string, std::string> newest;
   ASSERT_TRUE(eventually([&] {
     const auto all = rig.status->copy();
