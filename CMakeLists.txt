@@ -35,6 +35,7 @@ enable_testing()
 set(EXABOT_FOLDERS
   idl
   executor
+  executor/testkit  # the component test kit (exabot_testkit): after the runtime, before every test
   components/image_conversion
   components/features
   components/path_follower

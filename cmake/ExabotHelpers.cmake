@@ -62,6 +62,28 @@ function(exabot_add_gtest name)
   endif()
 endfunction()
 
+# exabot_add_component_test(<name> SOURCES ... [LIBS ...] [COMPONENTS ...] [TIMEOUT s] [LABELS ...]):
+# a GoogleTest program with the component test kit (exabot_testkit, executor/testkit: a claimed
+# DDS domain, the DDS probe, the in-process harness). COMPONENTS are the component library
+# targets the test loads by name (exabot_add_component): built before the test, and their folder
+# is on the test's EXABOT_COMPONENT_PATH. TIMEOUT defaults to 60 s.
+function(exabot_add_component_test name)
+  cmake_parse_arguments(A "" "TIMEOUT" "SOURCES;LIBS;COMPONENTS;LABELS" ${ARGN})
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 60)
+  endif()
+  exabot_add_gtest(${name} SOURCES ${A_SOURCES} LIBS exabot_testkit ${A_LIBS} TIMEOUT ${A_TIMEOUT} LABELS ${A_LABELS})
+  set(_dirs "")
+  foreach(c IN LISTS A_COMPONENTS)
+    add_dependencies(${name} ${c})
+    list(APPEND _dirs "$<TARGET_FILE_DIR:${c}>")
+  endforeach()
+  if(_dirs)
+    list(JOIN _dirs ":" _path)
+    set_property(TEST ${name} APPEND PROPERTY ENVIRONMENT "EXABOT_COMPONENT_PATH=${_path}")
+  endif()
+endfunction()
+
 # exabot_add_benchmark(<name> SOURCES ... [LIBS ...]): a benchmark program in build/bin/
 # (Google Benchmark available as benchmark::benchmark; or a plain program with --json).
 function(exabot_add_benchmark name)

@@ -9,6 +9,8 @@ add_library(exabot_runtime SHARED
   src/context.cpp
   src/dispatcher.cpp
   src/runtime.cpp
+  src/service.cpp
+  src/parameter_server.cpp
   src/composition.cpp
   src/executor.cpp)
 target_include_directories(exabot_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 
+#include "parameter_server.hpp"
 #include "runtime.hpp"
 
 namespace exabot {
@@ -18,6 +19,8 @@ struct Executor::Loaded {
   std::unique_ptr<detail::ComponentNode> node;
   std::unique_ptr<Context> context;
   std::unique_ptr<Component> component;
+  // Its parameters over the ROS 2 parameter services (parameter_server.hpp).
+  std::unique_ptr<detail::ParameterServer> parameters;
 };
 
 namespace {
@@ -97,6 +100,7 @@ void Executor::load() {
         throw ParameterError(c.name, key, "unknown parameter" + from + " (declared: " + (declared.empty() ? "none" : declared) + ")");
       }
     }
+    loaded->parameters = std::make_unique<detail::ParameterServer>(*loaded->context, *loaded->node);
     loaded_.push_back(std::move(loaded));
   }
   runtime_->start_sim_clock();
@@ -116,6 +120,7 @@ void Executor::start() {
   std::vector<detail::ComponentNode*> nodes;
   for (auto& l : loaded_) nodes.push_back(l->node.get());
   runtime_->announce_graph(nodes);
+  for (auto& l : loaded_) l->parameters->announce_declarations();
   runtime_->dispatcher().start();
   runtime_->timers().start();
   started_ = true;
@@ -148,6 +153,7 @@ void Executor::shutdown() {
     }
   }
   for (auto it = loaded_.rbegin(); it != loaded_.rend(); ++it) {
+    (*it)->parameters.reset();  // its handlers call into the component
     (*it)->component.reset();
     runtime_->close_entities(*(*it)->node);
   }

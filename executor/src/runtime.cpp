@@ -184,11 +184,13 @@ std::shared_ptr<TopicEntry> Runtime::topic(const std::string& ros_name, const Ty
   eprosima::fastdds::dds::TopicDataType* support = ops.make_type_support();
   static const std::string image_type_name = type_ops<sensor_msgs::msg::Image>().type_name;
   const bool frames = frames_by_data_sharing() && ops.type_name == image_type_name;
+  const bool large = !frames && support->m_typeSize > kPreallocatedPayloadLimitBytes;
   if (frames) support = new BoundedFrameTypeSupport(support, kFrameMaxSerializedBytes);
   dds::TypeSupport type(support);
   type.register_type(participant_);  // idempotent for the same type name
   auto entry = std::make_shared<TopicEntry>();
   entry->data_sharing = frames;
+  entry->dynamic_payloads = large;
   entry->ros_name = ros_name;
   entry->type_name = ops.type_name;
   entry->topic = participant_->create_topic(dds_topic_name(ros_name), ops.type_name, dds::TOPIC_QOS_DEFAULT);
@@ -237,7 +239,9 @@ void Runtime::announce_graph(const std::vector<ComponentNode*>& nodes) {
     dds::TypeSupport type(ops.make_type_support());
     type.register_type(participant_);
     graph_topic_ = participant_->create_topic("ros_discovery_info", ops.type_name, dds::TOPIC_QOS_DEFAULT);
-    graph_writer_ = publisher_->create_datawriter(graph_topic_, to_writer_qos(QoS::transient_local(1)));
+    dds::DataWriterQos wq = to_writer_qos(QoS::transient_local(1));
+    wq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;  // 0.5 MB bound
+    graph_writer_ = publisher_->create_datawriter(graph_topic_, wq);
   }
   rmw_dds_common::msg::ParticipantEntitiesInfo info;
   fill_gid(info.gid(), participant_->guid());
@@ -256,6 +260,21 @@ void Runtime::announce_graph(const std::vector<ComponentNode*>& nodes) {
       rmw_dds_common::msg::Gid g;
       fill_gid(g, p->writer_->guid());
       node.writer_gid_seq().push_back(g);
+    }
+    // Services and clients as rmw_fastrtps lists them: the request reader and reply writer of a
+    // server, the reply reader and request writer of a client (`ros2 node info`).
+    auto add = [](auto& seq, const GUID_t& guid) {
+      rmw_dds_common::msg::Gid g;
+      fill_gid(g, guid);
+      seq.push_back(g);
+    };
+    for (auto& s : n->services) {
+      if (s->request_reader_ != nullptr) add(node.reader_gid_seq(), s->request_reader_->guid());
+      if (s->reply_writer_ != nullptr) add(node.writer_gid_seq(), s->reply_writer_->guid());
+    }
+    for (auto& c : n->clients) {
+      if (c->reply_reader_ != nullptr) add(node.reader_gid_seq(), c->reply_reader_->guid());
+      if (c->request_writer_ != nullptr) add(node.writer_gid_seq(), c->request_writer_->guid());
     }
     info.node_entities_info_seq().push_back(node);
   }
@@ -288,6 +307,8 @@ void Runtime::close_entities(ComponentNode& node) {
   for (auto& s : node.subscriptions) s->close();
   for (auto& p : node.publishers) p->close();
   for (auto& t : node.timers) t->cancelled = true;
+  for (auto& s : node.services) s->close();
+  for (auto& c : node.clients) c->close();
 }
 
 // ---------------------------------------------------------------- Publisher
@@ -296,8 +317,9 @@ PublisherImpl::PublisherImpl(Runtime& rt, std::string topic, TypeOps ops, QoS qo
     : topic_(std::move(topic)), ops_(std::move(ops)), qos_(qos), rt_(rt) {
   entry_ = rt_.topic(topic_, ops_);
   ++entry_->local_publishers;
-  writer_ = rt_.dds_publisher()->create_datawriter(entry_->topic, to_writer_qos(qos_, entry_->data_sharing && qos_.data_sharing), this,
-                                                   dds::StatusMask::publication_matched());
+  dds::DataWriterQos wq = to_writer_qos(qos_, entry_->data_sharing && qos_.data_sharing);
+  if (entry_->dynamic_payloads) wq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
+  writer_ = rt_.dds_publisher()->create_datawriter(entry_->topic, wq, this, dds::StatusMask::publication_matched());
   if (writer_ == nullptr) throw ComponentError("publisher '" + topic_ + "'", "could not create the DDS writer");
 }
 
@@ -346,9 +368,10 @@ SubscriptionImpl::SubscriptionImpl(Runtime& rt, ComponentNode& node, std::string
                                    std::function<void(const std::shared_ptr<const void>&)> callback)
     : topic_(std::move(topic)), ops_(std::move(ops)), qos_(qos), rt_(rt), node_(node), callback_(std::move(callback)) {
   entry_ = rt_.topic(topic_, ops_);
+  dds::DataReaderQos rq = to_reader_qos(qos_, entry_->data_sharing && qos_.data_sharing);
+  if (entry_->dynamic_payloads) rq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   reader_ = rt_.dds_subscriber()->create_datareader(
-      entry_->topic, to_reader_qos(qos_, entry_->data_sharing && qos_.data_sharing), this,
-      dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
+      entry_->topic, rq, this, dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
   if (reader_ == nullptr) throw ComponentError("subscription '" + topic_ + "'", "could not create the DDS reader");
   std::lock_guard<std::mutex> lock(entry_->mutex);
   entry_->local_subscriptions.push_back(this);

@@ -96,6 +96,7 @@ class TimerManager {
 
 class Runtime;
 class ComponentNode;
+class ParameterStore;  // parameter_server.hpp
 struct TopicEntry;
 
 class SubscriptionImpl : public dds::DataReaderListener {
@@ -157,6 +158,97 @@ class PublisherImpl : public dds::DataWriterListener {
   Logger logger_{"exabot_executor"};  // a failed DDS write is logged once per publisher
 };
 
+// A served service (service.cpp): a reader of rq/<service>Request and a writer of
+// rr/<service>Reply, mapped as rmw_fastrtps does (executor/README.md, "Services").
+class ServiceImpl : public dds::DataReaderListener, public dds::DataWriterListener,
+                    public std::enable_shared_from_this<ServiceImpl> {
+ public:
+  ServiceImpl(Runtime& rt, ComponentNode& node, std::string name, ServiceOps ops, ServiceCallback callback);
+  ~ServiceImpl() override;
+  void open();  // creates the DDS entities (after construction: the listeners need shared_from_this)
+  void on_data_available(dds::DataReader* reader) override;
+  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override;
+  void close();
+
+  const std::string name_;  // resolved ROS name, e.g. /mission/go_to_place
+  const ServiceOps ops_;
+  dds::DataReader* request_reader_ = nullptr;
+  dds::DataWriter* reply_writer_ = nullptr;
+
+  // Writes the reply to the request `id` (any thread; deferred replies come from elsewhere).
+  void send_reply(const eprosima::fastrtps::rtps::SampleIdentity& id,
+                  const eprosima::fastrtps::rtps::GUID_t& reply_reader, const void* response);
+
+  struct Request {
+    std::shared_ptr<void> message;
+    eprosima::fastrtps::rtps::SampleIdentity id;  // what the reply's related_sample_identity says
+    eprosima::fastrtps::rtps::GUID_t reply_reader;  // unknown() when the request names none
+  };
+
+ private:
+  void drain();
+  // Waits (bounded) until the reply writer has matched the client's reply reader, so that the
+  // first reply to a client discovered a moment ago is not lost (volatile writer).
+  void wait_for_reader(const eprosima::fastrtps::rtps::GUID_t& reader);
+  Runtime& rt_;
+  ComponentNode& node_;
+  ServiceCallback callback_;
+  std::mutex mutex_;  // matched_readers_
+  std::condition_variable matched_cv_;
+  std::set<eprosima::fastrtps::rtps::GUID_t> matched_readers_;
+  std::mutex listener_mutex_;  // held by on_data_available while it takes; close() waits for it
+  std::mutex writer_mutex_;    // a reply being written (deferred replies: any thread) vs close()
+  std::mutex queue_mutex_;
+  std::deque<Request> queue_;  // taken, not yet answered
+  bool drain_posted_ = false;
+  std::atomic<bool> closed_{false};
+};
+
+// A client of a service (service.cpp): a writer of rq/<service>Request and a reader of
+// rr/<service>Reply.
+class ClientImpl : public dds::DataReaderListener, public dds::DataWriterListener,
+                   public std::enable_shared_from_this<ClientImpl> {
+ public:
+  ClientImpl(Runtime& rt, ComponentNode& node, std::string name, ServiceOps ops);
+  ~ClientImpl() override;
+  void open();
+  void call(const void* request, std::function<void(const std::shared_ptr<const void>&)> callback);
+  bool ready() const { return matched_writers_.load() > 0 && matched_readers_.load() > 0; }
+  bool wait_ready(std::chrono::nanoseconds timeout) const;
+  std::size_t pending() const;
+  void on_data_available(dds::DataReader* reader) override;
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override;
+  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override;
+  void close();
+
+  const std::string name_;
+  const ServiceOps ops_;
+  dds::DataWriter* request_writer_ = nullptr;
+  dds::DataReader* reply_reader_ = nullptr;
+
+ private:
+  void drain();
+  Runtime& rt_;
+  ComponentNode& node_;
+  std::mutex listener_mutex_;  // held by on_data_available while it takes; close() waits for it
+  std::mutex queue_mutex_;
+  // Replies for this client, taken, not yet delivered: (sequence number, response).
+  std::deque<std::pair<int64_t, std::shared_ptr<void>>> queue_;
+  bool drain_posted_ = false;
+  // Guards pending_ and is held across a request's write; never taken by a Fast DDS listener
+  // (a listener may run under Fast DDS locks that write() needs).
+  mutable std::mutex mutex_;
+  mutable std::mutex ready_mutex_;  // the matched counts' wake-ups (listener threads)
+  mutable std::condition_variable ready_cv_;
+  // Sequence number of the request -> its response callback.
+  std::map<int64_t, std::function<void(const std::shared_ptr<const void>&)>> pending_;
+  eprosima::fastrtps::rtps::GUID_t writer_guid_;
+  eprosima::fastrtps::rtps::GUID_t reader_guid_;
+  std::atomic<int> matched_writers_{0};  // servers' request readers matched by our request writer
+  std::atomic<int> matched_readers_{0};  // servers' reply writers matched by our reply reader
+  std::atomic<bool> closed_{false};
+};
+
 // A topic of this process: the DDS topic and the local subscriptions of it.
 struct TopicEntry {
   std::string ros_name;
@@ -166,7 +258,14 @@ struct TopicEntry {
   std::vector<SubscriptionImpl*> local_subscriptions;
   std::atomic<int> local_publishers{0};
   bool data_sharing = false;  // the type is registered bounded: QoS with data_sharing use it
+  // The type's maximum serialized size (fastddsgen's bound for unbounded members) is large
+  // (e.g. rcl_interfaces/msg/ParameterEvent: MBs): its payloads are allocated on demand, since a
+  // preallocating history would reserve and zero that much per sample when the writer or reader
+  // is created (seconds per /parameter_events writer of keep_last 1000).
+  bool dynamic_payloads = false;
 };
+// Above this maximum serialized size a topic's payloads are allocated on demand (TopicEntry).
+inline constexpr uint32_t kPreallocatedPayloadLimitBytes = 256u * 1024u;
 
 // One component's share of the runtime.
 class ComponentNode {
@@ -187,6 +286,11 @@ class ComponentNode {
   std::vector<std::shared_ptr<PublisherImpl>> publishers;
   std::vector<std::shared_ptr<SubscriptionImpl>> subscriptions;
   std::vector<std::shared_ptr<TimerImpl>> timers;
+  std::vector<std::shared_ptr<ServiceImpl>> services;
+  std::vector<std::shared_ptr<ClientImpl>> clients;
+  // Which parameters may change at run time and who takes them (parameter_server.hpp);
+  // created by Context::allow_parameter_changes or the node's parameter server.
+  std::shared_ptr<ParameterStore> parameter_store;
 
   // The folder a relative path in the given value of `key` resolves against ("": none, the
   // value stays as given).
@@ -205,6 +309,8 @@ class Runtime {
 
   dds::DomainParticipant* participant() { return participant_; }
   std::shared_ptr<TopicEntry> topic(const std::string& ros_name, const TypeOps& ops);
+  // The DDS topic `dds_name` (e.g. "rq/mission/go_to_placeRequest") of a service, created once.
+  dds::Topic* service_topic(const std::string& dds_name, const TypeOps& ops);
   bool is_local(const dds::InstanceHandle_t& handle) const;
   Dispatcher& dispatcher() { return dispatcher_; }
   TimerManager& timers() { return timers_; }
@@ -243,6 +349,7 @@ class Runtime {
   dds::Subscriber* subscriber_ = nullptr;
   std::mutex topics_mutex_;
   std::map<std::string, std::shared_ptr<TopicEntry>> topics_;
+  std::map<std::string, std::pair<dds::Topic*, std::string>> service_topics_;  // dds name -> topic, type
   std::unique_ptr<ComponentNode> clock_node_;
   std::shared_ptr<SubscriptionImpl> clock_sub_;
   dds::Topic* graph_topic_ = nullptr;

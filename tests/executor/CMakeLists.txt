@@ -12,20 +12,23 @@ set(_exec_test_defs
   EXABOT_EXECUTOR="$<TARGET_FILE:exabot_executor>")
 
 foreach(t composition composition_files runtime executor_cli ros_graph)
-  exabot_add_gtest(test_executor_${t} SOURCES test_${t}.cpp LIBS exabot_runtime exabot_test_components_component
+  exabot_add_gtest(test_executor_${t} SOURCES test_${t}.cpp LIBS exabot_testkit_core exabot_runtime exabot_test_components_component
                    TIMEOUT 120)
   target_compile_definitions(test_executor_${t} PRIVATE ${_exec_test_defs})
   add_dependencies(test_executor_${t} exabot_executor)
 endforeach()
 
+# Services and clients on the rmw_fastrtps request/reply mapping (raw Fast DDS peers in the test).
+exabot_add_gtest(test_executor_services SOURCES test_services.cpp LIBS exabot_testkit exabot_runtime TIMEOUT 60)
+
+# Runtime parameters: the ParameterStore of executor/src and the six parameter services of a node.
+exabot_add_gtest(test_parameter_server SOURCES test_parameter_server.cpp LIBS exabot_testkit exabot_runtime TIMEOUT 60)
+target_include_directories(test_parameter_server PRIVATE ${PROJECT_SOURCE_DIR}/executor/src)
+
 exabot_add_gtest(test_atomic_file SOURCES test_atomic_file.cpp LIBS exabot_atomic_file TIMEOUT 30)
 exabot_add_gtest(test_frame_type_support SOURCES test_frame_type_support.cpp LIBS exabot_runtime TIMEOUT 30)
 
-# exabot_with_test_domain COMMAND...: runs a command that ctest starts directly in a DDS domain
-# claimed from the tests' pool (tests/support/test_domain.hpp), never a fixed ROS_DOMAIN_ID.
-add_executable(exabot_with_test_domain ${PROJECT_SOURCE_DIR}/tests/support/with_test_domain.cpp)
-set_target_properties(exabot_with_test_domain PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-exabot_target_defaults(exabot_with_test_domain)
+# exabot_with_test_domain (executor/testkit) runs the commands below in a claimed DDS domain.
 
 # Every composition in params/ must validate (components are constructed, nothing is started;
 # input files and folders and output folders must exist), run from a folder that is not the
@@ -68,7 +71,7 @@ set_tests_properties(params_check_teach_keyframe params_check_replay_keyframe PR
 
 # The parameter blocks of the component READMEs equal `exabot_executor --describe-class CLASS
 # --markdown` (tools/update_readme_params.sh rewrites them).
-exabot_add_gtest(readme_parameter_tables SOURCES test_readme_parameter_tables.cpp TIMEOUT 120)
+exabot_add_gtest(readme_parameter_tables SOURCES test_readme_parameter_tables.cpp LIBS exabot_testkit_core TIMEOUT 120)
 target_compile_definitions(readme_parameter_tables PRIVATE ${_exec_test_defs})
 add_dependencies(readme_parameter_tables exabot_executor)
 # The component libraries are defined after this folder: depend on those built, once all are known.

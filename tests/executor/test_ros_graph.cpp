@@ -96,7 +96,9 @@ TEST(RosGraph, GivenAnExecutor_ThenRosToolsCanSeeItsNodesAndBothReaderKindsGetCa
   const auto& node = graph.last.node_entities_info_seq()[0];
   EXPECT_EQ(node.node_name(), "talker");
   EXPECT_EQ(node.node_namespace(), "/robot");
-  EXPECT_EQ(node.writer_gid_seq().size(), 2u);  // cmd_vel and image_raw
+  // cmd_vel and image_raw; the reply writers of the six parameter services and /parameter_events
+  EXPECT_EQ(node.writer_gid_seq().size(), 2u + 6u + 1u);
+  EXPECT_EQ(node.reader_gid_seq().size(), 6u) << "the request readers of the six parameter services";
   EXPECT_EQ(reliable.last.width(), 320u);
   EXPECT_EQ(best_effort.last.data().size(), 320u * 240u * 3u);
   {

@@ -12,8 +12,9 @@
 #include <thread>
 #include <vector>
 
-#include "../support/child_process.hpp"
-#include "../support/test_domain.hpp"  // claim_domain(): every DDS test's domain
+#include "exabot/testkit/child_process.hpp"
+#include "exabot/testkit/eventually.hpp"  // eventually(): waits with a timeout
+#include "exabot/testkit/test_domain.hpp"  // claim_domain(): every DDS test's domain
 
 namespace exabot::testing {
 
@@ -64,15 +65,5 @@ class Child : public ChildProcess {
     return Child(argv, ChildOptions{env_add, base + ".out", base + ".err"});
   }
 };
-
-// Polls `pred` until true or timeout.
-inline bool eventually(const std::function<bool()>& pred, std::chrono::milliseconds timeout = std::chrono::milliseconds(10000)) {
-  auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return pred();
-}
 
 }  // namespace exabot::testing

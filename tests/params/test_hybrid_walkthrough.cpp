@@ -31,10 +31,10 @@
 #include <string>
 #include <thread>
 
-#include "../support/child_process.hpp"
-#include "../support/dds_probe.hpp"
-#include "../support/terminal_executor.hpp"
-#include "../support/test_domain.hpp"
+#include "exabot/testkit/child_process.hpp"
+#include "exabot/testkit/dds_probe.hpp"
+#include "exabot/testkit/terminal_executor.hpp"
+#include "exabot/testkit/test_domain.hpp"
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
@@ -51,7 +51,7 @@ bool eventually(const std::function<bool()>& f, std::chrono::milliseconds timeou
   return exabot::testing::eventually_true(f, timeout);
 }
 
-// An exabot_executor in a terminal (tests/support/terminal_executor.hpp).
+// An exabot_executor in a terminal (exabot/testkit/terminal_executor.hpp).
 struct TerminalExecutor : exabot::testing::TerminalExecutor {
   TerminalExecutor(const std::vector<std::string>& args, const fs::path& log)
       : exabot::testing::TerminalExecutor(EXABOT_EXECUTOR, args, log) {}

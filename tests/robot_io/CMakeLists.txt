@@ -1,8 +1,8 @@
 # Tests of robot_io (protocol, transports, drive core, firmware emulator, closed loops, fuzzers).
 set(_libs exabot_robot_protocol exabot_robot_transport exabot_robot_drive exabot_robot_sim)
 exabot_add_gtest(test_robot_protocol SOURCES test_protocol.cpp LIBS ${_libs} TIMEOUT 30)
-exabot_add_gtest(test_robot_drive SOURCES test_drive.cpp LIBS ${_libs} TIMEOUT 30)
-exabot_add_gtest(test_robot_emulator SOURCES test_emulator.cpp LIBS ${_libs} TIMEOUT 60)
+exabot_add_gtest(test_robot_drive SOURCES test_drive.cpp LIBS exabot_testkit_core ${_libs} TIMEOUT 30)
+exabot_add_gtest(test_robot_emulator SOURCES test_emulator.cpp LIBS exabot_testkit_core ${_libs} TIMEOUT 60)
 exabot_add_gtest(test_robot_closed_loop_udp SOURCES test_closed_loop_udp.cpp LIBS ${_libs} TIMEOUT 60)
 exabot_add_gtest(test_robot_closed_loop_serial SOURCES test_closed_loop_serial.cpp LIBS util ${_libs} TIMEOUT 60)
 

@@ -8,7 +8,7 @@
 #include "exabot/robot_io/odometry.hpp"
 #include "exabot/robot_io/range_conversion.hpp"
 #include "exabot/robot_io/robot_driver.hpp"
-#include "../support/param_table_sweep.hpp"
+#include "exabot/testkit/param_table_sweep.hpp"
 
 using namespace exabot::robot_io;
 using namespace std::chrono_literals;

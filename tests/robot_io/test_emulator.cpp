@@ -7,7 +7,7 @@
 
 #include "exabot/robot_io/firmware_emulator.hpp"
 #include "exabot/robot_io/robot_driver.hpp"
-#include "../support/param_table_sweep.hpp"
+#include "exabot/testkit/param_table_sweep.hpp"
 
 using namespace exabot::robot_io;
 

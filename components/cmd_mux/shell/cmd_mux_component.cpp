@@ -20,11 +20,16 @@ namespace exabot::cmd_mux {
 class CmdMuxComponent : public Component {
  public:
   explicit CmdMuxComponent(Context& ctx) : ctx_(ctx) {
-    const MuxConfig config = ctx.declare_table(mux_table());
+    config_ = ctx.declare_table(mux_table());
+    const MuxConfig& config = config_;
     initial_primitive_ = ctx.declare<std::string>("initial_primitive", "",
         {"", "active primitive until /mission/active_primitive says otherwise (empty: none)"});
     rate_hz_ = ctx.declare<double>("rate_hz", 20.0, {"Hz", "republish rate of the selected command", 1.0, 1000.0});
     mux_ = std::make_unique<CmdMux>(config);  // valid: declare_table checked it
+    // The timeouts may change while it runs (ros2 param set /cmd_mux teleop_timeout_s 1.0): from
+    // the next selection on; the primitives are fixed (their subscriptions exist).
+    ctx.allow_table_changes(mux_table(), config_, {"teleop_timeout_s", "primitive_timeout_s"},
+                            [this](const MuxConfig& c) { mux_->set_timeouts(c); });
     if (!mux_->set_active(initial_primitive_)) {
       throw ParameterError(ctx.name(), "initial_primitive", "'" + initial_primitive_ + "' is not in primitives");
     }
@@ -96,6 +101,7 @@ class CmdMuxComponent : public Component {
   void publish_twist(const VelocityCommand& c) { cmd_pub_->publish(planar_twist(c.linear_mps, c.angular_radps)); }
 
   Context& ctx_;
+  MuxConfig config_;
   std::unique_ptr<CmdMux> mux_;
   std::string initial_primitive_;
   double rate_hz_ = 20.0;

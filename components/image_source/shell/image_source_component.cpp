@@ -16,7 +16,15 @@ class ImageSource : public Component {
                                          ParamInfo("", "published pixel encoding").one_of({"rgb8", "bgr8", "mono8"}));
     frame_id_ = ctx.declare<std::string>("frame_id", "camera_optical_frame", {"", "header.frame_id of the images"});
     publisher_ = ctx.create_publisher<sensor_msgs::msg::Image>("image_raw", QoS::camera());
-    timer_ = ctx.create_timer(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_)), [this] { tick(); });
+    timer_ = make_timer();
+    // rate_hz may change while it runs (ros2 param set /image_source rate_hz 5): the next frame
+    // comes one new period after the change.
+    ctx.allow_parameter_changes({"rate_hz"}, [this](const std::vector<ParameterChange>& changes) {
+      rate_hz_ = std::get<double>(changes.front().value);
+      timer_->cancel();
+      timer_ = make_timer();
+      return std::string();
+    });
   }
 
   void start() override {
@@ -29,6 +37,10 @@ class ImageSource : public Component {
   }
 
  private:
+  Timer::SharedPtr make_timer() {
+    return ctx_.create_timer(std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz_)), [this] { tick(); });
+  }
+
   void tick() {
     if (!source_ || finished_) return;
     if (!source_->next(frame_)) {

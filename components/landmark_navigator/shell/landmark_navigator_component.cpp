@@ -81,12 +81,20 @@ class LandmarkNavigator : public Component {
     debug_height_px_ = shell.debug_histogram_height_px;
     input_ = std::make_unique<landmark_shell::FrameInput>(ctx);
     // Every NavigatorConfig field (ReplayConfig's included, flat keys), validated with its rules.
-    const teach_replay::NavigatorConfig nc = ctx.declare_table(teach_replay::navigator_table());
+    nav_config_ = ctx.declare_table(teach_replay::navigator_table());
     try {
-      navigator_ = std::make_unique<teach_replay::Navigator>(nc);
-    } catch (const config::ConfigError& e) {  // the key of the field (nc was validated above)
+      navigator_ = std::make_unique<teach_replay::Navigator>(nav_config_);
+    } catch (const config::ConfigError& e) {  // the key of the field (nav_config_ was validated above)
       throw ParameterError(ctx.name(), e.field(), e.reason());
     }
+    // Speeds and gains may change while it runs (ros2 param set /landmark_navigator
+    // steering_gain_radps_per_px 0.003), from the next /odom or frame on, checked by the table
+    // (ranges, and the turn gain against min_turn_speed_radps). min_turn_speed_radps is the
+    // drive's, the matching settings are the map's: read once.
+    ctx.allow_table_changes(teach_replay::navigator_table(), nav_config_,
+                            {"forward_speed_mps", "steering_gain_radps_per_px", "max_angular_speed_radps",
+                             "turn_gain_per_s", "max_turn_speed_radps", "turn_tolerance_rad"},
+                            [this](const teach_replay::NavigatorConfig& c) { navigator_->set_motion(c); });
     cmd_pub_ = ctx.create_publisher<geometry_msgs::msg::Twist>("cmd_vel");
     status_pub_ = ctx.create_publisher<exabot_msgs::msg::LandmarkNavStatus>("~/status");
     debug_pub_ = ctx.create_publisher<sensor_msgs::msg::Image>("~/debug_image", QoS::camera());
@@ -274,6 +282,7 @@ class LandmarkNavigator : public Component {
   bool autostart_ = true;
   double frame_deadline_ms_ = 0.0;
   int debug_height_px_ = 120;
+  teach_replay::NavigatorConfig nav_config_;
   std::unique_ptr<teach_replay::Navigator> navigator_;
   Publisher<geometry_msgs::msg::Twist>::SharedPtr cmd_pub_;
   Publisher<exabot_msgs::msg::LandmarkNavStatus>::SharedPtr status_pub_;

@@ -10,6 +10,10 @@
 // transient-local: a late path follower still gets the seed; empty = clear); /mission/route
 // (MissionRoute, transient-local); /mission/status (MissionStatus) on every change and at
 // status_rate_hz.
+// Serves ~/go_to_place (exabot_msgs/srv/GoToPlace: as the place on /mission/goal, answered
+// with whether the mission took it) and ~/save_map (exabot_msgs/srv/SaveMap: as SAVE_MAP while
+// teaching, answered once the map is saved or the save failed: it may wait for the
+// landmark_mapper, up to mapper_save_timeout_s).
 //
 // Map I/O happens here and only here (save_hybrid_map, load): maps::load_map of the mapper's
 // staging directory, the core's merge, maps::save_map (atomic). Every callback runs on the
@@ -20,6 +24,7 @@
 
 #include "exabot/executor/component.hpp"
 #include "exabot/executor/planar_pose.hpp"
+#include "exabot/executor/service.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/mission/mission.hpp"
 
@@ -103,6 +108,14 @@ class Mission : public Component {
           apply(core_->mapper_status(
               MapperStatus{m->event(), m->learning(), m->segments(), m->frames_processed(), m->saved_path()}, now_s()));
         });
+    go_service_ = ctx.create_service<exabot_msgs::srv::GoToPlace>(
+        "~/go_to_place", [this](const exabot_msgs::srv::GoToPlace_Request& rq, exabot_msgs::srv::GoToPlace_Response& rs) {
+          on_go_to_place(rq, rs);
+        });
+    save_service_ = ctx.create_service<exabot_msgs::srv::SaveMap>(
+        "~/save_map", [this](const exabot_msgs::srv::SaveMap_Request& rq, Service<exabot_msgs::srv::SaveMap>::Responder r) {
+          on_save_map(rq, std::move(r));
+        });
     tick_timer_ = ctx.create_timer(period_of(kTickHz), [this] { apply(core_->tick(now_s())); });
     status_timer_ = ctx.create_timer(period_of(status_rate_hz_), [this] { publish_status(); });
   }
@@ -151,6 +164,53 @@ class Mission : public Component {
     apply(core_->path_model(model, now_s()));
   }
 
+  static bool driving(State s) { return s == State::kGoing || s == State::kSlowed || s == State::kReplaying; }
+
+  // As a place on /mission/goal; accepted when the mission set off for it.
+  void on_go_to_place(const exabot_msgs::srv::GoToPlace_Request& rq, exabot_msgs::srv::GoToPlace_Response& rs) {
+    const bool was_driving = driving(core_->state());
+    apply(core_->goal(rq.place(), now_s()));
+    const Status s = core_->status();
+    const bool going = !was_driving && driving(s.state) && s.goal == rq.place();
+    rs.accepted(going);
+    rs.message(!s.message.empty() ? s.message
+                                  : going ? "going to '" + rq.place() + "'" : std::string("not going (state ") + to_string(s.state) + ")");
+  }
+
+  // As SAVE_MAP with the request's path; answered when the save has ended (at once when the core
+  // refuses it or saves without the landmark_mapper, else when the mapper's part has come).
+  void on_save_map(const exabot_msgs::srv::SaveMap_Request& rq, Service<exabot_msgs::srv::SaveMap>::Responder r) {
+    save_result_.reset();
+    mapper_save_asked_ = false;
+    apply(core_->command(Command{CommandKind::kSaveMap, rq.path(), 0.0}, now_s()));
+    if (save_result_ || !mapper_save_asked_) {
+      reply_save(r);
+      return;
+    }
+    save_reply_ = std::move(r);  // answered by apply() once the save has ended
+    save_wait_message_ = core_->status().message;
+  }
+
+  // The answer to ~/save_map from the save's result (save_hybrid_map) or the core's refusal.
+  void reply_save(Service<exabot_msgs::srv::SaveMap>::Responder& r) {
+    exabot_msgs::srv::SaveMap_Response rs;
+    const Status s = core_->status();
+    rs.success(save_result_ && save_result_->saved);
+    rs.path(save_result_ && save_result_->saved ? save_result_->dir : "");
+    rs.message(rs.success() ? "map saved to '" + save_result_->dir + "'" : s.message.empty() ? "map not saved" : s.message);
+    r.send(rs);
+    save_result_.reset();
+  }
+
+  // A ~/save_map waiting for the mapper: answered when the save has ended, failed (the core's
+  // message becomes "SAVE_MAP: ..."), or teaching ended.
+  void check_save_reply() {
+    if (!save_reply_) return;
+    const Status s = core_->status();
+    const bool failed = s.message != save_wait_message_ && s.message.rfind("SAVE_MAP: ", 0) == 0;
+    if (save_result_ || failed || s.state != State::kTeaching) reply_save(save_reply_);
+  }
+
   // Carries out the core's actions in order, then publishes the status if it changed.
   void apply(Actions actions) {
     for (Action& a : actions) {
@@ -161,7 +221,10 @@ class Mission : public Component {
                        msg.data(static_cast<float>(s.scale));
                        speed_pub_->publish(std::move(msg));
                      },
-                     [this](const MapperCommand& c) { publish_command(*mapper_pub_, c.kind, c.argument, {}, 0.0); },
+                     [this](const MapperCommand& c) {
+                       if (c.kind == CommandKind::kSaveMap) mapper_save_asked_ = true;
+                       publish_command(*mapper_pub_, c.kind, c.argument, {}, 0.0);
+                     },
                      [this](const NavigatorCommand& c) {
                        if (c.kind == NavigatorCommand::Kind::kStop) {
                          publish_command(*navigator_pub_, CommandKind::kStop, "", {}, 0.0);
@@ -180,6 +243,7 @@ class Mission : public Component {
     }
     const Status s = core_->status();
     if (!published_ || status_changed(last_status_, s)) publish_status(s);
+    check_save_reply();
   }
 
   // The one place of file I/O for saving: the mapper's staging map in, the hybrid map out.
@@ -195,6 +259,7 @@ class Mission : public Component {
       error = e.what();
     }
     const bool saved = error.empty();
+    save_result_ = SaveResult{saved, s.dir};
     apply(saved ? core_->map_saved(s.dir, std::move(*map), now_s()) : core_->map_save_failed(s.dir, error, now_s()));
     if (shutdown_after_save_) {
       ctx_.request_shutdown(saved ? "map saved to " + s.dir : "the map was not saved", saved ? 0 : 1);
@@ -295,6 +360,16 @@ class Mission : public Component {
   Subscription<exabot_msgs::msg::PathModel>::SharedPtr model_sub_;
   Subscription<exabot_msgs::msg::LandmarkTeachStatus>::SharedPtr mapper_sub_;
   Timer::SharedPtr tick_timer_, status_timer_;
+  Service<exabot_msgs::srv::GoToPlace>::SharedPtr go_service_;
+  Service<exabot_msgs::srv::SaveMap>::SharedPtr save_service_;
+  struct SaveResult {
+    bool saved = false;
+    std::string dir;
+  };
+  std::optional<SaveResult> save_result_;  // of the last save_hybrid_map, until ~/save_map is answered
+  bool mapper_save_asked_ = false;         // the SAVE_MAP being served waits for the landmark_mapper
+  Service<exabot_msgs::srv::SaveMap>::Responder save_reply_;  // a ~/save_map waiting for the mapper
+  std::string save_wait_message_;          // the core's message when it began to wait
   bool have_pose_ = false;
   double last_x_ = 0.0, last_y_ = 0.0, odometer_m_ = 0.0;
   Status last_status_;

@@ -49,6 +49,11 @@ class PathFollower : public Component {
     config_ = ctx.declare_table(path_follower_table());
     shell_ = ctx.declare_table(shell_table());
     detector_ = std::make_unique<PathDetector>(config_);
+    // Gains and speeds may change while it runs (ros2 param set /path_follower control.alpha 3),
+    // from the next frame on; every other parameter is read once.
+    ctx.allow_table_changes(path_follower_table(), config_, {"control.alpha", "control.beta"},
+                            [this](const PathFollowerConfig& c) { detector_->set_control(c.control); });
+    ctx.allow_table_changes(shell_table(), shell_, {"max_linear_m_s", "max_angular_rad_s"});
     cmd_pub_ = ctx.create_publisher<geometry_msgs::msg::Twist>("cmd_vel");
     detection_pub_ = ctx.create_publisher<exabot_msgs::msg::PathDetection>("~/detection");
     model_pub_ = ctx.create_publisher<exabot_msgs::msg::PathModel>("~/model");

@@ -70,6 +70,13 @@ Navigator::Navigator(const NavigatorConfig& config) : config_(config), replayer_
   config_.validate();
 }
 
+void Navigator::set_motion(const NavigatorConfig& config) {
+  config.validate();
+  const ReplayConfig replay = config_.replay;
+  config_ = config;
+  config_.replay = replay;
+}
+
 void Navigator::start(std::vector<maps::LandmarkSegment> segments) {
   segments_ = std::move(segments);
   segment_ = segments_.empty() ? -1 : 0;

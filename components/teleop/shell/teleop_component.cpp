@@ -2,13 +2,19 @@
 // drives straight or turns in place; starting to drive starts a landmark segment, stopping or
 // turning ends it (teach_replay::TurnMoveTeleop holds that logic).
 //
-// Inputs: the keyboard of the terminal the executor runs in (raw termios on stdin when it is a
-// TTY and `keyboard` is true), and `teleop/key` (std_msgs/String words, for scripts).
+// Inputs: the keyboard of the terminal the executor runs in (raw termios on stdin when
+// `keyboard` is true and the process owns that terminal's foreground: isatty and
+// tcgetpgrp(stdin) == getpgrp()), and `teleop/key` (std_msgs/String words, for scripts). A
+// process in the background of its terminal (started with `&`, by a launcher) must not touch it:
+// changing its modes stops the process with SIGTTOU and reading it with SIGTTIN, which froze
+// teach and replay compositions started with `&`; it takes keys from `teleop/key` alone then.
 // Outputs: `teleop/cmd_vel` (geometry_msgs/Twist, at publish_rate_hz while moving, one zero
 // command when stopping, so that cmd_mux hands control back after its timeout) and
 // `/teach/command` (exabot_msgs/TeachCommand; also the hybrid mission's START_TEACH,
 // START/END_PATH_EDGE and NAME_PLACE).
 #include <poll.h>
+#include <pthread.h>
+#include <signal.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -58,7 +64,8 @@ std::optional<uint8_t> command_from_key(char key) {
 class Teleop : public Component {
  public:
   explicit Teleop(Context& ctx) : ctx_(ctx) {
-    keyboard_ = ctx.declare<bool>("keyboard", true, {"", "read keys from the terminal (stdin) when it is a TTY"});
+    keyboard_ = ctx.declare<bool>("keyboard", true,
+        {"", "read keys from the terminal (stdin) when this process owns its foreground"});
     const teach_replay::TeleopConfig c = ctx.declare_table(teach_replay::teleop_table());
     teach_commands_ = ctx.declare<bool>("teach_commands", true,
         {"", "publish START/END_SEGMENT on /teach/command when driving starts/stops (turn-move teaching)"});
@@ -76,7 +83,12 @@ class Teleop : public Component {
   void start() override {
     if (!keyboard_) return;
     if (::isatty(STDIN_FILENO) == 0) {
-      ctx_.logger().info("stdin is not a terminal: keyboard off, listening on " + key_sub_->topic() + " only");
+      ctx_.logger().info("stdin is not a terminal: keyboard off, keys from " + key_sub_->topic() + " only");
+      return;
+    }
+    if (!owns_foreground()) {
+      ctx_.logger().info("not in the foreground of its terminal (started with & or by a launcher): keyboard off, "
+                         "terminal left alone, keys from " + key_sub_->topic() + " only");
       return;
     }
     if (::tcgetattr(STDIN_FILENO, &saved_termios_) == 0) {
@@ -95,7 +107,16 @@ class Teleop : public Component {
   void stop() override {
     running_ = false;
     if (reader_.joinable()) reader_.join();
-    if (termios_changed_) ::tcsetattr(STDIN_FILENO, TCSANOW, &saved_termios_);
+    if (termios_changed_) {
+      // Put back even when the executor was moved to the background meanwhile (Ctrl-Z, bg): with
+      // SIGTTOU blocked in this thread the terminal takes the call instead of stopping us.
+      sigset_t ttou, previous;
+      sigemptyset(&ttou);
+      sigaddset(&ttou, SIGTTOU);
+      ::pthread_sigmask(SIG_BLOCK, &ttou, &previous);
+      ::tcsetattr(STDIN_FILENO, TCSANOW, &saved_termios_);
+      ::pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+    }
     termios_changed_ = false;
     publish_twist(0.0, 0.0);
   }
@@ -105,14 +126,28 @@ class Teleop : public Component {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   }
 
-  // Keyboard thread: reads bytes and hands them to the executor strand.
+  // This process's group is the foreground of the terminal on stdin (false when stdin is not
+  // its controlling terminal).
+  static bool owns_foreground() { return ::tcgetpgrp(STDIN_FILENO) == ::getpgrp(); }
+
+  // Keyboard thread: reads bytes and hands them to the executor strand. Moved to the background
+  // (Ctrl-Z, bg) it stops reading until it is in the foreground again; SIGTTIN blocked in this
+  // thread turns a read that races with that into an error (EIO) instead of a stopped process.
   void read_keys() {
+    sigset_t ttin;
+    sigemptyset(&ttin);
+    sigaddset(&ttin, SIGTTIN);
+    ::pthread_sigmask(SIG_BLOCK, &ttin, nullptr);
     while (running_) {
+      if (!owns_foreground()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        continue;
+      }
       pollfd p{STDIN_FILENO, POLLIN, 0};
       if (::poll(&p, 1, 100) <= 0 || (p.revents & POLLIN) == 0) continue;
       char key = 0;
       if (::read(STDIN_FILENO, &key, 1) != 1) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));  // EOF: keep the topic working
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));  // EOF or EIO: keep the topic working
         continue;
       }
       ctx_.post([this, key] { on_key(key); });

@@ -2,6 +2,8 @@
 // command to the robot at a fixed rate over UDP (PC104) or RS232, and publishes what the robot
 // reports: `odom`, `exabot/telemetry`, `exabot/range/ir_0..7`, `exabot/range/sonar`,
 // `exabot/bumpers`, `exabot/line_sensors`, and the safety/link events on `exabot/events`.
+// Serves `~/set_sensor_power` (std_srvs/srv/SetBool): every sensor group on (true) or off
+// (false), the protocol's sensor power command (opcode 0x02) for each of the 6 groups.
 // With the default namespace these are the /cmd_vel, /odom, /exabot/... topics of DESIGN.md.
 //
 // Thin shell over RobotDriver (robot_io/drive) and HostLink (robot_io/transport): the drive's
@@ -27,6 +29,7 @@
 #include <vector>
 
 #include "exabot/executor/component.hpp"
+#include "exabot/executor/service.hpp"
 #include "exabot/robot_io/host_link.hpp"
 #include "exabot/robot_io/robot_driver.hpp"
 #include "exabot/executor/message_pool.hpp"
@@ -148,6 +151,10 @@ class RobotIo : public Component {
     // Latched history so that a monitor started late still sees the transitions.
     events_pub_ = ctx.create_publisher<EventMsg>("exabot/events", QoS::transient_local(32));
 
+    power_service_ = ctx.create_service<std_srvs::srv::SetBool>(
+        "~/set_sensor_power",
+        [this](const std_srvs::srv::SetBool_Request& rq, std_srvs::srv::SetBool_Response& rs) { set_sensor_power(rq, rs); });
+
     tick_timer_ = sim_time_ ? ctx.create_timer(period_of(command_rate_hz_), [this] { tick(); })
                             : ctx.create_wall_timer(period_of(command_rate_hz_), [this] { tick(); });
     poll_timer_ = ctx.create_wall_timer(std::chrono::microseconds(static_cast<int64_t>(poll_period_ms_ * 1000)),
@@ -222,6 +229,22 @@ class RobotIo : public Component {
       ctx_.logger().info("send works again");
     }
     send_ok_ = ok;
+  }
+
+  // ~/set_sensor_power: the sensor power command for every group. UDP and RS232 carry no
+  // acknowledgement, so success means "sent" (a failed send is a LINK_ERROR event, as always).
+  void set_sensor_power(const std_srvs::srv::SetBool_Request& rq, std_srvs::srv::SetBool_Response& rs) {
+    if (!link_) {
+      rs.success(false);
+      rs.message("the link to the robot is not open (component not started)");
+      return;
+    }
+    for (int g = 0; g < kSensorGroupCount; ++g) send(encode_sensor_power(static_cast<SensorGroup>(g), rq.data()));
+    const std::string text = std::string("sensor power ") + (rq.data() ? "on" : "off") + " (" +
+                             std::to_string(kSensorGroupCount) + " groups, asked over ~/set_sensor_power)";
+    publish_event(rq.data() ? EventCodes::SENSORS_ON : EventCodes::SENSORS_OFF, text);
+    rs.success(send_ok_);
+    rs.message(send_ok_ ? text : "sending failed: see the LINK_ERROR event on exabot/events");
   }
 
   void tick() {
@@ -397,6 +420,7 @@ class RobotIo : public Component {
   Publisher<exabot_msgs::msg::LineSensors>::SharedPtr line_pub_;
   Publisher<EventMsg>::SharedPtr events_pub_;
   Timer::SharedPtr tick_timer_, poll_timer_;
+  Service<std_srvs::srv::SetBool>::SharedPtr power_service_;
 
   MessagePool<nav_msgs::msg::Odometry> odom_pool_;
   MessagePool<exabot_msgs::msg::Telemetry> telemetry_pool_;

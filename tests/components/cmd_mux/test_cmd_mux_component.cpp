@@ -7,8 +7,8 @@
 #include <thread>
 
 #include "../../executor/test_support.hpp"
-#include "../../support/dds_probe.hpp"
-#include "../../support/test_domain.hpp"
+#include "exabot/testkit/dds_probe.hpp"
+#include "exabot/testkit/test_domain.hpp"
 
 using namespace exabot;
 using namespace std::chrono_literals;

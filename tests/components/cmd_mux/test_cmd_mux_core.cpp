@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "exabot/cmd_mux/cmd_mux.hpp"
-#include "../../support/param_table_sweep.hpp"
+#include "exabot/testkit/param_table_sweep.hpp"
 
 using namespace exabot::cmd_mux;
 
@@ -130,4 +130,22 @@ TEST(CmdMux, GivenASpeedScale_ThenOnlyThePrimitivesCommandIsScaled) {
   EXPECT_EQ(s.name, "teleop");
   EXPECT_EQ(s.command.linear_mps, 0.3);
   EXPECT_EQ(s.command.angular_radps, 0.6);
+}
+
+// Runtime parameter change (issue 17): set_timeouts takes effect on the next select(); the
+// primitives stay; an invalid config changes nothing.
+TEST(CmdMux, GivenNewTimeouts_ThenTheNextSelectionUsesThemAndAnInvalidOneChangesNothing) {
+  CmdMux mux(config());
+  mux.teleop({0.1, 0.2}, 1.0);
+  EXPECT_EQ(mux.select(1.8).name, "") << "0.8 s old: stale at 0.5 s";
+  MuxConfig longer = config();
+  longer.teleop_timeout_s = 1.0;
+  longer.primitives = {"other"};
+  mux.set_timeouts(longer);
+  EXPECT_EQ(mux.select(1.8).name, "teleop") << "fresh at 1.0 s";
+  EXPECT_EQ(mux.config().primitives, config().primitives) << "the primitives are those of construction";
+  MuxConfig bad = config();
+  bad.teleop_timeout_s = 0.0;
+  EXPECT_THROW(mux.set_timeouts(bad), ConfigError);
+  EXPECT_EQ(mux.config().teleop_timeout_s, 1.0);
 }

@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "exabot/image_source/frame_source.hpp"
-#include "../../support/param_table_sweep.hpp"
+#include "exabot/testkit/param_table_sweep.hpp"
 
 using namespace exabot::image_source;
 namespace fs = std::filesystem;

@@ -2,7 +2,7 @@
 // parameters both landmark shells declare and the tools load by key.
 #include <gtest/gtest.h>
 
-#include "../../support/param_table_sweep.hpp"
+#include "exabot/testkit/param_table_sweep.hpp"
 #include "exabot/landmark_shell/frame_input_config.hpp"
 
 namespace exabot::landmark_shell {

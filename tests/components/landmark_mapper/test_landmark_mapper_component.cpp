@@ -8,8 +8,7 @@
 #include <set>
 #include <sstream>
 
-#include "../../support/dds_probe.hpp"
-#include "../../support/test_domain.hpp"
+#include "exabot/testkit/harness.hpp"
 #include "exabot/features/features.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/teach_replay/odometry_history.hpp"
@@ -44,38 +43,29 @@ std::map<std::string, std::string> parse_status(const exabot_msgs::msg::Landmark
           {"saved", m.saved_path()}};
 }
 
+// The mapper in the test kit's harness (its own executor; the probe plays camera, odometry
+// and the teach commands over DDS).
+const exabot::testing::ComponentUnderTest kMapper{.name = "landmark_mapper", .library = kLib,
+                                                  .cls = "exabot::landmark_mapper::LandmarkMapper",
+                                                  .remappings = "{image_raw: /camera/image_raw, odom: /odom}"};
+
 struct Rig {
-  std::unique_ptr<Executor> mapper, probe_ex;
+  exabot::testing::Harness harness;
   exabot::testing::DdsProbe* probe = nullptr;
   exabot::testing::Recorded<exabot_msgs::msg::LandmarkTeachStatus>* status = nullptr;
 
-  Rig(const std::string& params) {
-    mapper = std::make_unique<Executor>(exabot::testing::one_component(
-        "landmark_mapper", kLib, "exabot::landmark_mapper::LandmarkMapper", params,
-        "{image_raw: /camera/image_raw, odom: /odom}"));
-    probe_ex = std::make_unique<Executor>(exabot::testing::one_component(
-        "probe", kLib, "exabot::testing::DdsProbe",
-        "{image_pub: [/camera/image_raw], odom_pub: [/odom], teach_pub: [/teach/command], "
-        "teach_status_sub: [/landmark_mapper/status]}"));
-    mapper->start();
-    probe_ex->start();
-    probe = dynamic_cast<exabot::testing::DdsProbe*>(probe_ex->component("probe"));
-    status = &probe->teach_status["/landmark_mapper/status"];
+  Rig(const std::string& params)
+      : harness(with_parameters(params), "{image_pub: [/camera/image_raw], odom_pub: [/odom], "
+                                         "teach_pub: [/teach/command], teach_status_sub: [/landmark_mapper/status]}"),
+        probe(&harness.probe()),
+        status(&probe->teach_status["/landmark_mapper/status"]) {}
+  static exabot::testing::ComponentUnderTest with_parameters(const std::string& params) {
+    auto c = kMapper;
+    c.parameters = params;
+    return c;
   }
-  bool matched() {
-    return eventually([&] {
-      return probe->image_pub["/camera/image_raw"]->subscription_count() > 0 &&
-             probe->odom_pub["/odom"]->subscription_count() > 0 &&
-             probe->teach_pub["/teach/command"]->subscription_count() > 0 &&
-             probe->publishers_of["/landmark_mapper/status"]() > 0;
-    }, 10000ms) && settle();
-  }
-  // Reader-side matching is seen first; the component's writers learn of the probe's readers
-  // a little later (discovery is per direction), and volatile samples sent before are lost.
-  static bool settle() {
-    std::this_thread::sleep_for(300ms);
-    return true;
-  }
+  // Every probe topic matched, and the component's writers given time to see our readers.
+  bool matched() { return harness.wait_matched(); }
   // Waits for a status line with key == value; returns it (empty map on timeout).
   // The nth (1-based) such line.
   std::map<std::string, std::string> wait_status(const std::string& key, const std::string& value, int nth = 1,
@@ -93,10 +83,6 @@ struct Rig {
       return false;
     }, timeout);
     return found;
-  }
-  ~Rig() {
-    probe_ex->shutdown();
-    mapper->shutdown();
   }
 };
 
@@ -335,12 +321,6 @@ TEST(LandmarkMapperComponent, GivenInvalidParameters_ThenLoadingNamesTheParamete
   for (const std::string params : {"{extractor: usurf}", "{max_features: 0}", "{ratio: 1.5}", "{detector: nope}",
                                    "{keyframe_spacing_m: -0.1}", "{clahe_clip: -1}", "{clahe_tiles: 0}",
                                    "{extractor2: usurf}", "{extractor2: brief}", "{min_count_to_keep: 0}"}) {
-    Executor ex(exabot::testing::one_component("landmark_mapper", kLib, "exabot::landmark_mapper::LandmarkMapper", params));
-    try {
-      ex.load();
-      ADD_FAILURE() << params << " was accepted";
-    } catch (const ParameterError& e) {
-      EXPECT_EQ(e.key(), params.substr(1, params.find(':') - 1)) << e.what();  // the key, never a re-parsed what()
-    }
+    EXPECT_TRUE(exabot::testing::refuses_parameter(kMapper, params));  // naming its key, never a re-parsed what()
   }
 }

@@ -9,8 +9,7 @@
 #include <limits>
 #include <numeric>
 
-#include "../../support/dds_probe.hpp"
-#include "../../support/test_domain.hpp"
+#include "exabot/testkit/harness.hpp"
 #include "exabot/features/features.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/teach_replay/navigator.hpp"
@@ -65,44 +64,38 @@ const std::string& taught_map() {
   return dir;
 }
 
+// The navigator in the test kit's harness (its own executor; the probe plays camera, odometry
+// and the commands over DDS, and records status, cmd_vel and the debug image).
+const exabot::testing::ComponentUnderTest kNavigator{.name = "landmark_navigator", .library = kLib,
+                                                     .cls = "exabot::landmark_navigator::LandmarkNavigator"};
+
 struct Rig {
-  std::unique_ptr<Executor> nav, probe_ex;
+  exabot::testing::Harness harness;
   exabot::testing::DdsProbe* probe = nullptr;
   exabot::testing::Recorded<exabot_msgs::msg::LandmarkNavStatus>* status = nullptr;
   exabot::testing::Recorded<geometry_msgs::msg::Twist>* cmd = nullptr;
 
   // extra_remaps: further remappings of the navigator, e.g. its command topic as in the hybrid
   // compositions ("/teach/command: /mission/navigator_command"); the probe publishes both.
-  explicit Rig(const std::string& params, const std::string& extra_remaps = "") {
-    nav = std::make_unique<Executor>(exabot::testing::one_component(
-        "landmark_navigator", kLib, "exabot::landmark_navigator::LandmarkNavigator", params,
-        "{image_raw: /camera/image_raw, odom: /odom, cmd_vel: /landmark_navigator/cmd_vel" +
-            (extra_remaps.empty() ? std::string() : ", " + extra_remaps) + "}"));
-    probe_ex = std::make_unique<Executor>(exabot::testing::one_component(
-        "probe", kLib, "exabot::testing::DdsProbe",
-        "{image_pub: [/camera/image_raw], odom_pub: [/odom], twist_sub: [/landmark_navigator/cmd_vel], "
-        "teach_pub: [/teach/command, /mission/navigator_command], "
-        "nav_status_sub: [/landmark_navigator/status], image_sub: [/landmark_navigator/debug_image]}"));
-    nav->start();
-    probe_ex->start();
-    probe = dynamic_cast<exabot::testing::DdsProbe*>(probe_ex->component("probe"));
-    status = &probe->nav_status["/landmark_navigator/status"];
-    cmd = &probe->twists["/landmark_navigator/cmd_vel"];
+  explicit Rig(const std::string& params, const std::string& extra_remaps = "")
+      : harness(navigator(params, extra_remaps),
+                "{image_pub: [/camera/image_raw], odom_pub: [/odom], twist_sub: [/landmark_navigator/cmd_vel], "
+                "teach_pub: [/teach/command, /mission/navigator_command], "
+                "nav_status_sub: [/landmark_navigator/status], image_sub: [/landmark_navigator/debug_image]}"),
+        probe(&harness.probe()),
+        status(&probe->nav_status["/landmark_navigator/status"]),
+        cmd(&probe->twists["/landmark_navigator/cmd_vel"]) {}
+  static exabot::testing::ComponentUnderTest navigator(const std::string& params, const std::string& extra_remaps) {
+    auto c = kNavigator;
+    c.parameters = params;
+    c.remappings = "{image_raw: /camera/image_raw, odom: /odom, cmd_vel: /landmark_navigator/cmd_vel" +
+                   (extra_remaps.empty() ? std::string() : ", " + extra_remaps) + "}";
+    return c;
   }
+  // Only one of the two command topics is the navigator's: the others matched, then a settle.
   bool matched() {
-    return eventually([&] {
-      return probe->image_pub["/camera/image_raw"]->subscription_count() > 0 &&
-             probe->odom_pub["/odom"]->subscription_count() > 0 &&
-             probe->publishers_of["/landmark_navigator/status"]() > 0 &&
-             probe->publishers_of["/landmark_navigator/cmd_vel"]() > 0 &&
-             probe->publishers_of["/landmark_navigator/debug_image"]() > 0;
-    }, 10000ms) && settle();
-  }
-  // Reader-side matching is seen first; the component's writers learn of the probe's readers
-  // a little later (discovery is per direction), and volatile samples sent before are lost.
-  static bool settle() {
-    std::this_thread::sleep_for(300ms);
-    return true;
+    return harness.wait_matched({"/camera/image_raw", "/odom", "/landmark_navigator/status",
+                                 "/landmark_navigator/cmd_vel", "/landmark_navigator/debug_image"});
   }
   // How many statuses so far had state `state`.
   std::size_t count_state(const std::string& state) {
@@ -119,10 +112,6 @@ struct Rig {
       return found != nullptr;
     }, 15000ms);
     return found;
-  }
-  ~Rig() {
-    probe_ex->shutdown();
-    nav->shutdown();
   }
 };
 
@@ -335,14 +324,7 @@ TEST(LandmarkNavigatorComponent, GivenNoUsableMap_ThenStartFailsNamingTheReason)
                                    "{frame_budget_ms: -1}", "{vertical_bins: 4}", "{extractor2: brief}",
                                    // the drive's rule (a table check): 1.5/s x 0.03 rad is below 0.22 rad/s
                                    "{turn_gain_per_s: 1.5, min_turn_speed_radps: 0.22}"}) {
-    Executor ex(exabot::testing::one_component("landmark_navigator", kLib, "exabot::landmark_navigator::LandmarkNavigator",
-                                               params));
-    try {
-      ex.load();
-      ADD_FAILURE() << params << " was accepted";
-    } catch (const ParameterError& e) {
-      EXPECT_EQ(e.key(), params.substr(1, params.find(':') - 1)) << e.what();  // the key, never a re-parsed what()
-    }
+    EXPECT_TRUE(exabot::testing::refuses_parameter(kNavigator, params));  // naming its key, never a re-parsed what()
   }
 }
 

@@ -11,8 +11,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "../../support/dds_probe.hpp"
-#include "../../support/test_domain.hpp"
+#include "exabot/testkit/dds_probe.hpp"
+#include "exabot/testkit/test_domain.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "season_truth.hpp"
 #include "test_frames.hpp"

@@ -1,10 +1,10 @@
 # mission: the core without DDS (every transition and bad command), and the component over real
-# Fast DDS (a claimed domain: tests/support/test_domain.hpp).
-exabot_add_gtest(test_mission_core SOURCES test_mission_core.cpp LIBS exabot_mission_core exabot_maps TIMEOUT 30)
+# Fast DDS (a claimed domain: exabot/testkit/test_domain.hpp).
+exabot_add_gtest(test_mission_core SOURCES test_mission_core.cpp LIBS exabot_testkit_core exabot_mission_core exabot_maps TIMEOUT 30)
 # The component with the real landmark_mapper and teleop in one executor (season_00 frames from
 # tests/components/landmark_mapper/test_frames.hpp).
 exabot_add_gtest(test_mission_component SOURCES test_mission_component.cpp
-  LIBS exabot_runtime exabot_maps opencv_imgcodecs opencv_imgproc TIMEOUT 90)
+  LIBS exabot_testkit exabot_runtime exabot_maps opencv_imgcodecs opencv_imgproc TIMEOUT 90)
 target_include_directories(test_mission_component PRIVATE ${PROJECT_SOURCE_DIR}/tests/components/landmark_mapper)
 target_compile_definitions(test_mission_component PRIVATE
   EXABOT_MISSION_LIB="$<TARGET_FILE:exabot_mission_component>"

@@ -9,6 +9,8 @@
 //   2. Go to a place in that map: MissionRoute, the navigator command with the edge ids and the
 //      azimuth offset, the scripted navigator's "done", the seeded path edges ending by odometry.
 //   3. A save that fails ends the executor with exit code 1 (shutdown_after_save).
+//   4. Its services: ~/save_map answers once the map is saved (it waits for the mapper), refuses
+//      when not teaching; ~/go_to_place refuses while teaching, an unknown place, a second goal.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,8 +19,10 @@
 #include <unistd.h>
 
 #include "../../executor/test_support.hpp"
-#include "../../support/dds_probe.hpp"
-#include "../../support/test_domain.hpp"
+#include "exabot/executor/service.hpp"
+#include "exabot/testkit/service_call.hpp"
+#include "exabot/testkit/dds_probe.hpp"
+#include "exabot/testkit/test_domain.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "test_frames.hpp"
 
@@ -422,4 +426,115 @@ TEST(MissionComponent, GivenAutostartReplayOfAMissingMap_ThenStartFailsNamingThe
     EXPECT_NE(std::string(e.what()).find("cannot load the map '" + dir.string() + "'"), std::string::npos) << e.what();
   }
   ex.shutdown();
+}
+
+// ---------------------------------------------------------------- services
+
+namespace {
+
+// Clients of the mission's services, as a ROS 2 user calls them (`ros2 service call`).
+class MissionServiceCaller : public Component {
+ public:
+  explicit MissionServiceCaller(Context& ctx)
+      : go(ctx.create_client<exabot_msgs::srv::GoToPlace>("/mission/go_to_place")),
+        save(ctx.create_client<exabot_msgs::srv::SaveMap>("/mission/save_map")) {}
+  Client<exabot_msgs::srv::GoToPlace>::SharedPtr go;
+  Client<exabot_msgs::srv::SaveMap>::SharedPtr save;
+};
+
+using exabot::testing::call_service;
+
+exabot_msgs::srv::SaveMap_Request save_request(const std::string& path) {
+  exabot_msgs::srv::SaveMap_Request rq;
+  rq.path(path);
+  return rq;
+}
+exabot_msgs::srv::GoToPlace_Request goal_request(const std::string& place) {
+  exabot_msgs::srv::GoToPlace_Request rq;
+  rq.place(place);
+  return rq;
+}
+
+}  // namespace
+
+EXABOT_REGISTER_TESTING_COMPONENT(MissionServiceCaller)
+
+TEST(MissionComponent, GivenItsServices_ThenSaveMapAnswersWhenTheMapIsSavedAndGoToPlaceAsAGoal) {
+  exabot::testing::claim_domain();
+  const fs::path dir = fresh_dir("services");
+  Rig r(robot_composition(dir.string()));
+  ASSERT_TRUE(r.ready());
+  Executor callers(exabot::testing::one_component("caller", "builtin", "MissionServiceCaller", "{}"));
+  callers.start();
+  auto* c = dynamic_cast<MissionServiceCaller*>(callers.component("caller"));
+  ASSERT_NE(c, nullptr);
+  ASSERT_TRUE(c->go->wait_for_service(10s));
+  ASSERT_TRUE(c->save->wait_for_service(10s));
+  auto& p = *r.probe;
+
+  // WHEN ~/save_map while not teaching THEN refused at once, with the reason.
+  auto refused = call_service(*c->save, save_request(""));
+  ASSERT_NE(refused, nullptr) << "no answer";
+  EXPECT_FALSE(refused->success());
+  EXPECT_EQ(refused->path(), "");
+  EXPECT_NE(refused->message().find("not teaching"), std::string::npos) << refused->message();
+
+  // A teach with a landmark segment (the real mapper saves it) and a path edge of a given length.
+  for (int i = 0; i < 3; ++i) r.odom(0.0, 0.0);
+  ASSERT_TRUE(r.status_is([](const auto&) { return true; }));
+  r.say("start_teach");
+  ASSERT_TRUE(r.status_is([](const auto& s) { return s.state() == "teaching"; })) << state_of(r);
+  const std::size_t before_start = p.mapper_status.size();
+  r.say("start_segment");
+  ASSERT_TRUE(r.mapper_said("started", before_start));
+  for (int i = 0; i < 8; ++i) {
+    const cv::Mat frame = exabot::testing::season_frame("season_00", i, 0.5);
+    ASSERT_FALSE(frame.empty()) << "season_pair frame " << i;
+    const std::size_t seen = p.mapper_status.size();
+    r.odom(0.2 * i, 0.0);
+    p.image->publish(exabot::testing::image_message(frame, r.stamp_ns));
+    ASSERT_TRUE(r.mapper_said("frame", seen)) << "frame " << i;
+  }
+  const std::size_t before_end = p.mapper_status.size();
+  r.say("end_segment");
+  ASSERT_TRUE(r.mapper_said("ended", before_end));
+  r.command(TC::ADD_PATH_EDGE, "far", 2.5F);
+  ASSERT_TRUE(r.status_is([](const auto& s) { return s.from_place() == "far" && s.edge_count() == 2; })) << state_of(r);
+
+  // WHEN ~/save_map with no path THEN answered once the mapper's part and the hybrid map are
+  // written (the answer waits for the mapper), with the map's path.
+  auto saved = call_service(*c->save, save_request(""), 20s);
+  ASSERT_NE(saved, nullptr) << "no answer; " << state_of(r);
+  EXPECT_TRUE(saved->success()) << saved->message();
+  EXPECT_EQ(saved->path(), dir.string());
+  EXPECT_EQ(saved->message(), "map saved to '" + dir.string() + "'");
+  ASSERT_TRUE(fs::exists(dir / "map.yaml")) << "answered before the map was written";
+  EXPECT_EQ(maps::load_map(dir).edges().size(), 2U);
+
+  // WHEN ~/go_to_place while teaching THEN refused; after STOP, an unknown place is refused and a
+  // taught one accepted, as the same name on /mission/goal.
+  auto while_teaching = call_service(*c->go, goal_request("far"));
+  ASSERT_NE(while_teaching, nullptr);
+  EXPECT_FALSE(while_teaching->accepted());
+  EXPECT_NE(while_teaching->message().find("teaching"), std::string::npos) << while_teaching->message();
+  r.say("stop_all");
+  ASSERT_TRUE(r.status_is([](const auto& s) { return s.state() == "stopped"; })) << state_of(r);
+  r.command(TC::NAME_PLACE, "start");
+  ASSERT_TRUE(r.status_is([](const auto& s) { return s.message() == "the robot is at 'start'"; })) << state_of(r);
+  auto unknown = call_service(*c->go, goal_request("nowhere"));
+  ASSERT_NE(unknown, nullptr);
+  EXPECT_FALSE(unknown->accepted());
+  EXPECT_NE(unknown->message().find("nowhere"), std::string::npos) << unknown->message();
+  auto going = call_service(*c->go, goal_request("far"));
+  ASSERT_NE(going, nullptr);
+  EXPECT_TRUE(going->accepted()) << going->message();
+  ASSERT_TRUE(r.status_is([](const auto& s) { return s.state() == "going" && s.goal() == "far"; })) << state_of(r);
+  ASSERT_TRUE(eventually([&] { return p.route.last() && p.route.last()->goal() == "far"; }));
+  auto again = call_service(*c->go, goal_request("far"));
+  ASSERT_NE(again, nullptr);
+  EXPECT_FALSE(again->accepted()) << "a second goal while going";
+  EXPECT_NE(again->message().find("STOP first"), std::string::npos) << again->message();
+  callers.shutdown();
+  fs::remove_all(dir);
+  fs::remove_all(dir.string() + "_staging");
 }

@@ -9,7 +9,7 @@
 #include <limits>
 #include <numbers>
 
-#include "../../support/param_table_sweep.hpp"
+#include "exabot/testkit/param_table_sweep.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/mission/mission.hpp"
 

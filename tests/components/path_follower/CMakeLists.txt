@@ -13,7 +13,7 @@ exabot_add_gtest(test_path_entrance
 # The component with a real participant (needs the runtime).
 if(TARGET exabot_path_follower_component)
   exabot_add_gtest(test_path_follower_component SOURCES test_path_follower_component.cpp
-    LIBS exabot_runtime exabot_path_follower_core exabot_sim_core ${OpenCV_LIBS} TIMEOUT 120)
+    LIBS exabot_testkit exabot_runtime exabot_path_follower_core exabot_sim_core ${OpenCV_LIBS} TIMEOUT 120)
   target_compile_definitions(test_path_follower_component PRIVATE
     EXABOT_PATH_FOLLOWER_LIB="$<TARGET_FILE:exabot_path_follower_component>")
   # The shell's PathModel conversion (path_model_message.hpp) is checked directly.

@@ -56,6 +56,26 @@ TEST(PathDetector, GivenPathBendingLeftOrRight_WhenProcessed_ThenTurnsThatWay) {
   EXPECT_GT(right.middle_points.front().x, 160.0f);
 }
 
+// Runtime parameter change (issue 17): set_control's gain holds from the next frame on; the
+// angular command scales with alpha (below the clamp); an invalid gain changes nothing.
+TEST(PathDetector, GivenSetControl_ThenTheNextFrameUsesTheNewGainAndAnInvalidOneChangesNothing) {
+  PathDetector detector{PathFollowerConfig{}};
+  const cv::Mat bend = make_scene({320, 240}, -110).bgr;
+  const PathResult before = detector.process(bend);
+  ASSERT_TRUE(before.found);
+  ASSERT_LT(std::abs(before.angular), 0.5) << "alpha 2: below the clamp, so half the gain halves it";
+  ControlConfig half = detector.config().control;
+  half.alpha = 1.0;
+  detector.set_control(half);
+  const PathResult after = detector.process(bend);
+  ASSERT_TRUE(after.found);
+  EXPECT_NEAR(after.angular, before.angular / 2.0, 1e-9);
+  ControlConfig bad = half;
+  bad.alpha = -1.0;
+  EXPECT_THROW(detector.set_control(bad), ConfigError);
+  EXPECT_EQ(detector.config().control.alpha, 1.0);
+}
+
 TEST(PathDetector, GivenBadFrames_WhenProcessed_ThenRejectedWithReasonAndZeroCommand) {
   PathDetector detector{PathFollowerConfig{}};
   const cv::Mat bad[] = {cv::Mat(), cv::Mat(240, 320, CV_8UC1, cv::Scalar(9)),

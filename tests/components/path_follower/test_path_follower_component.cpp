@@ -12,8 +12,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "../../executor/test_support.hpp"
-#include "../../support/dds_probe.hpp"
-#include "../../support/test_domain.hpp"
+#include "exabot/testkit/dds_probe.hpp"
+#include "exabot/testkit/test_domain.hpp"
 #include "exabot/path_follower/config.hpp"
 #include "path_model_message.hpp"
 #include "sim_frames.hpp"

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "exabot/sim/camera.hpp"
-#include "../../support/param_table_sweep.hpp"
+#include "exabot/testkit/param_table_sweep.hpp"
 
 namespace exabot::sim {
 namespace {

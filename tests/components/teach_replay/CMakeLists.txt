@@ -1,4 +1,4 @@
 exabot_add_gtest(exabot_teach_replay_test
   SOURCES test_hamming_histogram.cpp test_teach_replay.cpp test_navigator_teleop.cpp test_config_tables.cpp
-  LIBS exabot_teach_replay exabot_teach_replay_debug exabot_maps exabot_features opencv_imgcodecs opencv_imgproc
+  LIBS exabot_testkit_core exabot_teach_replay exabot_teach_replay_debug exabot_maps exabot_features opencv_imgcodecs opencv_imgproc
   TIMEOUT 60)

@@ -6,7 +6,7 @@
 #include <set>
 #include <string>
 
-#include "../../support/param_table_sweep.hpp"
+#include "exabot/testkit/param_table_sweep.hpp"
 #include "exabot/teach_replay/config.hpp"
 #include "exabot/teach_replay/navigator.hpp"
 

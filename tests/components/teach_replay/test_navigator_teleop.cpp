@@ -107,6 +107,28 @@ TEST(Navigator, GivenATurnGainBelowTheDrivesSmallestTurn_WhenConstructed_ThenItI
   EXPECT_NO_THROW(Navigator{c});
 }
 
+// Runtime parameter change (issue 17): set_motion's gain and speed hold from the next update on;
+// an invalid config changes nothing.
+TEST(Navigator, GivenSetMotionWhileFollowing_ThenTheNextFrameSteersWithTheNewGainAndAnInvalidOneChangesNothing) {
+  NavigatorConfig c;
+  Navigator nav(c);
+  nav.start({segment(0.0, 5.0)});
+  ASSERT_EQ(nav.update(0.0, 0.0).phase, NavigationPhase::kFollowing);
+  FrameWithFeatureAt frame(460.0F);  // mode +40 px
+  EXPECT_NEAR(nav.update(frame.kps, frame.desc, 1.0, 0.0).angular_radps, 0.002 * 40.0, 1e-9);
+  NavigatorConfig next = c;
+  next.steering_gain_radps_per_px = 0.005;
+  next.forward_speed_mps = 0.4;
+  nav.set_motion(next);
+  const NavigationOutput out = nav.update(frame.kps, frame.desc, 1.2, 0.0);
+  EXPECT_NEAR(out.angular_radps, 0.005 * 40.0, 1e-9);
+  EXPECT_DOUBLE_EQ(out.linear_mps, 0.4);
+  NavigatorConfig bad = next;
+  bad.min_turn_speed_radps = 0.5;  // turn_gain_per_s x turn_tolerance_rad = 0.045 rad/s is below it
+  EXPECT_THROW(nav.set_motion(bad), exabot::config::ConfigError);
+  EXPECT_NEAR(nav.update(frame.kps, frame.desc, 1.4, 0.0).angular_radps, 0.005 * 40.0, 1e-9);
+}
+
 TEST(Navigator, GivenAMapWithAPathEdgeThenLandmarkSegmentsThrows) {
   maps::TopologicalMap map;
   map.append_edge(segment(0.0, 1.0));

@@ -1,14 +1,20 @@
 // teleop over DDS: words on /teleop/key -> turn-move Twists on /teleop/cmd_vel and teach
-// commands on /teach/command (stdin is not a terminal under ctest: the topic is the input).
+// commands on /teach/command (stdin is not a terminal under ctest: the topic is the input); the
+// keyboard of a terminal the executor owns, and the terminal left alone when it does not (in the
+// background of a terminal, without one).
 #include <gtest/gtest.h>
 #include <pty.h>
 #include <sys/wait.h>
 #include <termios.h>
 #include <unistd.h>
 
+#include <filesystem>
+
 #include "../../executor/test_support.hpp"
-#include "../../support/dds_probe.hpp"
-#include "../../support/test_domain.hpp"
+#include "exabot/testkit/dds_probe.hpp"
+#include "exabot/testkit/messages.hpp"
+#include "exabot/testkit/terminal_executor.hpp"
+#include "exabot/testkit/test_domain.hpp"
 
 using namespace exabot;
 using namespace std::chrono_literals;
@@ -17,7 +23,50 @@ namespace TC = exabot_msgs::msg::TeachCommand_Constants;
 
 namespace {
 const std::string kLib = EXABOT_TELEOP_LIB;
+
+// A composition of teleop alone with the keyboard on, as params/teach.yaml has it.
+std::string keyboard_composition(const std::string& file) {
+  return exabot::testing::write_file(file, "components:\n  - name: teleop\n    plugin: {library: " + kLib +
+                                               ", class: exabot::teleop::Teleop}\n    parameters: {keyboard: true, "
+                                               "publish_rate_hz: 20}\n");
 }
+
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// An exabot_executor with teleop, started the way `start` says, must run, say once that the
+// keyboard is off (`line`), and drive from words on /teleop/key; `stop` ends it (exit code).
+void expect_runs_on_the_key_topic(const std::function<std::string()>& log, const std::string& line,
+                                  const std::function<void()>& extra_checks, const std::function<int()>& stop) {
+  Executor probe_ex(exabot::testing::one_component("probe", "builtin", "exabot::testing::DdsProbe",
+                                                   "{string_pub: [/teleop/key], twist_sub: [/teleop/cmd_vel]}"));
+  probe_ex.start();
+  auto& probe = exabot::testing::probe_of(probe_ex);
+  ASSERT_TRUE(eventually([&] { return probe.matched(); }, 15000ms)) << log();
+  std::this_thread::sleep_for(500ms);  // the child's writers learn of our readers a little later
+  EXPECT_TRUE(eventually([&] { return log().find(line) != std::string::npos; }, 5000ms)) << log();
+  extra_checks();
+  // WHEN "forward" on the topic THEN it drives: the process runs (a stopped one would not answer)
+  auto& twists = probe.twists["/teleop/cmd_vel"];
+  probe.string_pub["/teleop/key"]->publish(exabot::testing::string_message("forward"));
+  EXPECT_TRUE(eventually([&] {
+    auto t = twists.last();
+    return t && t->linear().x() == 0.2;
+  })) << log();
+  probe.string_pub["/teleop/key"]->publish(exabot::testing::string_message("stop"));
+  EXPECT_TRUE(eventually([&] {
+    auto t = twists.last();
+    return t && t->linear().x() == 0.0;
+  })) << log();
+  for (const auto& t : twists.copy()) EXPECT_EQ(t->angular().z(), 0.0) << "a key typed on the terminal turned it";
+  EXPECT_EQ(stop(), 0) << log();
+  EXPECT_EQ(occurrences(log(), line), 1u) << "said once\n" << log();
+  probe_ex.shutdown();
+}
+}  // namespace
 
 TEST(TeleopComponent, GivenWordsOnTheKeyTopic_ThenTurnMoveCommandsAndTeachCommandsArePublished) {
   exabot::testing::claim_domain();
@@ -176,4 +225,31 @@ TEST(TeleopComponent, GivenAnExecutorInATerminal_WhenKeysAreTyped_ThenItDrivesAn
   }
   ::close(master);
   probe_ex.shutdown();
+}
+
+// `exabot_executor teach.yaml &` from a shell: the executor's process group is not the
+// terminal's foreground. Touching the terminal would stop it (SIGTTOU); it must leave the
+// terminal as it is and take keys from /teleop/key only.
+TEST(TeleopComponent, GivenAnExecutorInTheBackgroundOfATerminal_ThenItLeavesTheTerminalAloneAndTakesKeysFromTheTopic) {
+  exabot::testing::claim_domain();
+  const std::filesystem::path log = exabot::testing::temp_dir() + "/teleop_background.log";
+  exabot::testing::TerminalExecutor ex(EXABOT_EXECUTOR, {keyboard_composition("teleop_background.yaml")}, log,
+                                       exabot::testing::TerminalJob::kBackground);
+  expect_runs_on_the_key_topic(
+      [&] { return ex.output(); }, "not in the foreground of its terminal",
+      [&] {
+        EXPECT_FALSE(ex.raw()) << "the terminal keeps its modes (echo, lines)";
+        ex.type('a');  // a key on the terminal: the foreground's, never the background job's
+        std::this_thread::sleep_for(300ms);
+      },
+      [&] { return ex.interrupt(); });
+}
+
+// Under a launcher or a service manager: stdin is no terminal at all.
+TEST(TeleopComponent, GivenAnExecutorWithoutATerminal_ThenItSaysSoOnceAndTakesKeysFromTheTopic) {
+  exabot::testing::claim_domain();
+  const std::string log = exabot::testing::temp_dir() + "/teleop_no_tty.log";
+  exabot::testing::ChildProcess ex({EXABOT_EXECUTOR, keyboard_composition("teleop_no_tty.yaml")},
+                                   exabot::testing::ChildOptions{{}, log, log, "/dev/null"});
+  expect_runs_on_the_key_topic([&] { return ex.out(); }, "stdin is not a terminal", [] {}, [&] { return ex.terminate(); });
 }

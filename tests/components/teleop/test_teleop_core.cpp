@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "exabot/teach_replay/teleop.hpp"
-#include "../../support/param_table_sweep.hpp"
+#include "exabot/testkit/param_table_sweep.hpp"
 
 using exabot::config::ConfigError;
 using exabot::teach_replay::TeleopConfig;

@@ -27,7 +27,7 @@ set_target_properties(exabot_interop_cyclone_types PROPERTIES POSITION_INDEPENDE
 
 exabot_add_gtest(exabot_cyclone_interop_test
   SOURCES cyclone_interop_test.cpp
-  LIBS exabot_interop_cyclone_types ${OpenCV_LIBS}
+  LIBS exabot_testkit_core exabot_interop_cyclone_types ${OpenCV_LIBS}
   TIMEOUT 60)
 target_include_directories(exabot_cyclone_interop_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The test starts these as child processes.

@@ -14,7 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ros2_types.h"
-#include "../../support/test_domain.hpp"
+#include "exabot/testkit/test_domain.hpp"
 #include "test_process.hpp"
 
 namespace {
@@ -64,7 +64,7 @@ std::unique_ptr<dds_qos_t, QosDeleter> reliable_qos(int32_t depth) {
   return q;
 }
 
-// A domain id no other test process holds (ROS_DOMAIN_ID; tests/support/test_domain.hpp).
+// A domain id no other test process holds (ROS_DOMAIN_ID; exabot/testkit/test_domain.hpp).
 int unique_domain() { return static_cast<int>(exabot::testing::claim_domain().id); }
 
 struct ReceivedImage {

@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "../../support/child_process.hpp"
+#include "exabot/testkit/child_process.hpp"
 
 namespace exabot::test {
 
@@ -41,7 +41,7 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-using ChildProcess = exabot::testing::ChildProcess;  // tests/support/child_process.hpp
+using ChildProcess = exabot::testing::ChildProcess;  // exabot/testkit/child_process.hpp
 
 // Options for a child whose stdout and stderr both go to `log_file` (read with output_tail()).
 inline exabot::testing::ChildOptions logged_to(const std::filesystem::path& log_file, std::vector<std::string> env) {

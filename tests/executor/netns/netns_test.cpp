@@ -12,7 +12,7 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "../../support/test_domain.hpp"
+#include "exabot/testkit/test_domain.hpp"
 #include "test_process.hpp"
 
 namespace {

@@ -1,13 +1,16 @@
 // robot_io and sim_exabot as components over UDP loopback, with real Fast DDS participants:
 // closed loop across two processes (the params/exabot_udp.yaml composition), the cmd_vel
 // watchdog measured at the wire, telemetry loss and recovery when the simulator dies and comes
-// back, and configuration errors naming their key.
+// back, and configuration errors naming their key; ~/set_sensor_power on the wire.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <future>
 
 #include "component_test_support.hpp"
+#include "exabot/executor/service.hpp"
+#include "exabot/testkit/service_call.hpp"
 
 using namespace exabot;
 using namespace exabot::robot_io;
@@ -362,4 +365,78 @@ TEST(RobotIoComponentUdp, GivenUseSimTime_WhenSimulatedTimeStandsStill_ThenNoCom
   EXPECT_EQ(after, while_running) << "no command tick while simulated time stands still";
   EXPECT_EQ(probe->count_events(Codes::CMD_TIMEOUT), 0) << "200 ms of wall time without /cmd_vel is no simulated time";
   ex.shutdown();
+}
+
+namespace exabot::robot_io::testing {
+// A client of robot_io's ~/set_sensor_power, as `ros2 service call` would be.
+class PowerCaller : public Component {
+ public:
+  explicit PowerCaller(Context& ctx) : client(ctx.create_client<std_srvs::srv::SetBool>("/robot_io/set_sensor_power")) {}
+  Client<std_srvs::srv::SetBool>::SharedPtr client;
+};
+}  // namespace exabot::robot_io::testing
+EXABOT_REGISTER_TESTING_COMPONENT(exabot::robot_io::testing::PowerCaller)
+
+namespace {
+std::shared_ptr<const std_srvs::srv::SetBool_Response> set_power(Client<std_srvs::srv::SetBool>& client, bool on) {
+  std_srvs::srv::SetBool_Request rq;
+  rq.data(on);
+  return exabot::testing::call_service(client, rq);
+}
+
+// The sensor power packets on the wire since packet `from`: (group, on) in order.
+std::vector<std::pair<int, bool>> power_packets(const WireRecorderRobot& robot, std::size_t from) {
+  std::vector<std::pair<int, bool>> out;
+  const auto all = robot.packets();
+  for (std::size_t i = from; i < all.size(); ++i) {
+    if (all[i].command.opcode != Opcode::sensor_power) continue;
+    out.emplace_back(static_cast<int>(all[i].command.group), all[i].command.power_on);
+  }
+  return out;
+}
+}  // namespace
+
+// GIVEN robot_io driving a recording robot WHEN ~/set_sensor_power false, then true THEN every
+// group's sensor power command goes on the wire (off, then on), the answer says so, and each
+// change is a SENSORS_OFF / SENSORS_ON event.
+TEST(RobotIoComponentUdp, GivenSetSensorPower_ThenEveryGroupIsSwitchedOnTheWire) {
+  exabot::testing::claim_domain();
+  WireRecorderRobot robot;
+  Executor ex(parse_composition(
+      composition(robot_io_entry("{robot_address: 127.0.0.1, robot_port: " + std::to_string(robot.port()) + "}") +
+                  probe_entry() + component_entry("caller", "builtin", "exabot::robot_io::testing::PowerCaller")),
+      "power.yaml"));
+  ex.start();
+  Probe* probe = probe_of(ex);
+  auto* caller = dynamic_cast<exabot::robot_io::testing::PowerCaller*>(ex.component("caller"));
+  ASSERT_TRUE(probe && caller);
+  ASSERT_TRUE(caller->client->wait_for_service(10s));
+  EXPECT_EQ(caller->client->service_name(), "/robot_io/set_sensor_power");
+  ASSERT_TRUE(eventually([&] { return power_packets(robot, 0).size() == kSensorGroupCount; }, 10000ms))
+      << "the six sensor-on packets of start";
+
+  std::size_t from = robot.packets().size();
+  auto off = set_power(*caller->client, false);
+  ASSERT_NE(off, nullptr) << "no answer";
+  EXPECT_TRUE(off->success()) << off->message();
+  EXPECT_NE(off->message().find("sensor power off"), std::string::npos) << off->message();
+  std::vector<std::pair<int, bool>> expected;
+  for (int g = 0; g < kSensorGroupCount; ++g) expected.emplace_back(g, false);
+  ASSERT_TRUE(eventually([&] { return power_packets(robot, from).size() >= expected.size(); }, 10000ms));
+  EXPECT_EQ(power_packets(robot, from), expected);
+  EXPECT_TRUE(eventually([&] { return probe->count_events(Codes::SENSORS_OFF) == 1; }, 10000ms));
+
+  from = robot.packets().size();
+  auto on = set_power(*caller->client, true);
+  ASSERT_NE(on, nullptr) << "no answer";
+  EXPECT_TRUE(on->success()) << on->message();
+  for (auto& e : expected) e.second = true;
+  ASSERT_TRUE(eventually([&] { return power_packets(robot, from).size() >= expected.size(); }, 10000ms));
+  EXPECT_EQ(power_packets(robot, from), expected);
+  EXPECT_TRUE(eventually([&] { return probe->count_events(Codes::SENSORS_ON) == 2; }, 10000ms)) << "start, then the call";
+  ex.shutdown();
+  robot.halt();
+  for (int g = 0; g < kSensorGroupCount; ++g) {
+    EXPECT_FALSE(robot.emulator().sensor_powered(static_cast<SensorGroup>(g))) << "off again at shutdown, group " << g;
+  }
 }

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <string>
 
-#include "../../support/child_process.hpp"
-#include "../../support/test_domain.hpp"
+#include "exabot/testkit/child_process.hpp"
+#include "exabot/testkit/test_domain.hpp"
 #include "exabot/cli/json.hpp"
 
 namespace fs = std::filesystem;

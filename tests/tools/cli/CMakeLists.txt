@@ -10,7 +10,8 @@ function(exabot_cli_add_tool_test)
                      exabot_bench_sim_render exabot_sim_crop_texture exabot_bench_transport exabot_sim_robot
                      exabot_path_eval exabot_bench_path exabot_experiment exabot_replay_eval
                      exabot_bench_replay exabot_feature_eval exabot_train_grief exabot_bench_features
-                     exabot_map exabot_bench_graph exabot_mission)
+                     exabot_map exabot_bench_graph exabot_mission exabot_node exabot_param
+                     exabot_service)
     if(TARGET ${t})
       list(APPEND _tools ${t})
     endif()
@@ -18,7 +19,7 @@ function(exabot_cli_add_tool_test)
   if(NOT _tools)
     return()
   endif()
-  exabot_add_gtest(test_cli_tool_exit_status SOURCES ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/test_tool_exit_status.cpp TIMEOUT 120)
+  exabot_add_gtest(test_cli_tool_exit_status SOURCES ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/test_tool_exit_status.cpp LIBS exabot_testkit_core TIMEOUT 120)
   string(REPLACE ";" "," _tools_text "${_tools}")
   target_compile_definitions(test_cli_tool_exit_status PRIVATE
     EXABOT_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}" EXABOT_CLI_TOOLS="${_tools_text}")

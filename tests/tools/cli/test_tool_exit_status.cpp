@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "../../support/child_process.hpp"
+#include "exabot/testkit/child_process.hpp"
 
 namespace {
 
@@ -73,6 +73,9 @@ const std::map<std::string, BadNumber>& bad_numbers() {
       {"exabot_map", {{"add-path", "d", "a", "b", "--length-m", "far"}, "--length-m"}},
       {"exabot_bench_graph", {{"--primitive", "path_follower", "--frames", "many"}, "--frames"}},
       {"exabot_mission", {{"status", "--wait-s", "soon"}, "--wait-s"}},
+      {"exabot_node", {{"list", "--wait-s", "soon"}, "--wait-s"}},
+      {"exabot_param", {{"get", "/n", "x", "--wait-s", "soon"}, "--wait-s"}},
+      {"exabot_service", {{"list", "--wait-s", "soon"}, "--wait-s"}},
   };
   return m;
 }

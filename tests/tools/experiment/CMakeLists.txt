@@ -67,6 +67,6 @@ if(TARGET exabot_experiment)
   set_tests_properties(experiment_path_recovery PROPERTIES TIMEOUT 240 LABELS experiment)
   set_tests_properties(experiment_long_route PROPERTIES TIMEOUT 240 LABELS experiment)
   # The experiments must not share UDP ports or DDS traffic when ctest runs them in parallel:
-  # each claims its own domain (exabot_with_test_domain, tests/support/test_domain.hpp), and
+  # each claims its own domain (exabot_with_test_domain, exabot/testkit/test_domain.hpp), and
   # ports derive from the process id.
 endif()

@@ -9,7 +9,7 @@ exabot_add_gtest(test_landmark_confidence_file SOURCES test_landmark_confidence_
 target_compile_definitions(test_landmark_confidence_file PRIVATE EXABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # --calibrate-threshold and --threshold-file run on 8 stromovka images (reads ../shared).
 exabot_add_gtest(test_feature_eval_threshold_flags SOURCES test_threshold_flags.cpp
-  LIBS exabot_feature_eval_threshold exabot_cli TIMEOUT 90)
+  LIBS exabot_testkit_core exabot_feature_eval_threshold exabot_cli TIMEOUT 90)
 target_compile_definitions(test_feature_eval_threshold_flags PRIVATE EXABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   EXABOT_FEATURE_EVAL="$<TARGET_FILE:exabot_feature_eval>")
 add_dependencies(test_feature_eval_threshold_flags exabot_feature_eval)

@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "../../support/child_process.hpp"
+#include "exabot/testkit/child_process.hpp"
 #include "threshold.hpp"
 
 namespace exabot::feature_eval {

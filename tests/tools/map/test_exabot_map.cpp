@@ -20,7 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "../../support/child_process.hpp"
+#include "exabot/testkit/child_process.hpp"
 #include "exabot/maps/landmark_file.hpp"
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/maps/route_planner.hpp"

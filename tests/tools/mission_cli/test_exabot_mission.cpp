@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "../../executor/test_support.hpp"
-#include "../../support/test_domain.hpp"
+#include "exabot/testkit/test_domain.hpp"
 #include "exabot/executor/executor.hpp"
 #include "exabot/executor/messages.hpp"
 #include "exabot/maps/map_storage.hpp"

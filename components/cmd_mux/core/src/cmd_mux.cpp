@@ -36,6 +36,12 @@ CmdMux::CmdMux(MuxConfig config) : config_(std::move(config)) {
   primitives_.resize(config_.primitives.size());
 }
 
+void CmdMux::set_timeouts(const MuxConfig& config) {
+  config.validate();
+  config_.teleop_timeout_s = config.teleop_timeout_s;
+  config_.primitive_timeout_s = config.primitive_timeout_s;
+}
+
 void CmdMux::teleop(const VelocityCommand& command, double now_s) { teleop_ = Input{command, now_s}; }
 
 bool CmdMux::primitive(const std::string& name, const VelocityCommand& command, double now_s) {

@@ -49,6 +49,11 @@ enum Step { kRgb2Hsv, kBlur, kHorizon, kRgb2Hsv2, kSegment, kDetectSegments, kCl
 
 PathDetector::PathDetector(const PathFollowerConfig& config) : config_(config) { config_.validate(); }
 
+void PathDetector::set_control(const ControlConfig& control) {
+  control.validate();
+  config_.control = control;
+}
+
 std::string seed_problem(const std::vector<HsvGaussian>& model) {
   for (std::size_t i = 0; i < model.size(); ++i) {
     const HsvGaussian& g = model[i];

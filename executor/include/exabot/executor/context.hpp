@@ -36,11 +36,25 @@ namespace exabot {
 template <class Msg>
 struct MessageTraits;
 
+// Maps a service tag (e.g. std_srvs::srv::SetBool) to its Request, Response and ROS type name
+// (generated: exabot/service_traits.hpp, included by exabot/executor/service.hpp).
+template <class Srv>
+struct ServiceTraits;
+// A served service (exabot/executor/service.hpp); the component keeps it for as long as it runs.
+template <class Srv>
+class Service;
+// A client of a service (exabot/executor/service.hpp): call_async(request, callback), with the
+// callback given std::shared_ptr<const Response>; service_is_ready().
+template <class Srv>
+class Client;
+
 namespace detail {
 class ComponentNode;
 class PublisherImpl;
 class SubscriptionImpl;
 class TimerImpl;
+class ServiceImpl;
+class ClientImpl;
 
 // Type-erased description of a message type.
 struct TypeOps {
@@ -48,6 +62,15 @@ struct TypeOps {
   std::function<eprosima::fastdds::dds::TopicDataType*()> make_type_support;
   std::function<std::shared_ptr<void>()> make_message;
 };
+
+// Type-erased description of a service type: its two messages and its ROS type name.
+struct ServiceOps {
+  TypeOps request;
+  TypeOps response;
+  std::string type;  // "std_srvs/srv/SetBool"
+};
+// Fills `response` (a Response) from `request` (a Request).
+using ServiceCallback = std::function<void(const void* request, void* response)>;
 
 template <class Msg>
 TypeOps type_ops() {
@@ -100,6 +123,15 @@ class Timer {
  private:
   std::shared_ptr<detail::TimerImpl> impl_;
 };
+
+// A new value for a parameter that may change while the component runs (see
+// Context::allow_parameter_changes).
+struct ParameterChange {
+  std::string name;
+  ParamValue value;
+};
+// Returns "" when it took the values, else the reason it refused them (all or nothing).
+using ParameterChangeHandler = std::function<std::string(const std::vector<ParameterChange>&)>;
 
 class Context {
  public:
@@ -191,6 +223,69 @@ class Context {
   // The resolved, remapped name of `topic` for this component.
   std::string resolve_topic(const std::string& topic) const;
 
+  // Serves `name` (resolved and remapped like a topic: "~/save_map" -> "/<ns>/<node>/save_map")
+  // with the ROS 2 service type Srv (a tag of exabot/service_traits.hpp, e.g.
+  // std_srvs::srv::SetBool; include exabot/executor/service.hpp). `callback(const Request&,
+  // Response&)` runs on this component's strand, like every other callback; the reply is sent
+  // when it returns. Wire mapping: rmw_fastrtps' (executor/README.md, "Services").
+  template <class Srv, class Callback>
+  typename Service<Srv>::SharedPtr create_service(const std::string& name, Callback&& callback) {
+    return Service<Srv>::create(*this, name, std::forward<Callback>(callback));
+  }
+  // A client of the service `name` (resolved like a topic). Response callbacks run on this
+  // component's strand.
+  template <class Srv>
+  typename Client<Srv>::SharedPtr create_client(const std::string& name) {
+    return Client<Srv>::create(*this, name);
+  }
+
+  // Runtime parameters, served over the ROS 2 parameter services of this component's node
+  // (get_parameters, set_parameters, ...; changes announced on /parameter_events).
+  // `names` (declared already) may change while the component runs; new values reach `handler`
+  // already checked against their declarations (type, range, choices), on the component's
+  // strand; it returns "" when it took them, else the reason it refused (all or nothing). Every
+  // other parameter is read-only, and a client asking to change one is told `read_only_reason`.
+  void allow_parameter_changes(std::vector<std::string> names, ParameterChangeHandler handler,
+                               std::string read_only_reason = "read once at start: restart with --set NAME=VALUE");
+
+  // The same for a configuration declared with declare_table: `keys` (table keys, without
+  // `prefix`) may change. A change is applied to a copy of `config`, the table's cross-field
+  // rules run on it (table.validate), and only then is `config` assigned and `applied(config)`
+  // called; a ConfigError becomes the refusal reason, and so does an exception from `applied`
+  // (then `config` gets its old values back). `config` must outlive the component's
+  // callbacks (a member of the component).
+  template <class Config>
+  void allow_table_changes(const config::ParamTable<Config>& table, Config& config, std::vector<std::string> keys,
+                           std::function<void(const std::type_identity_t<Config>&)> applied = {},
+                           const std::string& prefix = "") {
+    std::vector<std::string> names;
+    names.reserve(keys.size());
+    for (const auto& k : keys) names.push_back(prefix + k);
+    const config::ParamTable<Config>* t = &table;
+    Config* target = &config;
+    allow_parameter_changes(
+        std::move(names), [t, target, applied = std::move(applied), prefix](const std::vector<ParameterChange>& changes) {
+          Config copy = *target;
+          try {
+            for (const auto& c : changes) {
+              const std::string key = c.name.compare(0, prefix.size(), prefix) == 0 ? c.name.substr(prefix.size()) : c.name;
+              t->set(copy, key, c.value);
+            }
+            t->validate(copy);
+          } catch (const config::ConfigError& e) {
+            return e.field().empty() ? e.reason() : prefix + e.field() + ": " + e.reason();
+          }
+          Config previous = std::exchange(*target, std::move(copy));
+          try {
+            if (applied) applied(*target);
+          } catch (const std::exception& e) {
+            *target = std::move(previous);  // the component refused it: the old values stay
+            return std::string(e.what());
+          }
+          return std::string();
+        });
+  }
+
   // Asks the executor to shut down (e.g. a scripted experiment has finished). Non-blocking.
   void request_shutdown(const std::string& reason, int exit_code = 0);
   // The component's job has failed (e.g. the map it was asked to save was not written): logged
@@ -204,6 +299,14 @@ class Context {
   std::shared_ptr<detail::SubscriptionImpl> make_subscription(
       const std::string& topic, const QoS& qos, detail::TypeOps ops,
       std::function<void(const std::shared_ptr<const void>&)> callback);
+
+  template <class Srv>
+  friend class Service;
+  template <class Srv>
+  friend class Client;
+  std::shared_ptr<detail::ServiceImpl> make_service(const std::string& name, detail::ServiceOps ops,
+                                                    detail::ServiceCallback callback);
+  std::shared_ptr<detail::ClientImpl> make_client(const std::string& name, detail::ServiceOps ops);
 
   detail::ComponentNode& node_;
 };

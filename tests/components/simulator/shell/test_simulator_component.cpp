@@ -1,6 +1,6 @@
 // The simulator component loaded as a real library, with robot_io (real library, UDP loopback to
-// the embedded firmware emulator) and a test controller (the DDS probe of tests/support
-// answering every frame with one /cmd_vel) in one executor with
+// the embedded firmware emulator) and a test controller (the DDS probe of the test kit,
+// exabot/testkit/dds_probe.hpp, answering every frame with one /cmd_vel) in one executor with
 // use_sim_time. Checks topics (frames, /clock, ground truth, path mask), lock-step timing and
 // determinism under a slow controller, realtime mode, and configuration errors.
 #include <gtest/gtest.h>
@@ -22,8 +22,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "../../../support/dds_probe.hpp"
-#include "../../../support/test_domain.hpp"
+#include "exabot/testkit/dds_probe.hpp"
+#include "exabot/testkit/test_domain.hpp"
 #include "exabot/executor/executor.hpp"
 
 using namespace exabot;

@@ -78,6 +78,11 @@ class Navigator {
                           double odometer_m, double heading_rad,
                           std::optional<Clock::time_point> deadline = std::nullopt);
 
+  // The speeds, gains, limits and turn tolerance of `config` from the next update on (a runtime
+  // parameter change; the replay settings stay those of construction). Throws ConfigError for an
+  // invalid `config` (nothing changes then).
+  void set_motion(const NavigatorConfig& config);
+
   const SegmentReplayer& replayer() const { return replayer_; }
   NavigationPhase phase() const { return phase_; }
 

@@ -65,6 +65,10 @@ class CmdMux {
 
   Selection select(double now_s) const;
   const MuxConfig& config() const { return config_; }
+  // The timeouts of `config` from the next select() on (a runtime parameter change); the
+  // primitives stay those given at construction. Throws ConfigError for an invalid `config`
+  // (nothing changes then).
+  void set_timeouts(const MuxConfig& config);
 
  private:
   struct Input {

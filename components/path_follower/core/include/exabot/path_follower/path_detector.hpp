@@ -59,6 +59,9 @@ class PathDetector {
   explicit PathDetector(const PathFollowerConfig& config);
 
   const PathFollowerConfig& config() const noexcept { return config_; }
+  // The control law's gains from the next frame on (a runtime parameter change). Throws
+  // ConfigError for an invalid `control` (nothing changes then).
+  void set_control(const ControlConfig& control);
 
   // Processes one frame. Never throws for bad frames: they come back as kBadInput.
   PathResult process(const cv::Mat& bgr);

@@ -8,8 +8,10 @@
 // path_detection, pose, clock (the member maps below, keyed by topic).
 // A test runs it in an Executor of its own (its own participant, so that everything between the
 // probe and the component under test crosses DDS) or beside the components in one executor.
-// Use it as class `exabot::testing::DdsProbe` from library `builtin` (one_component() below).
-// Include this header in exactly one .cpp of a test program (it registers the class).
+// Use it as class `exabot::testing::DdsProbe` from library `builtin` (one_component() below), or
+// through the harness (harness.hpp), which runs it beside the component under test.
+// Including this header registers the class (in each .cpp that includes it: a later
+// registration replaces an earlier one with the same factory).
 #include <chrono>
 #include <cstddef>
 #include <functional>
@@ -19,6 +21,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -122,10 +125,67 @@ class DdsProbe : public Component {
   Records<exabot_msgs::msg::PathDetection> path_detections;
   Records<geometry_msgs::msg::PoseStamped> poses;
   Records<rosgraph_msgs::msg::Clock> clocks;
+  // The publisher of `topic` / the record of `topic` by message type (one of the maps above);
+  // throws std::invalid_argument when the probe has none (a typo would otherwise publish into
+  // nothing or wait forever).
+  template <class Msg>
+  const typename Publisher<Msg>::SharedPtr& publisher(const std::string& topic) {
+    auto& pubs = members<Msg>().first;
+    const auto it = pubs.find(topic);
+    if (it == pubs.end()) throw std::invalid_argument("DdsProbe: no publisher of this type on '" + topic + "'");
+    return it->second;
+  }
+  template <class Msg>
+  Recorded<Msg>& recorded(const std::string& topic) {
+    auto& recs = members<Msg>().second;
+    const auto it = recs.find(topic);
+    if (it == recs.end()) throw std::invalid_argument("DdsProbe: no subscription of this type on '" + topic + "'");
+    return it->second;
+  }
+
   // Matched writers of each subscribed topic (wait for > 0 before relying on volatile topics).
   std::map<std::string, std::function<std::size_t()>> publishers_of;
+  // Matched readers of each published topic.
+  std::map<std::string, std::function<std::size_t()>> subscribers_of;
+
+  // True when each of `topics` (a topic the probe publishes or subscribes) has a matched reader
+  // or writer; every topic of the probe when `topics` is empty. Throws std::invalid_argument
+  // for a topic the probe neither publishes nor subscribes (a typo would otherwise wait forever).
+  bool matched(const std::vector<std::string>& topics = {}) const {
+    bool all = true;
+    if (topics.empty()) {
+      for (const auto& [t, count] : subscribers_of) all = all && count() > 0;
+      for (const auto& [t, count] : publishers_of) all = all && count() > 0;
+      return all;
+    }
+    for (const auto& t : topics) {
+      const auto pub = subscribers_of.find(t);
+      const auto sub = publishers_of.find(t);
+      if (pub == subscribers_of.end() && sub == publishers_of.end()) {
+        throw std::invalid_argument("DdsProbe::matched: the probe neither publishes nor subscribes '" + t + "'");
+      }
+      if (pub != subscribers_of.end()) all = all && pub->second() > 0;
+      if (sub != publishers_of.end()) all = all && sub->second() > 0;
+    }
+    return all;
+  }
 
  private:
+  template <class Msg>
+  std::pair<Publishers<Msg>&, Records<Msg>&> members() {
+    if constexpr (std::is_same_v<Msg, geometry_msgs::msg::Twist>) return {twist_pub, twists};
+    else if constexpr (std::is_same_v<Msg, std_msgs::msg::String>) return {string_pub, strings};
+    else if constexpr (std::is_same_v<Msg, sensor_msgs::msg::Image>) return {image_pub, images};
+    else if constexpr (std::is_same_v<Msg, nav_msgs::msg::Odometry>) return {odom_pub, odoms};
+    else if constexpr (std::is_same_v<Msg, exabot_msgs::msg::TeachCommand>) return {teach_pub, teach};
+    else if constexpr (std::is_same_v<Msg, exabot_msgs::msg::LandmarkNavStatus>) return {nav_status_pub, nav_status};
+    else if constexpr (std::is_same_v<Msg, exabot_msgs::msg::LandmarkTeachStatus>) return {teach_status_pub, teach_status};
+    else if constexpr (std::is_same_v<Msg, exabot_msgs::msg::PathDetection>) return {path_detection_pub, path_detections};
+    else if constexpr (std::is_same_v<Msg, geometry_msgs::msg::PoseStamped>) return {pose_pub, poses};
+    else if constexpr (std::is_same_v<Msg, rosgraph_msgs::msg::Clock>) return {clock_pub, clocks};
+    else static_assert(sizeof(Msg) == 0, "DdsProbe has no publishers or subscriptions of this message type");
+  }
+
   // Status and clock topics come in bursts: keep them all.
   static QoS deep() {
     auto q = QoS::default_profile();
@@ -137,7 +197,11 @@ class DdsProbe : public Component {
   void add(Context& ctx, const std::string& type, Publishers<Msg>& pubs, Records<Msg>& recs,
            QoS pub_qos = QoS::default_profile(), QoS sub_qos = QoS::default_profile()) {
     using S = std::vector<std::string>;
-    for (const auto& t : ctx.declare<S>(type + "_pub", {})) pubs[t] = ctx.create_publisher<Msg>(t, pub_qos);
+    for (const auto& t : ctx.declare<S>(type + "_pub", {})) {
+      auto pub = ctx.create_publisher<Msg>(t, pub_qos);
+      pubs[t] = pub;
+      subscribers_of[t] = [pub] { return pub->subscription_count(); };
+    }
     for (const auto& t : ctx.declare<S>(type + "_sub", {})) {
       Recorded<Msg>& rec = recs[t];
       auto sub = ctx.create_subscription<Msg>(t, sub_qos, [&rec](std::shared_ptr<const Msg> m) { rec.record(std::move(m)); });
@@ -158,8 +222,10 @@ inline std::string yaml_list(const std::vector<std::string>& items) {
 // A composition of one component (`library` "builtin" for a class linked into the test, such as
 // the probe).
 inline CompositionSpec one_component(const std::string& name, const std::string& library, const std::string& cls,
-                                     const std::string& params_yaml, const std::string& remaps_yaml = "{}") {
-  return parse_composition("threads: 2\ntransport: camera\ncomponents:\n  - name: " + name + "\n    plugin: {library: " +
+                                     const std::string& params_yaml, const std::string& remaps_yaml = "{}",
+                                     const std::string& transport = "camera") {
+  return parse_composition("threads: 2\ntransport: " + transport + "\ncomponents:\n  - name: " + name +
+                               "\n    plugin: {library: " +
                                library + ", class: " + cls + "}\n    parameters: " + params_yaml +
                                "\n    remappings: " + remaps_yaml + "\n",
                            name + ".yaml");

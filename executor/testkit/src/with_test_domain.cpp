@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <exception>
 
-#include "test_domain.hpp"
+#include "exabot/testkit/test_domain.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 2) {

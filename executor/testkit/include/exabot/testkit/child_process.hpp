@@ -1,8 +1,8 @@
 #pragma once
 // The one child-process helper of the tests: a program started with fork + execv (argv[0] is a
-// path, not searched on PATH), optional extra environment, stdout / stderr to files; waiting with
-// a timeout (the child is killed when it runs out), signals, and the tail of its output for
-// failure messages. Killed on destruction if still running.
+// path, not searched on PATH), optional extra environment, stdin from a file, stdout / stderr to
+// files; waiting with a timeout (the child is killed when it runs out), signals, and the tail of
+// its output for failure messages. Killed on destruction if still running.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -24,6 +24,7 @@ struct ChildOptions {
   std::vector<std::string> env{};  // "NAME=value" added to the inherited environment
   std::string stdout_path{};       // empty: inherited
   std::string stderr_path{};       // empty: inherited; equal to stdout_path: both in one file
+  std::string stdin_path{};        // empty: inherited; e.g. "/dev/null" (no terminal)
 };
 
 class ChildProcess {
@@ -41,6 +42,12 @@ class ChildProcess {
         ::dup2(fd, target);
         ::close(fd);
       };
+      if (!options_.stdin_path.empty()) {
+        const int fd = ::open(options_.stdin_path.c_str(), O_RDONLY);
+        if (fd < 0) ::_exit(126);
+        ::dup2(fd, 0);
+        ::close(fd);
+      }
       if (!options_.stdout_path.empty()) redirect(options_.stdout_path, 1);
       if (!options_.stderr_path.empty()) {
         if (options_.stderr_path == options_.stdout_path) {
