@@ -10,9 +10,6 @@
 // This file is the command line and the run around a scenario (output folder, plot, JSON,
 // --max-error, --check-rerun); the scenarios and their protocols are app/scenarios.cpp, a phase
 // is app/phase.cpp, the JSON app/report.cpp.
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -27,6 +24,7 @@
 #include <vector>
 
 #include "app/options.hpp"
+#include "app/phase.hpp"
 #include "app/report.hpp"
 #include "app/scenarios.hpp"
 #include "exabot/cli/cli.hpp"
@@ -142,25 +140,6 @@ std::uint32_t domain_from_env() {
   return *d;
 }
 
-// A loopback UDP port nobody uses now, from the kernel's ephemeral range (above the DDS ports
-// of domains 0..100, which a pid-derived port could hit). Released before the simulator binds
-// it; the window in which another process could take it is a few milliseconds.
-int free_udp_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (fd < 0) throw std::runtime_error(std::string("socket: ") + std::strerror(errno));
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = 0;
-  socklen_t len = sizeof addr;
-  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0 &&
-                  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) == 0;
-  const int err = errno;
-  ::close(fd);
-  if (!ok) throw std::runtime_error(std::string("no free loopback UDP port: ") + std::strerror(err));
-  return ntohs(addr.sin_port);
-}
-
 // ---------------------------------------------------------------------------------------------
 // One run, and the rerun check
 
@@ -268,7 +247,10 @@ int main(int argc, char** argv) {
   CLI::Option* domain = add_flags(app, o);
   return app.run(argc, argv, [&] {
     if (domain->count() == 0) o.domain = domain_from_env();
-    if (o.port == 0) o.port = free_udp_port();
+    if (o.port == 0) {
+      o.port = free_udp_port();
+      retry_taken_port(true);  // a free choice: another one if it is taken before the simulator binds it
+    }
     return o.check_rerun ? run_check_rerun(o) : run_once(o);
   });
 }

@@ -1,15 +1,52 @@
 #include "phase.hpp"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <charconv>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <iomanip>
 #include <iostream>
 
 namespace fs = std::filesystem;
 
 namespace exabot::experiment::app {
+
+// A loopback UDP port nobody uses now, from the kernel's ephemeral range (above the DDS ports
+// of domains 0..100, which a pid-derived port could hit). Released before the simulator binds
+// it: another process may take it before (a DDS participant's ephemeral socket did, once in a
+// CI run), so run_phase retries on another one when retry_taken_port(true) was called.
+int free_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) throw std::runtime_error(std::string("socket: ") + std::strerror(errno));
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  socklen_t len = sizeof addr;
+  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0 &&
+                  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) == 0;
+  const int err = errno;
+  ::close(fd);
+  if (!ok) throw std::runtime_error(std::string("no free loopback UDP port: ") + std::strerror(err));
+  return ntohs(addr.sin_port);
+}
+
+namespace {
+bool g_retry_taken_port = false;
+// The simulator could not bind its port: another process holds it.
+bool port_taken(const std::string& what) {
+  return what.find("bind(") != std::string::npos && what.find(std::strerror(EADDRINUSE)) != std::string::npos;
+}
+}  // namespace
+
+void retry_taken_port(bool on) { g_retry_taken_port = on; }
 
 namespace {
 
@@ -123,12 +160,21 @@ YAML::Node run_phase(CompositionSpec spec, const std::string& name, const fs::pa
             << get_double(spec, "simulator", "start_offset_yaw_deg") << " deg)\n";
   const auto t0 = std::chrono::steady_clock::now();
   int rc = 0;
-  {
-    Executor ex(std::move(spec));
-    ex.load();
-    ex.start();
-    rc = ex.spin();
-    ex.shutdown();
+  for (int attempt = 1;; ++attempt) {
+    try {
+      Executor ex(spec);
+      ex.load();
+      ex.start();
+      rc = ex.spin();
+      ex.shutdown();
+      break;
+    } catch (const std::exception& e) {
+      if (!g_retry_taken_port || attempt == 3 || !port_taken(e.what())) throw;
+      const int port = free_udp_port();
+      std::cerr << "exabot_experiment: phase '" << name << "': " << e.what() << "; again on port " << port << "\n";
+      set(spec, "simulator", "port", integer(port));
+      set(spec, "robot_io", "robot_port", integer(port));
+    }
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!fs::exists(result)) throw ExperimentError("phase '" + name + "' ended (code " + std::to_string(rc) + ") without a result");

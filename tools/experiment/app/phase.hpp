@@ -37,6 +37,12 @@ CompositionSpec load_phase(const Options& o, const std::string& phase_file, cons
 // The odometry errors of a run, as its simulator has them.
 cli::OrderedJson odometry_errors_json(CompositionSpec& spec);
 
+// A loopback UDP port nobody uses now, from the kernel's ephemeral range.
+int free_udp_port();
+// on: the run's port was a free choice (no --port), so a phase whose simulator finds it taken
+// is run again on another free port (twice at most); a given --port is never changed.
+void retry_taken_port(bool on);
+
 // Points the phase's outputs into `dir` (<name>_result.json, <name>_true.csv, <name>_odom.csv,
 // <name>_sim_stats.json), runs it to its end and records it in `report.phases`; returns the
 // operator's result. Throws ExperimentError when the phase fails or leaves no result.
