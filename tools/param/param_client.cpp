@@ -16,11 +16,9 @@ namespace srv = rcl_interfaces::srv;
 
 namespace {
 
-template <class PubSub, class Msg>
-Msg decode(const std::vector<uint8_t>& bytes, const std::string& service) {
-  auto m = service::from_bytes<PubSub, Msg>(bytes);
-  if (!m) throw ParamServiceError(service + ": the reply is not the service's response type");
-  return *m;
+// Throws unless a list answer has one entry per name asked for.
+void expect_count(std::size_t got, std::size_t asked, const std::string& service) {
+  if (got != asked) throw ParamServiceError(service + " answered a wrong count");
 }
 
 }  // namespace
@@ -47,6 +45,14 @@ std::vector<uint8_t> ParamClient::call(const std::string& service, const std::st
   return *reply;
 }
 
+template <class RequestPubSub, class ResponsePubSub, class Response, class Request>
+Response ParamClient::exchange(const std::string& service, const std::string& type, const Request& request) {
+  const auto bytes = call(service, type, service::to_bytes<RequestPubSub>(request));
+  auto m = service::from_bytes<ResponsePubSub, Response>(bytes);
+  if (!m) throw ParamServiceError(node_ + "/" + service + ": the reply is not the service's response type");
+  return *m;
+}
+
 bool ParamClient::available() {
   return client("list_parameters", "rcl_interfaces/srv/ListParameters").wait_for_service(timeout_);
 }
@@ -54,9 +60,8 @@ bool ParamClient::available() {
 std::vector<std::string> ParamClient::list() {
   srv::ListParameters_Request req;
   req.depth(0);  // DEPTH_RECURSIVE
-  const auto bytes = call("list_parameters", "rcl_interfaces/srv/ListParameters",
-                          service::to_bytes<srv::ListParameters_RequestPubSubType>(req));
-  auto names = decode<srv::ListParameters_ResponsePubSubType, srv::ListParameters_Response>(bytes, node_ + "/list_parameters")
+  auto names = exchange<srv::ListParameters_RequestPubSubType, srv::ListParameters_ResponsePubSubType,
+                        srv::ListParameters_Response>("list_parameters", "rcl_interfaces/srv/ListParameters", req)
                    .result()
                    .names();
   std::sort(names.begin(), names.end());
@@ -66,22 +71,18 @@ std::vector<std::string> ParamClient::list() {
 std::vector<rcl_interfaces::msg::ParameterValue> ParamClient::get(const std::vector<std::string>& names) {
   srv::GetParameters_Request req;
   req.names(names);
-  const auto bytes = call("get_parameters", "rcl_interfaces/srv/GetParameters",
-                          service::to_bytes<srv::GetParameters_RequestPubSubType>(req));
-  auto values = decode<srv::GetParameters_ResponsePubSubType, srv::GetParameters_Response>(bytes, node_ + "/get_parameters")
-                    .values();
-  return values;
+  return exchange<srv::GetParameters_RequestPubSubType, srv::GetParameters_ResponsePubSubType,
+                  srv::GetParameters_Response>("get_parameters", "rcl_interfaces/srv/GetParameters", req)
+      .values();
 }
 
 std::vector<uint8_t> ParamClient::types(const std::vector<std::string>& names) {
   srv::GetParameterTypes_Request req;
   req.names(names);
-  const auto bytes = call("get_parameter_types", "rcl_interfaces/srv/GetParameterTypes",
-                          service::to_bytes<srv::GetParameterTypes_RequestPubSubType>(req));
-  auto types = decode<srv::GetParameterTypes_ResponsePubSubType, srv::GetParameterTypes_Response>(
-                   bytes, node_ + "/get_parameter_types")
+  auto types = exchange<srv::GetParameterTypes_RequestPubSubType, srv::GetParameterTypes_ResponsePubSubType,
+                        srv::GetParameterTypes_Response>("get_parameter_types", "rcl_interfaces/srv/GetParameterTypes", req)
                    .types();
-  if (types.size() != names.size()) throw ParamServiceError(node_ + "/get_parameter_types answered a wrong count");
+  expect_count(types.size(), names.size(), node_ + "/get_parameter_types");
   return types;
 }
 
@@ -89,23 +90,20 @@ std::vector<rcl_interfaces::msg::SetParametersResult> ParamClient::set(
     const std::vector<rcl_interfaces::msg::Parameter>& params) {
   srv::SetParameters_Request req;
   req.parameters(params);
-  const auto bytes = call("set_parameters", "rcl_interfaces/srv/SetParameters",
-                          service::to_bytes<srv::SetParameters_RequestPubSubType>(req));
-  auto results = decode<srv::SetParameters_ResponsePubSubType, srv::SetParameters_Response>(bytes, node_ + "/set_parameters")
+  auto results = exchange<srv::SetParameters_RequestPubSubType, srv::SetParameters_ResponsePubSubType,
+                          srv::SetParameters_Response>("set_parameters", "rcl_interfaces/srv/SetParameters", req)
                      .results();
-  if (results.size() != params.size()) throw ParamServiceError(node_ + "/set_parameters answered a wrong count");
+  expect_count(results.size(), params.size(), node_ + "/set_parameters");
   return results;
 }
 
 std::vector<rcl_interfaces::msg::ParameterDescriptor> ParamClient::describe(const std::vector<std::string>& names) {
   srv::DescribeParameters_Request req;
   req.names(names);
-  const auto bytes = call("describe_parameters", "rcl_interfaces/srv/DescribeParameters",
-                          service::to_bytes<srv::DescribeParameters_RequestPubSubType>(req));
-  auto d = decode<srv::DescribeParameters_ResponsePubSubType, srv::DescribeParameters_Response>(
-               bytes, node_ + "/describe_parameters")
+  auto d = exchange<srv::DescribeParameters_RequestPubSubType, srv::DescribeParameters_ResponsePubSubType,
+                    srv::DescribeParameters_Response>("describe_parameters", "rcl_interfaces/srv/DescribeParameters", req)
                .descriptors();
-  if (d.size() != names.size()) throw ParamServiceError(node_ + "/describe_parameters answered a wrong count");
+  expect_count(d.size(), names.size(), node_ + "/describe_parameters");
   return d;
 }
 

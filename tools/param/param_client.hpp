@@ -47,6 +47,9 @@ class ParamClient {
  private:
   service::RawServiceClient& client(const std::string& service, const std::string& type);
   std::vector<uint8_t> call(const std::string& service, const std::string& type, const std::vector<uint8_t>& request);
+  // One call of `service` (ROS type `type`): the request serialized, sent, the reply decoded.
+  template <class RequestPubSub, class ResponsePubSub, class Response, class Request>
+  Response exchange(const std::string& service, const std::string& type, const Request& request);
 
   eprosima::fastdds::dds::DomainParticipant* participant_;
   std::string node_;
