@@ -50,6 +50,7 @@ set(EXABOT_FOLDERS
   components/teleop
   components/simulator
   components/mission
+  components/foxglove_bridge  # the Foxglove WebSocket bridge and operator page (links tools/node, tools/param, tools/bag)
   params  # the shipped compositions: no CMakeLists.txt; tests/params runs them as the README says
 )
 foreach(folder IN LISTS EXABOT_FOLDERS)
@@ -63,6 +64,9 @@ foreach(folder IN LISTS EXABOT_FOLDERS)
     add_subdirectory(tests/${folder} ${PROJECT_BINARY_DIR}/tests_build/${folder})
   endif()
 endforeach()
+
+# Browser/Node.js test plumbing (npm fixture web_node, the headless Chromium driver tests/web/cdp.mjs).
+add_subdirectory(tests/web ${PROJECT_BINARY_DIR}/tests_build/web)
 
 # Every tools/<name>/ with a CMakeLists.txt is a program (or a few); selectable as tools/<name>.
 file(GLOB _tool_lists RELATIVE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/*/CMakeLists.txt)

@@ -13,10 +13,12 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   liblz4-dev libzstd-dev
   libcli11-dev nlohmann-json3-dev
+  libwebsocketpp-dev libasio-dev
+  chromium
   clang libclang-rt-14-dev
   iproute2
 )
-# Node.js is only needed by the MCAP reader test; install it from Debian when absent.
+# Node.js is only needed by the MCAP reader, Foxglove bridge and page tests; install it from Debian when absent.
 if ! command -v node >/dev/null 2>&1; then packages+=(nodejs); fi
 if ! command -v npm >/dev/null 2>&1; then packages+=(npm); fi
 

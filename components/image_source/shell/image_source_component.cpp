@@ -48,6 +48,11 @@ class ImageSource : public Component {
       ctx_.logger().warn("no more frames: " + source_->error());
       return;
     }
+    if (source_->dropped_files() != dropped_reported_) {
+      dropped_reported_ = source_->dropped_files();
+      ctx_.logger().warn("dropped image " + source_->last_dropped() + " (" + std::to_string(dropped_reported_) +
+                         " dropped so far)");
+    }
     auto msg = pool_.take();
     msg->header().stamp(ctx_.now().to_msg());
     msg->header().frame_id(frame_id_);
@@ -66,6 +71,7 @@ class ImageSource : public Component {
   MessagePool<sensor_msgs::msg::Image> pool_;
   cv::Mat frame_;
   bool finished_ = false;
+  std::size_t dropped_reported_ = 0;  // dropped files already logged
 };
 
 }  // namespace exabot::image_source

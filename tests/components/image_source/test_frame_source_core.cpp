@@ -3,7 +3,9 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -49,5 +51,46 @@ TEST(FrameSource, GivenASize_WhenPlayingAFolder_ThenEveryFrameHasThatSize) {
   EXPECT_EQ(frame.size(), cv::Size(40, 30));
   c.width = -1;
   EXPECT_THROW(FrameSource{c}, ConfigError);
+  fs::remove_all(dir);
+}
+
+// Issue 15 (untrusted bytes): a JPEG cut short decoded half grey and was published with no
+// file name. GIVEN a folder of a real frame as JPEG, the same JPEG cut in half, a file that is
+// not an image and a second whole frame WHEN played THEN only the two whole frames come out, and
+// the two bad files are counted and the last is named with its reason.
+TEST(FrameSource, GivenATruncatedJpegAndAFileThatIsNoImage_WhenPlayed_ThenTheyAreDroppedCountedAndNamed) {
+  const cv::Mat real = cv::imread(std::string(EXABOT_SHARED_DIR) + "/data/stromovka/images/0101.png");
+  ASSERT_FALSE(real.empty());
+  std::vector<uchar> jpeg;
+  ASSERT_TRUE(cv::imencode(".jpg", real, jpeg));
+  const fs::path dir = fs::temp_directory_path() / ("exabot_frame_source_bad_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto write = [&](const std::string& name, const uchar* data, std::size_t n) {
+    std::ofstream((dir / name).string(), std::ios::binary).write(reinterpret_cast<const char*>(data),
+                                                                 static_cast<std::streamsize>(n));
+  };
+  write("a_whole.jpg", jpeg.data(), jpeg.size());
+  write("b_cut.jpg", jpeg.data(), jpeg.size() / 2);
+  const std::string text = "not an image at all";
+  write("c_text.jpg", reinterpret_cast<const uchar*>(text.data()), text.size());
+  write("d_whole.jpg", jpeg.data(), jpeg.size());
+  // The cut file does decode with OpenCV alone (that was the bug): the check must not rely on it.
+  EXPECT_FALSE(cv::imread((dir / "b_cut.jpg").string()).empty());
+
+  FrameSource source(dir.string(), false);
+  cv::Mat frame;
+  int frames = 0;
+  while (source.next(frame)) {
+    ++frames;
+    EXPECT_EQ(frame.size(), real.size());
+  }
+  EXPECT_EQ(frames, 2);
+  EXPECT_EQ(source.dropped_files(), 2U);
+  EXPECT_NE(source.last_dropped().find("c_text.jpg"), std::string::npos) << source.last_dropped();
+  std::string why;
+  cv::Mat out;
+  EXPECT_FALSE(read_image_file((dir / "b_cut.jpg").string(), out, why));
+  EXPECT_NE(why.find("truncated JPEG"), std::string::npos) << why;
+  EXPECT_TRUE(read_image_file((dir / "a_whole.jpg").string(), out, why)) << why;
   fs::remove_all(dir);
 }

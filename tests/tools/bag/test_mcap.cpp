@@ -209,6 +209,47 @@ TEST(Reader, GivenACorruptChunkThenReadingStopsBeforeIt) {
   EXPECT_NE(r.info().recovery_note.find("CRC"), std::string::npos) << r.info().recovery_note;
 }
 
+TEST(Reader, GivenAFinishedFileWithAFlippedByteInAChunkThenVerifyNamesThatChunk) {
+  // Issue 15: `info` read only the summary and called such a file fine while `play` stopped in it.
+  WriterOptions opt;
+  opt.chunk_size_bytes = 8192;
+  const auto path = temp_file("flipped.mcap");
+  write_file(path, opt, 100);
+  const auto chunks = Reader(path.string()).info().chunks;
+  ASSERT_GT(chunks.size(), 3U);
+  EXPECT_TRUE(Reader(path.string()).verify().empty());
+  EXPECT_EQ(Reader(path.string()).chunks_without_crc(), 0U);
+  // GIVEN one flipped byte inside the third chunk; the summary is intact
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(static_cast<std::streamoff>(chunks[2].chunk_start_offset + chunks[2].chunk_length - 10));
+  f.put('\x5a');
+  f.close();
+  Reader r(path.string());
+  EXPECT_FALSE(r.info().recovered);  // the summary still reads
+  // THEN verify reports exactly that chunk, with its offset and the reason
+  const auto problems = r.verify();
+  ASSERT_EQ(problems.size(), 1U);
+  EXPECT_EQ(problems[0].index, 2U);
+  EXPECT_EQ(problems[0].offset, chunks[2].chunk_start_offset);
+  EXPECT_NE(problems[0].reason.find("CRC"), std::string::npos) << problems[0].reason;
+}
+
+TEST(Reader, GivenADamagedHeaderRecordThenIoErrorNamesIt) {
+  const auto path = temp_file("badheader.mcap");
+  write_file(path, WriterOptions{}, 5);
+  // The Header record's length field (after the 8-byte magic and its opcode) set far too large.
+  std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(9 + 7);
+  f.put('\x7f');
+  f.close();
+  try {
+    Reader r(path.string());
+    FAIL() << "a damaged header was read";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("Header record is damaged"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Reader, GivenACorruptSummaryThenTheFileIsScanned) {
   const auto path = temp_file("badsummary.mcap");
   write_file(path, WriterOptions{}, 50);

@@ -10,10 +10,12 @@
 #include <fastdds/dds/topic/Topic.hpp>
 
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 
 #include "exabot/bag/dds_support.hpp"
 #include "exabot/bag/mcap/reader.hpp"
+#include "exabot/bag/mcap/writer.hpp"
 #include "exabot/bag/player.hpp"
 #include "exabot/bag/recorder.hpp"
 #include "exabot/bag/raw_type.hpp"
@@ -252,6 +254,53 @@ TEST(RecordPlay, GivenBadArgumentsThenTheProgramExitsWithAnError) {
   Child c({bin("exabot_bag"), "frobnicate"});
   const int s3 = c.wait(std::chrono::seconds(10));
   EXPECT_EQ(s3, 2);
+}
+
+TEST(RecordPlay, GivenAnExistingOutputFileThenRecordRefusesUnlessOverwrite) {
+  // Issue 15: `record -o` silently replaced an existing file.
+  const std::string file = (temp_dir() / "exists.mcap").string();
+  std::ofstream(file) << "keep me";
+  Child a({bin("exabot_bag"), "record", "-o", file, "--domain", domain_arg(), "--duration-s", "0.2", "/x"});
+  EXPECT_EQ(a.wait(std::chrono::seconds(10)), 2);
+  std::ifstream in(file);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "keep me");
+  Child b({bin("exabot_bag"), "record", "-o", file, "--overwrite", "--domain", domain_arg(), "--duration-s", "0.2", "/x"});
+  EXPECT_EQ(b.wait(std::chrono::seconds(20)), 0);
+  EXPECT_NO_THROW(mcap::Reader r(file));
+}
+
+TEST(RecordPlay, GivenAFlippedByteInAChunkThenInfoFailsAndNamesTheChunk) {
+  const std::string file = (temp_dir() / "flip.mcap").string();
+  {
+    mcap::WriterOptions opt;
+    opt.chunk_size_bytes = 4096;
+    mcap::Writer w(file, opt);
+    const uint16_t s = w.add_schema("std_msgs/msg/String", "ros2msg", {'s'});
+    const uint16_t c = w.add_channel(s, "/chatter", "cdr", {});
+    std::vector<uint8_t> body(1000);
+    for (uint32_t i = 0; i < 20; ++i) {
+      for (size_t k = 0; k < body.size(); ++k) body[k] = static_cast<uint8_t>(i * 7 + k);
+      w.write(c, i, 1000 + i, 1000 + i, body.data(), body.size());
+    }
+    w.close();
+  }
+  Child ok({bin("exabot_bag"), "info", file});
+  EXPECT_EQ(ok.wait(std::chrono::seconds(10)), 0);
+  const auto chunks = mcap::Reader(file).info().chunks;
+  ASSERT_GT(chunks.size(), 2U);
+  {
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(chunks[1].chunk_start_offset + chunks[1].chunk_length - 20));
+    f.put('\x33');
+  }
+  const std::string json = (temp_dir() / "flip_info.json").string();
+  Child bad({bin("exabot_bag"), "info", file, "--json", json});
+  EXPECT_EQ(bad.wait(std::chrono::seconds(10)), 1);
+  std::ifstream in(json);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"damaged_chunks\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"index\": 1"), std::string::npos) << text;
 }
 
 TEST(Player, GivenBadOptionsThenValidateThrows) {

@@ -46,6 +46,7 @@ struct RecordArgs {
   double duration_s = 0;
   std::uint32_t domain = 0;
   bool domain_given = false;
+  bool overwrite = false;
 };
 
 struct PlayArgs {
@@ -67,6 +68,8 @@ void add_record_flags(CLI::App& app, RecordArgs& r) {
                  "(default OUT: exabot_bag_YYYY_MM_DD-HH_MM_SS)")
       ->type_name("OUT");
   app.add_flag("-a,--all", r.opt.all, "record every discovered topic");
+  app.add_flag("--overwrite", r.overwrite,
+               "replace the output file when it exists (without it, an existing file is refused, as ros2 bag does)");
   cli::add_choice(app, "--compression", r.compression, "none|zstd|lz4", "chunk compression (default none)",
                   {"none", "zstd", "lz4"});
   cli::add_number(app, "--compression-level", r.opt.writer.compression_level, "N", "0 = library default")
@@ -116,6 +119,9 @@ int cmd_record(RecordArgs& r) {
   } else {
     fs::create_directories(out);
     opt.output_file = (fs::path(out) / (fs::path(out).filename().string() + "_0.mcap")).string();
+  }
+  if (!r.overwrite && fs::exists(opt.output_file)) {
+    throw cli::UsageError("record: output file '" + opt.output_file + "' already exists (pass --overwrite to replace it)");
   }
   exabot::bag::MsgDefinitions defs;
   defs.add_embedded();
@@ -218,6 +224,18 @@ int cmd_info(const InfoArgs& args) {
             << "messages:    " << st.message_count << "\n"
             << "chunks:      " << inf.chunks.size();
   for (const auto& [c, n] : compressions) std::cout << " (" << c << ": " << n << ")";
+  // Every chunk is read as `play` reads it, so that info never calls a file fine that play
+  // would stop in (a flipped byte in a chunk fails its CRC or its decompression).
+  const auto problems = r.verify();
+  const size_t unchecked = r.chunks_without_crc();
+  std::cout << "\nverified:    ";
+  if (problems.empty()) {
+    std::cout << "all " << inf.chunks.size() << " chunks read";
+    if (unchecked > 0) std::cout << " (" << unchecked << " without a CRC: their content was not checked)";
+  } else {
+    std::cout << problems.size() << " of " << inf.chunks.size() << " chunks DAMAGED";
+    for (const auto& p : problems) std::cout << "\n  chunk " << p.index << " at offset " << p.offset << ": " << p.reason;
+  }
   std::cout << "\ntopics:\n";
   cli::OrderedJson js;
   js["file"] = file;
@@ -227,6 +245,11 @@ int cmd_info(const InfoArgs& args) {
   js["duration_s"] = duration_s;
   js["message_count"] = st.message_count;
   js["chunk_count"] = inf.chunks.size();
+  js["chunks_without_crc"] = unchecked;
+  js["damaged_chunks"] = cli::OrderedJson::array();
+  for (const auto& p : problems) {
+    js["damaged_chunks"].push_back({{"index", p.index}, {"offset", p.offset}, {"reason", p.reason}});
+  }
   js["topics"] = cli::OrderedJson::array();
   for (const auto& [id, ch] : r.channels()) {
     const auto s = r.schemas().find(ch.schema_id);
@@ -236,6 +259,10 @@ int cmd_info(const InfoArgs& args) {
     js["topics"].push_back({{"topic", ch.topic}, {"type", type}, {"count", n}});
   }
   if (!args.json.empty()) cli::write_json(args.json, js);
+  if (!problems.empty()) {
+    std::cerr << "exabot_bag info: " << file << ": " << problems.size() << " damaged chunk(s); play stops at the first\n";
+    return 1;
+  }
   return 0;
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -90,22 +92,60 @@ bool FrameSource::next(cv::Mat& bgr) {
   return true;
 }
 
-bool FrameSource::read(cv::Mat& bgr) {
-  if (kind_ == SourceKind::Folder) {
-    if (index_ >= files_.size()) {
-      if (!loop_) {
-        error_ = "end of folder";
-        return false;
-      }
-      index_ = 0;
-    }
-    bgr = cv::imread(files_[index_++], cv::IMREAD_UNCHANGED);
-    if (bgr.empty()) {
-      error_ = "cannot read image '" + files_[index_ - 1] + "'";
+bool read_image_file(const std::string& file, cv::Mat& image, std::string& why) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    why = "cannot open the file";
+    return false;
+  }
+  std::vector<uchar> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.empty()) {
+    why = "the file is empty";
+    return false;
+  }
+  // A JPEG cut short still decodes (libjpeg fills the missing rows with grey and only warns), so
+  // it is recognised by its missing end-of-image marker (FF D9). Inside the entropy-coded data an
+  // FF byte is always followed by 00 or a restart marker, so FF D9 near the end is the EOI.
+  if (bytes.size() >= 2 && bytes[0] == 0xFF && bytes[1] == 0xD8) {
+    const std::size_t from = bytes.size() > 1024 ? bytes.size() - 1024 : 0;
+    bool eoi = false;
+    for (std::size_t i = bytes.size() - 1; i > from && !eoi; --i) eoi = bytes[i - 1] == 0xFF && bytes[i] == 0xD9;
+    if (!eoi) {
+      why = "truncated JPEG (no end-of-image marker)";
       return false;
     }
-    if (bgr.channels() == 4) cv::cvtColor(bgr, bgr, cv::COLOR_BGRA2BGR);
-    return true;
+  }
+  image = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+  if (image.empty()) {
+    why = "not a readable image (decoding failed)";
+    return false;
+  }
+  return true;
+}
+
+bool FrameSource::read(cv::Mat& bgr) {
+  if (kind_ == SourceKind::Folder) {
+    // A file that cannot be read whole is dropped, counted and named (dropped_files()), and the
+    // next one is tried; only a pass over the folder in which every file fails is an error.
+    for (std::size_t tries = 0; tries < files_.size(); ++tries) {
+      if (index_ >= files_.size()) {
+        if (!loop_) {
+          error_ = "end of folder";
+          return false;
+        }
+        index_ = 0;
+      }
+      const std::string& file = files_[index_++];
+      std::string why;
+      if (read_image_file(file, bgr, why)) {
+        if (bgr.channels() == 4) cv::cvtColor(bgr, bgr, cv::COLOR_BGRA2BGR);
+        return true;
+      }
+      ++dropped_;
+      last_dropped_ = "'" + file + "': " + why;
+    }
+    error_ = "no image of folder '" + path_ + "' could be read (last: " + last_dropped_ + ")";
+    return false;
   }
   if (!capture_.read(bgr) || bgr.empty()) {
     if (kind_ == SourceKind::VideoFile && loop_) {

@@ -124,14 +124,19 @@ bool Reader::read_summary() {
   read_at(sizeof(kMagic), kRecordPrefix, buf);
   Cursor hc(buf.data() + 1, 8);
   const uint64_t header_len = hc.u64();
-  if (header_len > size) return false;
+  // A damaged Header record is an error, not a reason to scan: nothing after it can be trusted
+  // to start where the header says.
+  if (header_len > size - sizeof(kMagic) - kRecordPrefix) {
+    throw IoError("'" + path_ + "': the Header record is damaged (length " + std::to_string(header_len) +
+                  " runs past the end of the file)");
+  }
   read_at(sizeof(kMagic) + kRecordPrefix, header_len, buf);
   try {
     Cursor h(buf.data(), buf.size());
     info_.profile = h.str();
     info_.library = h.str();
-  } catch (const FormatError&) {
-    return false;
+  } catch (const FormatError& e) {
+    throw IoError("'" + path_ + "': the Header record is damaged (" + e.what() + ")");
   }
   if (size < 2 * sizeof(kMagic) + kRecordPrefix + header_len + kFooterRecord) {
     info_.recovery_note = "file ends before a footer";
@@ -315,6 +320,40 @@ void Reader::read_messages(const std::function<bool(const Message&)>& fn) const 
       if (!fn(m)) return;
     }
   }
+}
+
+std::vector<Reader::ChunkProblem> Reader::verify() const {
+  std::vector<ChunkProblem> problems;
+  std::vector<uint8_t> records;
+  std::map<uint16_t, Schema> schemas;
+  std::map<uint16_t, Channel> channels;
+  std::vector<Message> messages;
+  for (size_t i = 0; i < info_.chunks.size(); ++i) {
+    const auto& idx = info_.chunks[i];
+    try {
+      load_chunk(idx, records);
+      messages.clear();
+      parse_chunk_records(records.data(), records.size(), schemas, channels, &messages);
+    } catch (const std::exception& e) {
+      problems.push_back({i, idx.chunk_start_offset, e.what()});
+    }
+  }
+  return problems;
+}
+
+size_t Reader::chunks_without_crc() const {
+  size_t n = 0;
+  std::vector<uint8_t> raw;
+  for (const auto& idx : info_.chunks) {
+    // The chunk record's prefix: opcode, length, start/end time, uncompressed size, then the CRC.
+    constexpr size_t kCrcAt = kRecordPrefix + 3 * sizeof(uint64_t);
+    if (idx.chunk_length < kCrcAt + sizeof(uint32_t)) continue;
+    read_at(idx.chunk_start_offset, kCrcAt + sizeof(uint32_t), raw);
+    uint32_t crc = 0;
+    std::memcpy(&crc, raw.data() + kCrcAt, sizeof(crc));
+    if (crc == 0) ++n;
+  }
+  return n;
 }
 
 }  // namespace exabot::bag::mcap

@@ -49,6 +49,10 @@ class FrameSource {
   std::size_t frame_count() const { return files_.size(); }  // folders only
   const std::string& error() const { return error_; }
   std::string current_name() const;
+  // Folder files dropped so far because they could not be read whole (a truncated JPEG, a file
+  // that does not decode), and the last one with its reason ("'a/b.jpg': truncated JPEG ...").
+  std::size_t dropped_files() const { return dropped_; }
+  const std::string& last_dropped() const { return last_dropped_; }
 
  private:
   bool read(cv::Mat& bgr);
@@ -60,8 +64,14 @@ class FrameSource {
   std::size_t index_ = 0;
   cv::VideoCapture capture_;
   std::string error_;
+  std::size_t dropped_ = 0;
+  std::string last_dropped_;
   cv::Size size_;  // 0 x 0: keep the source's size
 };
+
+// Reads one image file whole: false (with `why`) for a file that cannot be opened, is empty, is a
+// JPEG without its end-of-image marker (cut short) or does not decode.
+bool read_image_file(const std::string& file, cv::Mat& image, std::string& why);
 
 // Lists the image files of a folder in name order (throws SourceError when it has none).
 std::vector<std::string> list_images(const std::string& folder);

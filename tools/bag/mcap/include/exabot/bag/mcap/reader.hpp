@@ -41,6 +41,20 @@ class Reader {
   // corrupt.
   void read_messages(const std::function<bool(const Message&)>& fn) const;
 
+  // One chunk that cannot be read: its position among info().chunks, its file offset and why
+  // (CRC mismatch, bad compression, malformed records).
+  struct ChunkProblem {
+    size_t index = 0;
+    uint64_t offset = 0;
+    std::string reason;
+  };
+  // Reads every chunk as read_messages() would (decompression, CRC, record parsing) and returns
+  // the chunks that fail; empty when the whole file reads. `exabot_bag info` calls it so that it
+  // never calls a file fine that `play` would stop in.
+  std::vector<ChunkProblem> verify() const;
+  // Chunks whose CRC field is 0 (the writer did not compute one): verify() cannot check them.
+  size_t chunks_without_crc() const;
+
  private:
   bool read_summary();
   void scan();
