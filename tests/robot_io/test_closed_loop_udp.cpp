@@ -126,22 +126,42 @@ TEST(ClosedLoopUdp, GivenCommandsStop_WhenTimeoutPasses_ThenZeroSpeedPacketsReac
   EXPECT_FALSE(loop.driver.pop_event(e));  // reported once, not per packet
 }
 
-TEST(ClosedLoopUdp, GivenForeignSender_WhenDatagramArrives_ThenRejectedBySourceFilter) {
-  UdpLinkConfig config{"127.0.0.2", 7654, "127.0.0.1", 0};  // robot configured at 127.0.0.2
+// Issue 15: telemetry from any port of the robot's address was accepted. Now only the robot's
+// endpoint is, unless accept_any_source_port; the rest is counted and its source kept.
+TEST(ClosedLoopUdp, GivenForeignSenders_WhenDatagramsArrive_ThenOnlyTheRobotEndpointIsAccepted) {
+  UdpSocket robot("127.0.0.2", 0);
+  UdpLinkConfig config{"127.0.0.2", robot.local_port(), "127.0.0.1", 0};
   UdpRobotLink link(config);
-  UdpSocket stranger("127.0.0.1", 0);
+  const UdpEndpoint to{0x7F000001, link.local_port()};
   const TelemetryBytes t = encode_telemetry(Telemetry{});
-  ASSERT_EQ(stranger.send_to(t, UdpEndpoint{0x7F000001, link.local_port()}), IoStatus::ok);
-  ASSERT_TRUE(link.wait_readable(500));
   std::array<std::uint8_t, 64> buf{};
   std::size_t n = 0;
+  // another host
+  UdpSocket stranger("127.0.0.1", 0);
+  ASSERT_EQ(stranger.send_to(t, to), IoStatus::ok);
+  ASSERT_TRUE(link.wait_readable(500));
   EXPECT_EQ(link.receive(buf, n), IoStatus::rejected_source);
   EXPECT_EQ(link.rejected_source_count(), 1u);
-  UdpSocket robot("127.0.0.2", 0);
-  ASSERT_EQ(robot.send_to(t, UdpEndpoint{0x7F000001, link.local_port()}), IoStatus::ok);
+  EXPECT_EQ(link.last_rejected_source(), (UdpEndpoint{0x7F000001, stranger.local_port()}));
+  // the robot's address, another port
+  UdpSocket other_port("127.0.0.2", 0);
+  ASSERT_EQ(other_port.send_to(t, to), IoStatus::ok);
+  ASSERT_TRUE(link.wait_readable(500));
+  EXPECT_EQ(link.receive(buf, n), IoStatus::rejected_source);
+  EXPECT_EQ(link.rejected_source_count(), 2u);
+  EXPECT_EQ(link.last_rejected_source().port, other_port.local_port());
+  // the robot's endpoint
+  ASSERT_EQ(robot.send_to(t, to), IoStatus::ok);
   ASSERT_TRUE(link.wait_readable(500));
   EXPECT_EQ(link.receive(buf, n), IoStatus::ok);
   EXPECT_EQ(n, kTelemetrySize);
+  // with accept_any_source_port the other port of the robot's address is accepted too
+  config.accept_any_source_port = true;
+  UdpRobotLink relaxed(config);
+  ASSERT_EQ(other_port.send_to(t, UdpEndpoint{0x7F000001, relaxed.local_port()}), IoStatus::ok);
+  ASSERT_TRUE(relaxed.wait_readable(500));
+  EXPECT_EQ(relaxed.receive(buf, n), IoStatus::ok);
+  EXPECT_EQ(relaxed.rejected_source_count(), 0u);
 }
 
 TEST(UdpTransport, GivenBadAddresses_WhenConfigured_ThenTransportErrorNamesField) {

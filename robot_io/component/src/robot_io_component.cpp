@@ -24,6 +24,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -54,6 +55,8 @@ const config::ParamTable<HostLinkConfig>& link_table() {
           .add("robot_address", [](auto& c) -> auto& { return c.udp.robot_address; },
                {"", "dotted IPv4 address of the PC104 (udp)"})
           .add("robot_port", [](auto& c) -> auto& { return c.udp.robot_port; }, {"", "UDP port of the PC104 (udp)", 1, 65535})
+          .add("accept_any_source_port", [](auto& c) -> auto& { return c.udp.accept_any_source_port; },
+               {"", "accept telemetry from any source port of robot_address, not only robot_port (udp)"})
           .add("local_address", [](auto& c) -> auto& { return c.udp.local_address; },
                {"", "local dotted IPv4 address to bind (udp)"})
           .add("local_port", [](auto& c) -> auto& { return c.udp.local_port; },
@@ -251,6 +254,22 @@ class RobotIo : public Component {
     if (!link_) return;
     send(driver_->tick(driver_now()));
     drain_events();
+    report_rejected_sources();
+  }
+
+  // Datagrams from other sources than the robot (another host, another port) are dropped by the
+  // link; they are reported as a LINK_ERROR event with the counts, at most once per period, so
+  // a flood neither fills the log nor goes unseen.
+  void report_rejected_sources() {
+    const std::uint64_t n = link_->rejected_source_count();
+    if (n == rejected_reported_) return;
+    const Clock::time_point now = driver_now();
+    if (rejected_reported_at_ && now - *rejected_reported_at_ < kRejectedReportPeriod) return;
+    publish_event(EventCodes::LINK_ERROR, "dropped " + std::to_string(n - rejected_reported_) +
+                                              " datagram(s) from other sources than the robot (" + std::to_string(n) +
+                                              " since start; latest from " + link_->last_rejected_source() + ")");
+    rejected_reported_ = n;
+    rejected_reported_at_ = now;
   }
 
   void poll() {
@@ -423,6 +442,9 @@ class RobotIo : public Component {
   Service<std_srvs::srv::SetBool>::SharedPtr power_service_;
 
   MessagePool<nav_msgs::msg::Odometry> odom_pool_;
+  static constexpr std::chrono::seconds kRejectedReportPeriod{5};
+  std::uint64_t rejected_reported_ = 0;                   // rejected datagrams already reported
+  std::optional<Clock::time_point> rejected_reported_at_;  // when they were
   MessagePool<exabot_msgs::msg::Telemetry> telemetry_pool_;
   std::array<MessagePool<sensor_msgs::msg::Range>, kIrChannels> ir_pools_;
   MessagePool<sensor_msgs::msg::Range> sonar_pool_;

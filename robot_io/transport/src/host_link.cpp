@@ -26,6 +26,10 @@ class UdpHostLink final : public HostLink {
     }
   }
   bool wait_readable(int timeout_ms) const noexcept override { return link_.wait_readable(timeout_ms); }
+  std::uint64_t rejected_source_count() const noexcept override { return link_.rejected_source_count(); }
+  std::string last_rejected_source() const override {
+    return link_.rejected_source_count() == 0 ? std::string() : to_string(link_.last_rejected_source());
+  }
 
  private:
   UdpRobotLink link_;

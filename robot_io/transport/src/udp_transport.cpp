@@ -144,6 +144,7 @@ void UdpLinkConfig::validate() const {
 UdpRobotLink::UdpRobotLink(const UdpLinkConfig& config) {
   config.validate();
   robot_ = parse_endpoint(config.robot_address, config.robot_port, "robot_address");
+  any_port_ = config.accept_any_source_port;
   socket_ = UdpSocket(config.local_address, config.local_port);
 }
 
@@ -154,8 +155,10 @@ IoStatus UdpRobotLink::send(std::span<const std::uint8_t> bytes) noexcept {
 IoStatus UdpRobotLink::receive(std::span<std::uint8_t> buffer, std::size_t& size) noexcept {
   UdpEndpoint from;
   const IoStatus s = socket_.receive(buffer, size, from);
-  if (s == IoStatus::ok && from.address != robot_.address) {
+  if ((s == IoStatus::ok || s == IoStatus::truncated) &&
+      (from.address != robot_.address || (!any_port_ && from.port != robot_.port))) {
     ++rejected_source_;
+    last_rejected_ = from;
     return IoStatus::rejected_source;
   }
   return s;

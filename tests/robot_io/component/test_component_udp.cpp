@@ -440,3 +440,46 @@ TEST(RobotIoComponentUdp, GivenSetSensorPower_ThenEveryGroupIsSwitchedOnTheWire)
     EXPECT_FALSE(robot.emulator().sensor_powered(static_cast<SensorGroup>(g))) << "off again at shutdown, group " << g;
   }
 }
+
+// Issue 15 (untrusted bytes): datagrams from another source than the robot were dropped without
+// a word. GIVEN robot_io bound to a known local port WHEN a stranger sends it 20 telemetry-sized
+// datagrams THEN one LINK_ERROR event reports them with the count and the stranger's endpoint
+// (rate limited: not one per datagram), and the robot's own telemetry still gives /odom.
+TEST(RobotIoComponentUdp, GivenDatagramsFromAStranger_ThenOneLinkErrorEventCountsAndNamesThem) {
+  exabot::testing::claim_domain();
+  WireRecorderRobot robot;
+  const int local_port = free_udp_port();
+  Executor ex(parse_composition(
+      composition(robot_io_entry("{robot_address: 127.0.0.1, robot_port: " + std::to_string(robot.port()) +
+                                 ", local_port: " + std::to_string(local_port) + "}") +
+                  probe_entry()),
+      "stranger.yaml"));
+  ex.start();
+  Probe* probe = probe_of(ex);
+  ASSERT_TRUE(eventually([&] { return probe->odom_count() >= 3; }, 10000ms));
+  UdpSocket stranger("127.0.0.1", 0);
+  const TelemetryBytes t = encode_telemetry(Telemetry{});
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_EQ(stranger.send_to(t, UdpEndpoint{0x7F000001, static_cast<std::uint16_t>(local_port)}), IoStatus::ok);
+  }
+  // The burst may straddle one poll of the link: then a second event follows after the 5 s
+  // period with the rest. Either way the last one counts all 20 since the start.
+  const auto last_link_error = [&] {
+    std::lock_guard<std::mutex> lock(probe->mutex);
+    std::string text;
+    for (const auto& e : probe->events) {
+      if (e.code == Codes::LINK_ERROR) text = e.text;
+    }
+    return text;
+  };
+  ASSERT_TRUE(eventually([&] { return last_link_error().find("(20 since start") != std::string::npos; }, 12000ms))
+      << last_link_error();
+  const std::string text = last_link_error();
+  EXPECT_LE(probe->count_events(Codes::LINK_ERROR), 2) << "rate limited: not one event per datagram";
+  EXPECT_NE(text.find("datagram(s) from other sources than the robot"), std::string::npos) << text;
+  EXPECT_NE(text.find("latest from 127.0.0.1:" + std::to_string(stranger.local_port())), std::string::npos) << text;
+  const int odom_before = probe->odom_count();
+  EXPECT_TRUE(eventually([&] { return probe->odom_count() > odom_before + 2; }, 5000ms)) << "telemetry still accepted";
+  ex.shutdown();
+  robot.halt();
+}

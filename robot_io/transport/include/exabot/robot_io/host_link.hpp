@@ -37,6 +37,10 @@ class HostLink {
   // Hands every telemetry payload available now to sink; returns how many.
   virtual int poll(PayloadSink sink, void* context) noexcept = 0;
   virtual bool wait_readable(int timeout_ms) const noexcept = 0;
+  // Datagrams dropped since the start because they came from another source than the robot
+  // (UDP only; 0 for serial), and the latest such source ("10.0.0.7:5555", "" if none).
+  virtual std::uint64_t rejected_source_count() const noexcept { return 0; }
+  virtual std::string last_rejected_source() const { return {}; }
   // Convenience for lambdas: link.poll_each([&](std::span<const uint8_t> p) { ... }).
   template <typename F>
   int poll_each(F&& f) noexcept {

@@ -58,11 +58,15 @@ struct UdpLinkConfig {
   int robot_port = 7654;                       // robot's UDP port, 1..65535
   std::string local_address = "0.0.0.0";       // dotted IPv4 to bind locally
   int local_port = 0;                          // 0 = ephemeral; else 1..65535
+  // Telemetry is accepted from robot_address:robot_port only; true accepts any source port of
+  // robot_address (a PC104 that answers from another socket than the one it listens on).
+  bool accept_any_source_port = false;
   void validate() const;                       // throws TransportError naming the field
 };
 
-// Host side: sends commands to the robot, accepts telemetry only from the robot's address
-// (the PC104 answers the sender, so any source port from that address is accepted).
+// Host side: sends commands to the robot, accepts telemetry only from the robot's endpoint
+// (address and port; any port of the address with accept_any_source_port). Everything else is
+// dropped, counted and its latest source kept, for the component to report.
 class UdpRobotLink {
  public:
   explicit UdpRobotLink(const UdpLinkConfig& config);  // throws TransportError
@@ -76,11 +80,14 @@ class UdpRobotLink {
   const UdpEndpoint& robot() const noexcept { return robot_; }
   std::uint16_t local_port() const noexcept { return socket_.local_port(); }
   std::uint64_t rejected_source_count() const noexcept { return rejected_source_; }
+  const UdpEndpoint& last_rejected_source() const noexcept { return last_rejected_; }
 
  private:
   UdpEndpoint robot_;
   UdpSocket socket_;
+  bool any_port_ = false;
   std::uint64_t rejected_source_ = 0;
+  UdpEndpoint last_rejected_;
 };
 
 }  // namespace exabot::robot_io
