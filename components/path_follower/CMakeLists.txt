@@ -5,3 +5,11 @@ add_subdirectory(core)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/shell/CMakeLists.txt)
   add_subdirectory(shell)
 endif()
+# What ~/debug_image costs per frame, with and without a subscriber (bench/bench_debug_image.cpp).
+if(benchmark_FOUND AND TARGET exabot_path_follower_component AND TARGET exabot_testkit)
+  exabot_add_benchmark(exabot_bench_path_follower_debug_image SOURCES bench/bench_debug_image.cpp
+    LIBS exabot_testkit exabot_runtime exabot_path_follower_core benchmark::benchmark ${OpenCV_LIBS})
+  target_compile_definitions(exabot_bench_path_follower_debug_image PRIVATE
+    EXABOT_PATH_FOLLOWER_LIB="$<TARGET_FILE:exabot_path_follower_component>")
+  add_dependencies(exabot_bench_path_follower_debug_image exabot_path_follower_component)
+endif()

@@ -6,7 +6,8 @@
 // to /mission/navigator_command in hybrid compositions).
 // Publishes `cmd_vel` (geometry_msgs/Twist; remapped to /cmd_vel or /landmark_navigator/cmd_vel),
 // `~/status` (exabot_msgs/LandmarkNavStatus, per processed frame and per phase change) and
-// `~/debug_image` (bgr8, thesis Fig. 5.2; drawn only while someone subscribes).
+// `~/debug_image` (bgr8, thesis Fig. 5.2 with a legend and the numbers: overlay/; drawn only
+// while someone subscribes, in this process or any other).
 //
 // Per segment: turn in place to the azimuth by odometry (on every /odom), then follow it with
 // omega = c * mode until the odometer says s. Each frame gets the odometer interpolated at
@@ -25,7 +26,8 @@
 #include "exabot/executor/planar_pose.hpp"
 #include "exabot/landmark_shell/frame_input.hpp"
 #include "exabot/maps/map_storage.hpp"
-#include "exabot/teach_replay/debug_view.hpp"
+#include "exabot/image_conversion/image_conversion.hpp"
+#include "exabot/landmark_navigator/overlay.hpp"
 #include "exabot/teach_replay/navigator.hpp"
 
 namespace exabot::landmark_navigator {
@@ -252,19 +254,54 @@ class LandmarkNavigator : public Component {
       const auto& bins = navigator_->replayer().histogram().bins();
       status->histogram().assign(bins.begin(), bins.end());
       status->mode_px(rr.mode.valid ? rr.mode.mode_px : 0.0F);
-      if (frame != nullptr && debug_pub_->subscription_count() > 0) publish_debug(*frame, rr);
+      // The overlay costs one counter read while nobody subscribes: subscription_count()
+      // counts this executor's subscriptions and the matched DDS readers of every other
+      // participant (a Foxglove bridge elsewhere), so nothing is drawn, allocated or copied
+      // for nobody.
+      if (frame != nullptr) {
+        const std::size_t subscribers = debug_pub_->subscription_count();
+        if (subscribers > 0) publish_debug(*frame, out, rr, elapsed_ms);
+        note_debug_subscribers(subscribers);
+      }
     }
     status_pub_->publish(std::shared_ptr<const exabot_msgs::msg::LandmarkNavStatus>(std::move(status)));
   }
 
-  void publish_debug(const sensor_msgs::msg::Image& frame, const teach_replay::ReplayResult& rr) {
-    cv::Mat bgr;
-    image_conversion::to_mat(frame, image_conversion::Target::Bgr, bgr);  // already validated
-    const cv::Mat overlay = teach_replay::draw_debug(bgr, input_->keypoints(), navigator_->replayer(), rr, debug_height_px_);
-    auto img = std::make_shared<sensor_msgs::msg::Image>();
-    img->header(frame.header());
-    image_conversion::from_mat(overlay, "bgr8", *img);
-    debug_pub_->publish(std::shared_ptr<const sensor_msgs::msg::Image>(std::move(img)));
+  // One info line when the first subscriber comes and when the last one leaves.
+  void note_debug_subscribers(std::size_t subscribers) {
+    if ((subscribers > 0) != (debug_subscribers_ > 0)) {
+      ctx_.logger().info(subscribers > 0 ? debug_pub_->topic() + ": " + std::to_string(subscribers) +
+                                               " subscriber(s), drawing the overlay"
+                                         : debug_pub_->topic() + ": no subscriber, overlay off (" +
+                                               std::to_string(overlays_drawn_) + " drawn so far)");
+    }
+    debug_subscribers_ = subscribers;
+  }
+
+  // Draws straight into the outgoing message's pixels (bgr8, no intermediate image). The
+  // message is reused once every receiver let go of the previous one (intra-process
+  // subscribers hold it; a DDS write has serialized it before publish returns).
+  void publish_debug(const sensor_msgs::msg::Image& frame, const teach_replay::NavigationOutput& out,
+                     const teach_replay::ReplayResult& rr, double elapsed_ms) {
+    if (!image_conversion::to_mat(frame, image_conversion::Target::Bgr, debug_bgr_).empty()) return;
+    if (!debug_msg_ || debug_msg_.use_count() > 1) debug_msg_ = std::make_shared<sensor_msgs::msg::Image>();
+    sensor_msgs::msg::Image& img = *debug_msg_;
+    const cv::Size size = landmark_navigator::overlay_size(debug_bgr_.size(), debug_height_px_);
+    img.header(frame.header());
+    img.width(static_cast<uint32_t>(size.width));
+    img.height(static_cast<uint32_t>(size.height));
+    img.encoding("bgr8");
+    img.is_bigendian(0);
+    img.step(static_cast<uint32_t>(size.width * 3));
+    img.data().resize(static_cast<std::size_t>(size.width) * size.height * 3);
+    cv::Mat canvas(size, CV_8UC3, img.data().data());
+    const auto& replayer = navigator_->replayer();
+    const OverlayNumbers numbers =
+        overlay_numbers(rr, state_name(out.phase), out.segment, static_cast<int>(segment_count_), out.distance_m,
+                        replayer.has_segment() ? replayer.length_m() : 0.0, out.angular_radps, out.confidence, elapsed_ms);
+    if (!draw_overlay(debug_bgr_, input_->keypoints(), replayer, rr, numbers, debug_height_px_, canvas)) return;
+    ++overlays_drawn_;
+    debug_pub_->publish(std::shared_ptr<const sensor_msgs::msg::Image>(debug_msg_));
   }
 
   void publish_idle_status(const char* state) {
@@ -282,6 +319,10 @@ class LandmarkNavigator : public Component {
   bool autostart_ = true;
   double frame_deadline_ms_ = 0.0;
   int debug_height_px_ = 120;
+  cv::Mat debug_bgr_;                                   // the frame in BGR, while someone subscribes
+  std::shared_ptr<sensor_msgs::msg::Image> debug_msg_;  // reused while nobody else holds it
+  std::size_t debug_subscribers_ = 0;                   // at the previous processed frame
+  std::uint64_t overlays_drawn_ = 0;
   teach_replay::NavigatorConfig nav_config_;
   std::unique_ptr<teach_replay::Navigator> navigator_;
   Publisher<geometry_msgs::msg::Twist>::SharedPtr cmd_pub_;

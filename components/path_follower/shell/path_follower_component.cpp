@@ -12,6 +12,7 @@
 #include "exabot/executor/component.hpp"
 #include "exabot/executor/planar_pose.hpp"
 #include "exabot/image_conversion/image_conversion.hpp"
+#include "exabot/path_follower/overlay.hpp"
 #include "exabot/path_follower/path_detector.hpp"
 #include "path_model_message.hpp"
 
@@ -150,15 +151,49 @@ class PathFollower : public Component {
       const std::vector<HsvGaussian> model = detector_->model();
       if (!model.empty()) model_pub_->publish(to_message(model, m.header()));
     }
-    if (debug_pub_->subscription_count() > 0) publish_debug(m);
+    // The overlay costs one counter read while nobody subscribes: subscription_count() counts
+    // this executor's subscriptions and the matched DDS readers of every other participant (a
+    // Foxglove bridge or ros2 topic echo elsewhere), so nothing is drawn, allocated or copied
+    // for nobody.
+    const std::size_t subscribers = debug_pub_->subscription_count();
+    if (subscribers > 0) publish_debug(m);
+    note_debug_subscribers(subscribers);
   }
 
+  // One info line when the first subscriber comes and when the last one leaves.
+  void note_debug_subscribers(std::size_t subscribers) {
+    if ((subscribers > 0) == (debug_subscribers_ > 0)) {
+      debug_subscribers_ = subscribers;
+      return;
+    }
+    if (subscribers > 0) {
+      ctx_.logger().info(debug_pub_->topic() + ": " + std::to_string(subscribers) + " subscriber(s), drawing the overlay");
+    } else {
+      ctx_.logger().info(debug_pub_->topic() + ": no subscriber, overlay off (" + std::to_string(overlays_drawn_) +
+                         " drawn so far)");
+    }
+    debug_subscribers_ = subscribers;
+  }
+
+  // Draws straight into the outgoing message's pixels (bgr8, no intermediate image). The
+  // message is reused once every receiver let go of the previous one (intra-process
+  // subscribers hold it; a DDS write has serialized it before publish returns).
   void publish_debug(const sensor_msgs::msg::Image& src) {
-    cv::Mat overlay = draw_debug(bgr_, result_);
-    auto img = std::make_shared<sensor_msgs::msg::Image>();
-    img->header(src.header());
-    image_conversion::from_mat(overlay, "bgr8", *img);
-    debug_pub_->publish(std::shared_ptr<const sensor_msgs::msg::Image>(img));
+    if (!debug_msg_ || debug_msg_.use_count() > 1) debug_msg_ = std::make_shared<sensor_msgs::msg::Image>();
+    sensor_msgs::msg::Image& img = *debug_msg_;
+    img.header(src.header());
+    img.width(static_cast<uint32_t>(bgr_.cols));
+    img.height(static_cast<uint32_t>(bgr_.rows));
+    img.encoding("bgr8");
+    img.is_bigendian(0);
+    img.step(static_cast<uint32_t>(bgr_.cols * 3));
+    img.data().resize(static_cast<std::size_t>(bgr_.cols) * bgr_.rows * 3);
+    cv::Mat canvas(bgr_.rows, bgr_.cols, CV_8UC3, img.data().data());
+    if (!draw_overlay(bgr_, result_, overlay_numbers(result_, shell_.max_linear_m_s, shell_.max_angular_rad_s), canvas)) {
+      return;
+    }
+    ++overlays_drawn_;
+    debug_pub_->publish(std::shared_ptr<const sensor_msgs::msg::Image>(debug_msg_));
   }
 
   Context& ctx_;
@@ -168,6 +203,9 @@ class PathFollower : public Component {
   PathResult result_;
   cv::Mat bgr_;
   bool was_lost_ = false;
+  std::shared_ptr<sensor_msgs::msg::Image> debug_msg_;  // reused while nobody else holds it
+  std::size_t debug_subscribers_ = 0;                   // at the previous frame
+  std::uint64_t overlays_drawn_ = 0;
   Publisher<geometry_msgs::msg::Twist>::SharedPtr cmd_pub_;
   Publisher<exabot_msgs::msg::PathDetection>::SharedPtr detection_pub_;
   Publisher<exabot_msgs::msg::PathModel>::SharedPtr model_pub_;

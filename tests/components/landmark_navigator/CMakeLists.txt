@@ -24,3 +24,7 @@ target_include_directories(test_landmark_navigator_parameters PRIVATE ${PROJECT_
 target_compile_definitions(test_landmark_navigator_parameters PRIVATE
   EXABOT_NAVIGATOR_LIB="$<TARGET_FILE:exabot_landmark_navigator_component>")
 add_dependencies(test_landmark_navigator_parameters exabot_landmark_navigator_component)
+# The debug overlay (legend, numbers, mode marker) without DDS.
+exabot_add_gtest(test_navigator_overlay SOURCES test_navigator_overlay.cpp
+  LIBS exabot_landmark_navigator_overlay opencv_imgproc
+  TIMEOUT 30)

@@ -433,3 +433,80 @@ TEST(LandmarkNavigatorComponent, GivenAHybridMap_WhenStartReplayNamesTheSecondLa
   EXPECT_TRUE(refused({e1}, 0.0F));
   EXPECT_TRUE(eventually([&] { auto t = rig.cmd->last(); return t->linear().x() == 0.0 && t->angular().z() == 0.0; }));
 }
+
+// ---- ~/debug_image only for subscribers, in this process or any other (issue 14)
+
+namespace {
+
+// A viewer in a participant of its own (an exabot::Executor is one DDS participant): a remote
+// DDS reader to the navigator, as a Foxglove bridge on another executor or host would be.
+std::unique_ptr<Executor> start_viewer() {
+  auto viewer = std::make_unique<Executor>(exabot::testing::one_component(
+      "viewer", "builtin", "exabot::testing::DdsProbe", "{image_sub: [/landmark_navigator/debug_image]}"));
+  viewer->start();
+  return viewer;
+}
+
+}  // namespace
+
+// GIVEN a navigator following a taught segment, its probe (another participant) playing camera
+//       and odometry without subscribing the overlay
+// WHEN frames come while nobody subscribes ~/debug_image, then while a viewer in a third
+//      participant subscribes, then after it left and a second viewer came
+// THEN every frame gets its status; the viewers get overlays (frame + histogram strip, the
+//      legend box over the frame) only of frames sent after they subscribed.
+TEST(LandmarkNavigatorDebugImage, GivenNoSubscriberThenARemoteReaderThenNone_ThenOverlaysOnlyWhileAReaderIsThere) {
+  exabot::testing::Harness h(Rig::navigator("{map_path: " + taught_map() + ", max_features: 300, odom_wait_ms: 2000}", ""),
+                             "{image_pub: [/camera/image_raw], odom_pub: [/odom], "
+                             "nav_status_sub: [/landmark_navigator/status]}");
+  ASSERT_TRUE(h.wait_matched());
+  auto& probe = h.probe();
+  auto& status = probe.nav_status["/landmark_navigator/status"];
+  int step = 0;
+  probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(stamp(step++), 0.0, 0.0, kAzimuth));
+  ASSERT_TRUE(eventually([&] {
+    for (const auto& s : status.copy()) if (s->state() == "following") return true;
+    return false;
+  }, 5000ms));
+  const cv::Mat frame = exabot::testing::season_frame("season_00", 2, kScale);
+  // One frame at 0.4 m (the taught frame 2): its status is waited for.
+  auto send_and_wait = [&] {
+    const int64_t t = stamp(step++);
+    const double d = kStepM * 2;
+    probe.odom_pub["/odom"]->publish(exabot::testing::odom_message(t, d * std::cos(kAzimuth), d * std::sin(kAzimuth), kAzimuth));
+    probe.image_pub["/camera/image_raw"]->publish(exabot::testing::image_message(frame, t));
+    return eventually([&] {
+      for (const auto& s : status.copy()) if (Time::from_msg(s->header().stamp()).ns == t) return true;
+      return false;
+    }, 10000ms);
+  };
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(send_and_wait());
+
+  const int64_t first_with_viewer = stamp(step);
+  auto viewer = start_viewer();
+  auto& overlays = exabot::testing::probe_of(*viewer, "viewer").images["/landmark_navigator/debug_image"];
+  ASSERT_TRUE(eventually([&] { return send_and_wait() && overlays.size() >= 2; }, 20000ms))
+      << "a DDS reader of another participant must be counted as a subscriber";
+  for (const auto& img : overlays.copy()) {
+    EXPECT_GE(Time::from_msg(img->header().stamp()).ns, first_with_viewer) << "only frames sent after it subscribed";
+    EXPECT_EQ(img->encoding(), "bgr8");
+    ASSERT_EQ(img->width(), static_cast<uint32_t>(frame.cols));
+    ASSERT_EQ(img->height(), static_cast<uint32_t>(frame.rows) + 120u);
+  }
+  const auto last = overlays.last();
+  const cv::Mat drawn(static_cast<int>(last->height()), static_cast<int>(last->width()), CV_8UC3,
+                      const_cast<std::uint8_t*>(last->data().data()));
+  const cv::Rect corner(0, 0, 80, 30);
+  EXPECT_LT(cv::mean(drawn(corner))[0] + 20.0, cv::mean(frame(corner))[0]) << "the dark legend box";
+  EXPECT_GT(cv::countNonZero(drawn.rowRange(frame.rows, drawn.rows).reshape(1)), 0) << "the histogram strip has bars";
+
+  viewer->shutdown();
+  viewer.reset();
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(send_and_wait());
+  const int64_t first_with_second = stamp(step);
+  auto second = start_viewer();
+  auto& overlays2 = exabot::testing::probe_of(*second, "viewer").images["/landmark_navigator/debug_image"];
+  ASSERT_TRUE(eventually([&] { return send_and_wait() && overlays2.size() >= 1; }, 20000ms));
+  for (const auto& img : overlays2.copy()) EXPECT_GE(Time::from_msg(img->header().stamp()).ns, first_with_second);
+  second->shutdown();
+}

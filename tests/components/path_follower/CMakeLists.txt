@@ -1,5 +1,5 @@
 exabot_add_gtest(test_path_follower_core
-  SOURCES test_steps.cpp test_path_detector.cpp test_param_table.cpp
+  SOURCES test_steps.cpp test_path_detector.cpp test_param_table.cpp test_overlay.cpp
   LIBS exabot_path_follower_core
   TIMEOUT 120)
 

@@ -13,6 +13,7 @@
 
 #include "../../executor/test_support.hpp"
 #include "exabot/testkit/dds_probe.hpp"
+#include "exabot/testkit/image_message.hpp"
 #include "exabot/testkit/test_domain.hpp"
 #include "exabot/path_follower/config.hpp"
 #include "path_model_message.hpp"
@@ -476,3 +477,88 @@ TEST(PathModelMessage, GivenModels_ThenRoundTripAndRefusals) {
 }
 
 }  // namespace
+
+// ---- ~/debug_image only for subscribers, in this process or any other (issue 14)
+
+namespace {
+
+// A viewer in a participant of its own (an exabot::Executor is one DDS participant): to the
+// path follower's executor it is a remote DDS reader, as a Foxglove bridge or `ros2 topic echo`
+// on another executor or host would be.
+std::unique_ptr<Executor> start_viewer(const std::string& topic) {
+  auto viewer = std::make_unique<Executor>(exabot::testing::one_component(
+      "viewer", "builtin", "exabot::testing::DdsProbe", "{image_sub: [" + topic + "]}"));
+  viewer->start();
+  return viewer;
+}
+
+int64_t frame_stamp(int i) { return int64_t{5'000'000'000} + int64_t{33'000'000} * i; }
+
+}  // namespace
+
+// GIVEN path_follower in one executor with a camera probe beside it that does not subscribe
+//       the overlay
+// WHEN frames come while nobody subscribes ~/debug_image, then while a DDS reader in another
+//      participant subscribes, then after it left and a second one came
+// THEN frames are processed throughout; the reader gets overlays (bgr8, the frame's size and
+//      stamp, the legend box drawn over the frame) only of frames sent after it subscribed;
+//      the second reader likewise, none of the frames sent while nobody subscribed.
+TEST(PathFollowerDebugImage, GivenNoSubscriberThenARemoteReaderThenNone_ThenOverlaysOnlyWhileTheReaderIsThere) {
+  exabot::testing::claim_domain();
+  Executor ex(parse_composition(
+      std::string("components:\n  - name: path_follower\n    plugin: {library: ") + EXABOT_PATH_FOLLOWER_LIB +
+          ", class: exabot::path_follower::PathFollower}\n    parameters: {}\n"
+          "    remappings: {image_raw: /camera/image_raw, cmd_vel: /cmd_vel}\n"
+          "  - name: probe\n    plugin: {library: builtin, class: exabot::testing::DdsProbe}\n"
+          "    parameters: {image_pub: [/camera/image_raw], path_detection_sub: [/path_follower/detection]}\n",
+      "debug.yaml"));
+  ex.start();
+  auto& probe = exabot::testing::probe_of(ex);
+  auto& detections = probe.path_detections["/path_follower/detection"];
+  const cv::Mat frame = exabot::path_follower::test::make_scene({320, 240}, 40).bgr;
+  int sent = 0;
+  auto send_and_wait = [&] {
+    const std::size_t before = detections.size();
+    probe.image_pub["/camera/image_raw"]->publish(exabot::testing::image_message(frame, frame_stamp(sent++)));
+    return detections.wait_for(before + 1, 5000ms);
+  };
+  // Nobody subscribes: frames are processed (detections come).
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(send_and_wait());
+  const int64_t first_with_viewer = frame_stamp(sent);
+
+  // A reader in another participant: overlays come (the writer counts it once discovery
+  // matched it: frames are sent until the first overlay arrives).
+  auto viewer = start_viewer("/path_follower/debug_image");
+  auto& overlays = exabot::testing::probe_of(*viewer, "viewer").images["/path_follower/debug_image"];
+  ASSERT_TRUE(exabot::testing::eventually([&] { return send_and_wait() && overlays.size() >= 3; }, 15000ms))
+      << "a DDS reader of another participant must be counted as a subscriber";
+  for (const auto& img : overlays.copy()) {
+    EXPECT_GE(Time::from_msg(img->header().stamp()).ns, first_with_viewer) << "only frames sent after it subscribed";
+    EXPECT_EQ(img->encoding(), "bgr8");
+    ASSERT_EQ(img->width(), 320u);
+    ASSERT_EQ(img->height(), 240u);
+  }
+  // The overlay is the frame with the legend box (darker) in its top-left corner.
+  const auto last = overlays.last();
+  const cv::Mat drawn(240, 320, CV_8UC3, const_cast<std::uint8_t*>(last->data().data()));
+  const cv::Rect corner(0, 0, 60, 20);
+  EXPECT_LT(cv::mean(drawn(corner))[0] + 30.0, cv::mean(frame(corner))[0]);
+  const cv::Rect bottom_right(280, 200, 30, 30);
+  cv::Mat diff;
+  cv::absdiff(drawn(bottom_right), frame(bottom_right), diff);
+  EXPECT_EQ(cv::countNonZero(diff.reshape(1)), 0) << "grass far from the path and the box is untouched";
+
+  // The reader leaves; frames go on being processed while nobody subscribes.
+  viewer->shutdown();
+  viewer.reset();
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(send_and_wait());
+  const int64_t first_with_second = frame_stamp(sent);
+  auto second = start_viewer("/path_follower/debug_image");
+  auto& overlays2 = exabot::testing::probe_of(*second, "viewer").images["/path_follower/debug_image"];
+  ASSERT_TRUE(exabot::testing::eventually([&] { return send_and_wait() && overlays2.size() >= 1; }, 15000ms));
+  for (const auto& img : overlays2.copy()) {
+    EXPECT_GE(Time::from_msg(img->header().stamp()).ns, first_with_second);
+  }
+  second->shutdown();
+  ex.shutdown();
+}

@@ -104,8 +104,8 @@ class PathDetector {
 // mean and covariance entry finite, pixel_count finite and >= 0, covariance symmetric.
 std::string seed_problem(const std::vector<HsvGaussian>& model);
 
-// The overlay of thesis Fig. 4.5: ROI (green), horizon (yellow line), contour (blue), middle
-// points (yellow), top-left bars for linear [0, 1] and angular [-1, 1] speed, plus the status.
+// The overlay of thesis Fig. 4.5 (overlay.hpp's draw_overlay) with the normalised commands: a
+// new CV_8UC3 image, empty for an empty or unsupported frame. For tools (path_eval).
 cv::Mat draw_debug(const cv::Mat& bgr, const PathResult& result);
 
 }  // namespace exabot::path_follower
