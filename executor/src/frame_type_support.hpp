@@ -7,8 +7,8 @@
 // CDR layout stay those of the wrapped type.
 //
 // Why: Fast DDS fragments every sample at the smallest maximum message size of the
-// participant's transports (64 KB with UDPv4 present), so a 900 KB frame crossed the 16 MiB
-// shared-memory transport as ~15 fragments, each with its own copy and wake-up. Data sharing
+// participant's transports (64 KB with UDPv4 present), so a 900 KB frame crossed the
+// transport as ~15 fragments, each with its own copy and wake-up. Data sharing
 // needs a bounded type; this wrapper provides the bound. A sample larger than the bound is
 // refused by serialize() (the write fails and is counted by the publisher), never truncated.
 #include <fastdds/dds/topic/TopicDataType.hpp>

@@ -108,13 +108,18 @@ Runtime::Runtime(const RuntimeOptions& options)
   const std::string& t = options.transport;
   if (t == "camera" || t == "udp" || t == "shm") {
     pqos.transport().use_builtin_transports = false;
-    if (t == "camera" || t == "shm") {
+    // "camera" has no shared-memory transport (issue 15): a process stopped with SIGSTOP keeps
+    // its SHM ports open but never reads them. Its full port rings hold buffers of the other
+    // participants' segments, and the domain-wide SHM discovery port fills for everyone. So
+    // after one such process (measured: stopped 25 s, then killed), a new participant on the
+    // host found no writer at all (not even another executor's /cmd_vel) for over a minute.
+    // Camera frames between processes go by data sharing, which needs no transport; the rest
+    // goes over UDPv4 loopback. Measured with exabot_bench_transport inter_process (640x480
+    // rgb8, 30 Hz, loaded 2-core VM): p50 0.22-0.31 ms either way.
+    if (t == "shm") {
       auto shm = std::make_shared<SharedMemTransportDescriptor>();
       // 16 MiB: room for the fragments of many 640x480 rgb8 frames (900 KiB each; the default
-      // 512 KiB segment is smaller than one frame). Fast DDS fragments at the smallest maximum
-      // message size of the participant's transports (64 KB with UDPv4), so frames to readers
-      // without data sharing still travel as ~15 fragments; same-host readers of the camera
-      // preset get them by data sharing instead (frame_type_support.hpp).
+      // 512 KiB segment is smaller than one frame).
       shm->segment_size(16 * 1024 * 1024);
       shm->max_message_size(4 * 1024 * 1024);
       pqos.transport().user_transports.push_back(shm);

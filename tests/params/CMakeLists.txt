@@ -29,3 +29,9 @@ exabot_add_component_test(test_runtime_parameters SOURCES test_runtime_parameter
   COMPONENTS exabot_image_source_component exabot_cmd_mux_component exabot_path_follower_component
              exabot_landmark_navigator_component
   TIMEOUT 60)
+# test_stalled_reader (issue 15): image_folder.yaml and two path_follower executors; one stopped
+# 25 s then killed; the other keeps its rate and a new participant gets frames (about 45 s).
+exabot_add_component_test(test_stalled_reader SOURCES test_stalled_reader.cpp
+  COMPONENTS exabot_image_source_component exabot_path_follower_component TIMEOUT 120)
+target_compile_definitions(test_stalled_reader PRIVATE EXABOT_EXECUTOR="$<TARGET_FILE:exabot_executor>")
+add_dependencies(test_stalled_reader exabot_executor)

@@ -92,7 +92,7 @@ int match_frame(const std::vector<cv::Mat>& expected_rgb, const std::vector<uint
 
 TEST(CycloneInterop, GivenExecutorWithImageSourceAndProbe_WhenCycloneReadsAndWrites_ThenImagesAndTwistCrossVendors) {
   // GIVEN a folder of three season_00 images, the executor playing it at 10 Hz on
-  // /camera/image_raw (camera transport: UDPv4 + SHM) and the probe echoing /cmd_vel.
+  // /camera/image_raw (camera transport: UDPv4, frames by data sharing) and the probe echoing /cmd_vel.
   const fs::path source = exabot::test::shared_dir() / "data/season_pair/season_00";
   const auto images = exabot::test::first_images(source, 3);
   ASSERT_EQ(images.size(), 3u) << "need 3 images in " << source;

@@ -18,6 +18,13 @@ dds::DomainParticipant* create_participant(uint32_t domain_id, uint32_t shm_segm
   auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
   shm->segment_size(shm_segment_bytes);
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  // 4 MiB socket buffers, as the executor's: a 640x480 rgb8 frame arrives over UDP as ~15
+  // datagrams of 64 KB at once, and the 208 KiB kernel default drops most of a burst (measured:
+  // camera frames from a UDP-only executor at 1.6 Hz of 10 with the default).
+  udp->sendBufferSize = 4 * 1024 * 1024;
+  udp->receiveBufferSize = 4 * 1024 * 1024;
+  qos.transport().send_socket_buffer_size = 4 * 1024 * 1024;
+  qos.transport().listen_socket_buffer_size = 4 * 1024 * 1024;
   qos.transport().use_builtin_transports = false;
   qos.transport().user_transports.push_back(shm);
   qos.transport().user_transports.push_back(udp);

@@ -32,7 +32,7 @@ namespace {
 const char* kDescription = R"(Publishes numbered rgb8 frames (header.stamp = system time) and measures latency
 (receive time - stamp), loss and CPU time in three set-ups:
   in_process       publisher and receiver in one executor in this process (zero-copy path)
-  inter_process    publisher in a child exabot_executor, camera transport (UDPv4 + 16 MiB SHM)
+  inter_process    publisher in a child exabot_executor, camera transport (UDPv4, frames by data sharing)
   fastdds_default  publisher in a child exabot_executor, Fast DDS built-in transports
 Both sides use the camera QoS preset (RELIABLE writer, BEST_EFFORT reader, depth 2);
 --reader reliable makes the receiver RELIABLE (lost fragments are resent: less loss, more latency).)";
