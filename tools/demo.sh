@@ -6,8 +6,11 @@
 # 22 m from the middle of a gravel path into a plaza (one path edge: the path follower drives and
 # its odometric length is kept; two landmark edges: STAR/BRIEF landmarks, distances from /odom);
 # the mission replays the map started 0.3 m to the right, then goes to the named place plaza_se.
-# Prints the errors and writes the trajectories (CSV), the result (JSON) and the plot (SVG:
-# the route, the primitive that drove each stretch, the errors) to $build/demo.
+# Prints the errors and writes the trajectories (CSV), the result (JSON), the plot (SVG: the
+# route, the primitive that drove each stretch, the errors) and the run report (one
+# self-contained HTML page: trajectories, error along the route, confidence over time, the
+# frames of the worst moments, every parameter; tools/report) to $build/demo, and prints the
+# report's path.
 # Usage: tools/demo.sh [BUILD_DIR]
 set -euo pipefail
 build="${1:-build}"
@@ -22,7 +25,8 @@ mkdir -p "$out"
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-42}"
 echo "demo: teaching a hybrid route, replaying it and going to a named place (20-40 s)..." >&2
 # The components' logs go to $out/demo.log; its end is shown when the run fails.
-if ! "$tool" --scenario hybrid_demo --json "$out/result.json" --out "$out" > /dev/null 2> "$out/demo.log"; then
+if ! "$tool" --scenario hybrid_demo --json "$out/result.json" --out "$out" --report "$out/report" > /dev/null \
+     2> "$out/demo.log"; then
   tail -20 "$out/demo.log" >&2
   echo "demo: failed (log: $out/demo.log)" >&2
   exit 1
@@ -41,3 +45,4 @@ print(f"go to {r['goal']}: {'arrived' if r['goal_arrived'] else 'not arrived'}, 
 print(f"wall time {r['wall_s']:.1f} s")
 PY
 echo "demo: result $out/result.json, plot $out/plot.svg (trajectories: $out/*_true.csv, *_odom.csv, *_mission.csv; log: $out/demo.log)"
+echo "demo: report $(cd "$out/report" && pwd)/report.html (open it in a browser)"

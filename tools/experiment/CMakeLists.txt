@@ -1,5 +1,5 @@
 # exabot_experiment: the thesis' closed-loop experiments in simulation (README.md).
-exabot_add_library(exabot_experiment_core SOURCES src/scenario_core.cpp src/hybrid_core.cpp)
+exabot_add_library(exabot_experiment_core SOURCES src/scenario_core.cpp src/hybrid_core.cpp PUBLIC_LIBS exabot_report)
 target_include_directories(exabot_experiment_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 # The scripted teach drivers and the scoring operators (no navigation of their own), loaded by
@@ -10,10 +10,12 @@ exabot_add_component(exabot_experiment_component
   LIBS exabot_experiment_core exabot_sim_core exabot_maps)
 
 # The program: the command line and the run (exabot_experiment.cpp), the scenario table and
-# protocols (app/scenarios.cpp), a phase (app/phase.cpp), the result JSON (app/report.cpp).
+# protocols (app/scenarios.cpp), a phase (app/phase.cpp), the result JSON (app/report.cpp), the
+# HTML run report (app/run_report.cpp, --report: tools/report's exabot_report).
 exabot_add_executable(exabot_experiment
-  SOURCES exabot_experiment.cpp app/scenarios.cpp app/hybrid_scenarios.cpp app/phase.cpp app/report.cpp
-  LIBS exabot_experiment_core exabot_cli exabot_runtime exabot_sim_core exabot_maps exabot_teach_replay yaml-cpp)
+  SOURCES exabot_experiment.cpp app/scenarios.cpp app/hybrid_scenarios.cpp app/phase.cpp app/report.cpp app/run_report.cpp
+  LIBS exabot_experiment_core exabot_cli exabot_runtime exabot_sim_core exabot_maps exabot_teach_replay exabot_report
+       opencv_imgproc yaml-cpp)
 target_compile_definitions(exabot_experiment PRIVATE EXABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The executor loads these by name at run time.
 add_dependencies(exabot_experiment exabot_experiment_component exabot_simulator_component exabot_robot_io_component

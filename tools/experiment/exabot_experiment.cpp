@@ -8,8 +8,8 @@
 // stdout (JSON), progress on stderr; --json written atomically.
 //
 // This file is the command line and the run around a scenario (output folder, plot, JSON,
-// --max-error, --check-rerun); the scenarios and their protocols are app/scenarios.cpp, a phase
-// is app/phase.cpp, the JSON app/report.cpp.
+// --max-error, --check-rerun, --report); the scenarios and their protocols are app/scenarios.cpp,
+// a phase is app/phase.cpp, the JSON app/report.cpp, the HTML report app/run_report.cpp.
 #include <unistd.h>
 
 #include <cerrno>
@@ -26,6 +26,7 @@
 #include "app/options.hpp"
 #include "app/phase.hpp"
 #include "app/report.hpp"
+#include "app/run_report.hpp"
 #include "app/scenarios.hpp"
 #include "exabot/cli/cli.hpp"
 
@@ -121,6 +122,11 @@ CLI::Option* add_flags(cli::App& app, Options& o) {
   r.add_option("--params-dir", o.params_dir,
                "folder of the experiment compositions (default params/experiments of the source tree)")
       ->type_name("DIR");
+  r.add_option("--report", o.report,
+               "write the run as one self-contained HTML page DIR/report.html: trajectories, error along the route "
+               "and per loop, confidence over time, frames of the worst moments, every parameter (not with "
+               "--check-rerun)")
+      ->type_name("DIR");
   cli::add_check_rerun_flag(r, o.check_rerun,
                             "run the scenario twice (into DIR/run_0 and run_1) and compare every phase's true and "
                             "odometric trajectory byte for byte; JSON: identical, differing_files, runs; exit 1 "
@@ -173,8 +179,15 @@ std::pair<cli::OrderedJson, bool> run_scenario(const Options& o, const fs::path&
   Report report;
   scenario(o.scenario).run(o, dir, report);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  const cli::OrderedJson json = run_json(o, report, wall_s, keep ? &dir : nullptr);
+  cli::OrderedJson json = run_json(o, report, wall_s, keep ? &dir : nullptr);
   if (keep) write_file_atomic(dir / "plot.svg", svg_plot("exabot_experiment " + o.scenario, report.series, report.reference, report.markers));
+  if (!o.report.empty()) {
+    const auto t_report = std::chrono::steady_clock::now();
+    const fs::path page = write_run_report(o, report, json, dir);
+    std::cerr << "exabot_experiment: report " << fs::absolute(page).string() << " (written in "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t_report).count() << " s)\n";
+    json["report"] = fs::absolute(page).string();
+  }
   cli::write_json(o.json, json);
   const bool pass = passes(o, report);
   if (!pass) {
@@ -245,7 +258,9 @@ int main(int argc, char** argv) {
   o.world_dir = std::string(EXABOT_SOURCE_DIR) + "/params/worlds";
   o.params_dir = std::string(EXABOT_SOURCE_DIR) + "/params/experiments";
   CLI::Option* domain = add_flags(app, o);
+  for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
   return app.run(argc, argv, [&] {
+    if (!o.report.empty() && o.check_rerun) throw cli::UsageError("--report: not with --check-rerun (one run, one report)");
     if (domain->count() == 0) o.domain = domain_from_env();
     if (o.port == 0) {
       o.port = free_udp_port();

@@ -9,9 +9,11 @@ target_link_libraries(exabot_replay_eval_common PUBLIC exabot_cli exabot_atomic_
 # Profiles are looked up in <source>/params/profiles/ (--profile NAME).
 target_compile_definitions(exabot_replay_eval_common PUBLIC EXABOT_PROFILE_DIR="${PROJECT_SOURCE_DIR}/params/profiles")
 
+# --report DIR: replay_report.cpp over tools/report's exabot_report.
 exabot_add_executable(exabot_replay_eval
-  SOURCES replay_eval.cpp
-  LIBS exabot_replay_eval_common exabot_cli exabot_teach_replay exabot_teach_replay_debug exabot_maps opencv_imgcodecs)
+  SOURCES replay_eval.cpp replay_report.cpp
+  LIBS exabot_replay_eval_common exabot_cli exabot_teach_replay exabot_teach_replay_debug exabot_maps exabot_report
+       opencv_imgcodecs opencv_imgproc)
 
 exabot_add_benchmark(exabot_bench_replay
   SOURCES bench_replay.cpp

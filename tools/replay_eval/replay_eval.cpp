@@ -13,19 +13,23 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "exabot/cli/cli.hpp"
 #include "exabot/features/frame_pipeline.hpp"
 #include "exabot/maps/map_storage.hpp"
+#include "exabot/report/html_report.hpp"
 #include "exabot/teach_replay/debug_view.hpp"
 #include "exabot/teach_replay/navigator.hpp"
 #include "exabot/teach_replay/replayer.hpp"
 #include "exabot/teach_replay/teacher.hpp"
 #include "replay_common.hpp"
+#include "replay_report.hpp"
 
 namespace fs = std::filesystem;
 namespace cli = exabot::cli;
@@ -40,7 +44,8 @@ constexpr int kNavigatorKey = 0;
 constexpr int kMapperKey = 1;
 
 struct Options {
-  std::string teach, repeat, json, save_map, debug_dir, stromovka, grief_pairs;
+  std::string teach, repeat, json, save_map, debug_dir, stromovka, grief_pairs, report;
+  std::string command_line;  // as typed (the report's subtitle)
   std::string profile = "seasonal";
   double distance_per_frame_m = 0.2;
   double tolerance_px = 35.0;
@@ -83,6 +88,10 @@ void add_flags(cli::App& app, Options& o) {
       ->type_name("FILE");
   r.add_option("--save-map", o.save_map, "save the taught map there and replay the reloaded copy")->type_name("DIR");
   r.add_option("--debug-dir", o.debug_dir, "write the Fig. 5.2 overlay of every repeat frame as PNG")->type_name("DIR");
+  r.add_option("--report", o.report,
+               "write the evaluation as one self-contained HTML page DIR/report.html: offsets along the route, error "
+               "and confidence per frame, the overlays of the worst frames, every parameter (not with --stromovka)")
+      ->type_name("DIR");
   // Short names for parameters (the profile's keys); --set KEY=VALUE reaches every key.
   o.features_option = cli::add_features_flag(r, o.features, "strongest keypoints per frame (parameter max_features)");
   o.aliases.add(r, "--detector", "NAME", "detector", "exabot_features detector");
@@ -150,6 +159,7 @@ void resolve(Options& o) {
   replay_eval::apply_assignments(s, o.sets);
   s.grief_pairs_file = o.grief_pairs;
   replay_eval::validate_settings(s);
+  if (!o.report.empty() && !o.stromovka.empty()) throw replay_eval::UsageError("--report: not with --stromovka");
   if (o.describe || !o.stromovka.empty()) return;
   if (o.teach.empty()) throw replay_eval::UsageError("--teach DIR is required");
   if (o.repeat.empty()) throw replay_eval::UsageError("--repeat DIR is required");
@@ -313,6 +323,8 @@ int run(Options& o) {
   int failures = 0;
   std::vector<double> abs_errors;
   std::vector<double> replay_ms;
+  std::vector<replay_eval::FrameRecord> records;  // --report
+  replay_eval::WorstFrames worst;
   for (std::size_t i = 0; i < frames; ++i) {
     const cv::Mat image = read_image(repeat_frames[i]);
     const double d = static_cast<double>(i) * o.distance_per_frame_m;
@@ -353,6 +365,19 @@ int run(Options& o) {
                          {"total_weight", mode.total_weight},
                          {"second_weight", mode.second_weight},
                          {"replay_ms", r.elapsed_ms}});
+    if (!o.report.empty()) {
+      records.push_back({repeat_frames[i].filename().string(), d, truth_dx, estimate, error, mode.confidence,
+                         teach_replay::to_string(r.status)});
+      worst.offer(i, ok ? std::abs(error) : std::numeric_limits<double>::infinity(), [&] {
+        cv::Mat overlay = teach_replay::draw_debug(image, pipeline.channels().front().keypoints, replayer, r);
+        if (overlay.cols > 800) cv::resize(overlay, overlay, cv::Size(), 800.0 / overlay.cols, 800.0 / overlay.cols, cv::INTER_AREA);
+        return report::annotate_frame(
+            overlay,
+            {repeat_frames[i].filename().string() + "  d " + report::fixed(d, 1) + " m  " + teach_replay::to_string(r.status),
+             "true dx " + report::fixed(truth_dx, 0) + " px  estimated " + report::fixed(estimate, 0) + " px  error " +
+                 report::fixed(error, 0) + " px  confidence " + report::fixed(mode.confidence, 2)});
+      });
+    }
     if (!o.debug_dir.empty()) {
       cv::imwrite((fs::path(o.debug_dir) / (repeat_frames[i].stem().string() + ".png")).string(),
                   teach_replay::draw_debug(image, pipeline.channels().front().keypoints, replayer, r));
@@ -401,6 +426,18 @@ int run(Options& o) {
   json["teach_ms_per_frame"] = teach_ms / static_cast<double>(frames);
   json["replay_ms_median"] = replay_ms[replay_ms.size() / 2];
   json["replay_ms_max"] = replay_ms.back();
+  if (!o.report.empty()) {
+    replay_eval::ReplayReportInput in;
+    in.command_line = o.command_line;
+    in.settings = &o.settings;
+    in.json = &json;
+    in.frames = std::move(records);
+    in.worst = &worst;
+    in.tolerance_px = o.tolerance_px;
+    const fs::path page = fs::absolute(replay_eval::write_replay_report(o.report, in));
+    std::cerr << "exabot_replay_eval: report " << page.string() << "\n";
+    json["report"] = page.string();
+  }
   json["per_frame"] = std::move(per_frame);
   if (!o.json.empty()) cli::write_json(o.json, json);
   std::printf("frames %zu  within_%.0fpx %.3f  median_abs_error_px %.1f  failures %d  landmarks %zu  (%s)\n", frames,
@@ -415,6 +452,7 @@ int main(int argc, char** argv) {
                "Teach/repeat evaluation on real images with the landmark components' core code and a parameter "
                "profile\n(--teach DIR --repeat DIR, or --stromovka DIR).");
   Options o;
+  for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
   add_flags(app, o);
   return app.run(argc, argv, [&] { return run(o); });
 }

@@ -128,6 +128,41 @@ TEST(TrajectoryCsv, GivenSamples_WhenRoundTripped_ThenEqualAndErrorsNamed) {
   fs::remove_all(dir);
 }
 
+// GIVEN confidence samples of two sources
+// WHEN written as CSV and read back
+// THEN they are equal (the source text too); a broken row or header names the file and row.
+TEST(ConfidenceCsv, GivenSamples_WhenRoundTripped_ThenEqualAndErrorsNamed) {
+  const fs::path dir = fs::temp_directory_path() / ("exabot_exp_conf_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::vector<ConfidenceSample> s{{0.1, 0.0, "landmark_navigator"}, {0.2, 0.977528095, "landmark_navigator"},
+                                        {12.5, 0.31, "path_follower"}, {13.0, 1.0, ""}};
+  write_confidence_csv(dir / "c.csv", s);
+  const auto back = read_confidence_csv(dir / "c.csv");
+  ASSERT_EQ(back.size(), s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    EXPECT_DOUBLE_EQ(back[i].time_s, s[i].time_s);
+    EXPECT_NEAR(back[i].confidence, s[i].confidence, 1e-9);
+    EXPECT_EQ(back[i].source, s[i].source);
+  }
+  {
+    std::ofstream f(dir / "bad.csv");
+    f << "time_s,confidence,source\n0,1,a\nzero,1,a\n";
+  }
+  try {
+    read_confidence_csv(dir / "bad.csv");
+    ADD_FAILURE() << "accepted";
+  } catch (const ExperimentError& e) {
+    EXPECT_NE(std::string(e.what()).find("row 3"), std::string::npos) << e.what();
+  }
+  {
+    std::ofstream f(dir / "header.csv");
+    f << "time_s,x_m,y_m,yaw_rad\n";
+  }
+  EXPECT_THROW(read_confidence_csv(dir / "header.csv"), ExperimentError);
+  EXPECT_THROW(read_confidence_csv(dir / "missing.csv"), ExperimentError);
+  fs::remove_all(dir);
+}
+
 // GIVEN two series
 // WHEN plotted
 // THEN the SVG has one polyline per series (plus the reference) and the legend names.

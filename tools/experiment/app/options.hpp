@@ -26,6 +26,8 @@ struct Options {
   int port = 0;               // UDP port of the simulated ExaBot; 0 = a free loopback port
   std::string world_dir, params_dir;
   bool check_rerun = false;  // run twice, compare every trajectory file
+  std::string report;        // --report DIR: DIR/report.html (run_report.hpp); empty = none
+  std::string command_line;  // as typed (the report's subtitle)
 };
 
 }  // namespace exabot::experiment::app

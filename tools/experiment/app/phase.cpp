@@ -87,6 +87,21 @@ void apply_overrides(const Options& o, CompositionSpec& spec) {
   }
 }
 
+// Every component parameter of the phase as it runs, in the composition's order.
+PhaseRecord parameters_of(const CompositionSpec& spec, const std::string& name) {
+  PhaseRecord r{name, {}};
+  for (const auto& c : spec.components) {
+    for (const auto& kv : c.parameters) {
+      YAML::Emitter e;
+      e.SetSeqFormat(YAML::Flow);
+      e.SetMapFormat(YAML::Flow);
+      e << kv.second;
+      r.parameters.push_back({c.name, kv.first.as<std::string>(), e.c_str()});
+    }
+  }
+  return r;
+}
+
 }  // namespace
 
 YAML::Node number(double v) {
@@ -154,6 +169,8 @@ YAML::Node run_phase(CompositionSpec spec, const std::string& name, const fs::pa
   set(spec, "operator", "result_path", result.string());
   set(spec, "operator", "truth_csv", (dir / (name + "_true.csv")).string());
   set(spec, "operator", "odom_csv", (dir / (name + "_odom.csv")).string());
+  set(spec, "operator", "confidence_csv", (dir / (name + "_confidence.csv")).string());
+  report.phase_records.push_back(parameters_of(spec, name));
   std::cerr << "exabot_experiment: phase '" << name << "' (" << spec.source << ", world "
             << get(spec, "simulator", "world").as<std::string>() << ", offset "
             << get_double(spec, "simulator", "start_offset_right_m") << " m right, "

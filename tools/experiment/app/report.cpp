@@ -14,6 +14,13 @@ cli::OrderedJson read_json_file(const std::filesystem::path& path) {
   return value.is_discarded() ? cli::OrderedJson(text.str()) : value;
 }
 
+std::string PhaseRecord::value(const std::string& component, const std::string& key) const {
+  for (const auto& p : parameters) {
+    if (p.component == component && p.key == key) return p.value;
+  }
+  return "";
+}
+
 bool passes(const Options& o, const Report& r) { return o.max_error_m <= 0 || r.checked_error_m < o.max_error_m; }
 
 cli::OrderedJson run_json(const Options& o, const Report& r, double wall_s, const std::filesystem::path* out_dir) {

@@ -14,6 +14,18 @@
 
 namespace exabot::experiment::app {
 
+// A phase as it ran: its composition's parameters after every edit of the run (the run report's
+// parameter table, and the world and camera its frames are rendered with).
+struct PhaseRecord {
+  std::string name;
+  struct Parameter {
+    std::string component, key, value;  // value as YAML flow text
+  };
+  std::vector<Parameter> parameters;
+  // The parameter's value, "" when the component or key is not in the composition.
+  std::string value(const std::string& component, const std::string& key) const;
+};
+
 struct Report {
   cli::OrderedJson scenario_keys = cli::OrderedJson::object();  // the scenario's own members, in order
   cli::OrderedJson phases = cli::OrderedJson::object();         // name -> {wall_s, result, simulator}
@@ -25,6 +37,7 @@ struct Report {
   cli::OrderedJson odometry_errors;
   double fps = 0.0, forward_speed_mps = 0.0;
   std::optional<double> steering_gain_radps_per_px;  // landmark scenarios
+  std::vector<PhaseRecord> phase_records;  // in the order run
 };
 
 // A JSON file's value: null when absent, its text as a string when it is not JSON.

@@ -162,6 +162,12 @@ class HybridOperatorBase : public OperatorBase {
     gate_->frame(stamp_ns);
     fault_ = finished_ ? 1.0 : frame_fault();
     if (fault_ < 1.0) ++fault_frames_;
+    // The fault's stretches of simulated time (the run report redraws its frames dark there).
+    if (recording_ && !finished_ && have_truth_) {
+      const bool on = fault_ < 1.0;
+      if (on && (fault_windows_.empty() || fault_windows_.back().second >= 0)) fault_windows_.push_back({truth_now_.time_s, -1.0});
+      if (!on && !fault_windows_.empty() && fault_windows_.back().second < 0) fault_windows_.back().second = truth_now_.time_s;
+    }
     if (finished_) pump();
   }
   void on_odom_event(std::int64_t stamp_ns) override {
@@ -196,7 +202,12 @@ class HybridOperatorBase : public OperatorBase {
 
   std::string lockstep_json() const {
     std::ostringstream f;
-    f << "\"lockstep_events_dropped\": " << gate_->dropped() << ", \"camera_fault_frames\": " << fault_frames_;
+    f << "\"lockstep_events_dropped\": " << gate_->dropped() << ", \"camera_fault_frames\": " << fault_frames_
+      << ", \"camera_fault_s\": [";
+    for (std::size_t i = 0; i < fault_windows_.size(); ++i) {
+      f << (i ? ", " : "") << '[' << fault_windows_[i].first << ", " << fault_windows_[i].second << ']';
+    }
+    f << "], \"camera_fault_brightness\": " << fault_brightness_;
     return f.str();
   }
 
@@ -223,6 +234,8 @@ class HybridOperatorBase : public OperatorBase {
   void record_mission(const exabot_msgs::msg::MissionStatus& m) {
     MissionRow r{Time::from_msg(m.header().stamp()).seconds(), m.state(), m.active_primitive(), m.from_place(), m.to_place(),
                  m.message(), m.edge_index(), m.edge_id(), m.loop(), m.replans(), m.confidence()};
+    // Every status while a primitive drives (the mission's confidence is the active one's).
+    if (r.primitive == "path_follower" || r.primitive == "landmark_navigator") record_confidence(r.time_s, r.confidence, r.primitive);
     if (!mission_rows_.empty()) {
       const MissionRow& l = mission_rows_.back();
       if (l.state == r.state && l.primitive == r.primitive && l.edge_index == r.edge_index && l.edge_id == r.edge_id &&
@@ -245,6 +258,8 @@ class HybridOperatorBase : public OperatorBase {
 
   double fault_ = 1.0;
   std::uint64_t fault_frames_ = 0;
+  // [onset, end) of each stretch with the camera fault on, simulated s; end -1: on to the end.
+  std::vector<std::pair<double, double>> fault_windows_;
   Timer::SharedPtr watch_timer_;
   std::optional<std::chrono::steady_clock::time_point> pending_since_;
   std::string pending_key_;

@@ -73,6 +73,10 @@ class OperatorBase : public Component {
     result_path_ = ctx.declare<std::string>("result_path", "", ParamInfo("", "JSON written at the end (atomic)").names(PathRole::kOutput));
     truth_csv_ = ctx.declare<std::string>("truth_csv", "", ParamInfo("", "true trajectory CSV written at the end").names(PathRole::kOutput));
     odom_csv_ = ctx.declare<std::string>("odom_csv", "", ParamInfo("", "odometric trajectory CSV written at the end").names(PathRole::kOutput));
+    confidence_csv_ = ctx.declare<std::string>(
+        "confidence_csv", "",
+        ParamInfo("", "the navigating component's confidence over time (time_s,confidence,source) written at the end")
+            .names(PathRole::kOutput));
     max_sim_time_s_ = ctx.declare<double>("max_sim_time_s", 600.0, {"s", "give up (exit code 2) after this", 1, 1e6});
     odom_sub_ = ctx.create_subscription<nav_msgs::msg::Odometry>(
         "odom", QoS::default_profile(), [this](std::shared_ptr<const nav_msgs::msg::Odometry> m) { on_odom(*m); });
@@ -96,6 +100,7 @@ class OperatorBase : public Component {
     try {
       if (!truth_csv_.empty()) write_trajectory_csv(truth_csv_, truth_);
       if (!odom_csv_.empty()) write_trajectory_csv(odom_csv_, odom_);
+      if (!confidence_csv_.empty()) write_confidence_csv(confidence_csv_, confidence_);
       write_extra_files();
       if (!result_path_.empty()) {
         std::ostringstream s;
@@ -111,6 +116,12 @@ class OperatorBase : public Component {
   }
   // Further files of the operator, written by finish() before the result.
   virtual void write_extra_files() {}
+
+  // One confidence sample (0..1) of the component that navigates (`source`) at simulated
+  // time_s, while the trajectories are recorded (the run report's confidence plot).
+  void record_confidence(double time_s, double confidence, const std::string& source) {
+    if (recording_ && !finished_) confidence_.push_back({time_s, confidence, source});
+  }
 
   // The latest true pose at or before `time_s` (the true pose of that frame).
   const TrajectorySample& truth_at(double time_s) const {
@@ -162,7 +173,8 @@ class OperatorBase : public Component {
     on_frame_truth(last_time_s_);
   }
 
-  std::string result_path_, truth_csv_, odom_csv_;
+  std::string result_path_, truth_csv_, odom_csv_, confidence_csv_;
+  std::vector<ConfidenceSample> confidence_;
   double max_sim_time_s_ = 600;
   Subscription<nav_msgs::msg::Odometry>::SharedPtr odom_sub_;
   Subscription<geometry_msgs::msg::PoseStamped>::SharedPtr truth_sub_;

@@ -248,6 +248,7 @@ class ReplayScorer : public OperatorBase {
       finish("", 4, "the navigator failed to start the replay");
       return;
     }
+    if (s.state() == "following") record_confidence(t, s.confidence(), "landmark_navigator");
     if (s.state() == "following" && s.landmarks_expected() > 0) {
       ++frames_following_;
       if (s.confidence() > 0) {
@@ -260,6 +261,7 @@ class ReplayScorer : public OperatorBase {
     while (seg >= segments_per_loop_ * (static_cast<int>(loop_end_error_m_.size()) + 1)) {
       const TrajectorySample& p = truth_at(t);
       loop_end_error_m_.push_back(std::hypot(p.x_m - target_x_m_, p.y_m - target_y_m_));
+      loop_end_s_.push_back(t);
       EXABOT_INFO(ctx_.logger(), "loop " << loop_end_error_m_.size() << " done at t " << t << " s: error "
                                         << loop_end_error_m_.back() << " m");
     }
@@ -270,7 +272,8 @@ class ReplayScorer : public OperatorBase {
     const double end_error = std::hypot(truth_now_.x_m - target_x_m_, truth_now_.y_m - target_y_m_);
     std::ostringstream f;
     f << std::setprecision(9) << "\"role\": \"replay\", \"loops\": " << loops_ << ", \"segments_per_loop\": " << segments_per_loop_
-      << ", \"loop_end_error_m\": " << json_array(loop_end_error_m_) << ", \"end_error_m\": " << end_error
+      << ", \"loop_end_error_m\": " << json_array(loop_end_error_m_) << ", \"loop_end_s\": " << json_array(loop_end_s_)
+      << ", \"end_error_m\": " << end_error
       << ", \"end_true\": [" << truth_now_.x_m << ", " << truth_now_.y_m << ", " << truth_now_.yaw_rad << "]"
       << ", \"odometer_m\": " << odometer_m_ << ", \"done_at_s\": " << done_at_s_
       << ", \"frames_following\": " << frames_following_ << ", \"frames_with_mode\": " << frames_with_mode_
@@ -283,7 +286,7 @@ class ReplayScorer : public OperatorBase {
   double done_at_s_ = -1;
   int frames_following_ = 0, frames_with_mode_ = 0;
   double abs_mode_sum_px_ = 0;
-  std::vector<double> loop_end_error_m_;
+  std::vector<double> loop_end_error_m_, loop_end_s_;  // error and simulated time of each loop's end
   Publisher<geometry_msgs::msg::Twist>::SharedPtr cmd_pub_;
   Subscription<exabot_msgs::msg::LandmarkNavStatus>::SharedPtr status_sub_;
 };
@@ -340,6 +343,7 @@ class PathScorer : public OperatorBase {
 
  private:
   void on_detection(const exabot_msgs::msg::PathDetection& d) {
+    record_confidence(Time::from_msg(d.header().stamp()).seconds(), d.confidence(), "path_follower");
     ++frames_;
     if (d.found()) ++found_;
     for (float ms : d.step_ms()) detector_ms_ += ms;

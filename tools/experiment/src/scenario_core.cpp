@@ -188,85 +188,54 @@ std::vector<TrajectorySample> read_trajectory_csv(const std::filesystem::path& p
   return out;
 }
 
+void write_confidence_csv(const std::filesystem::path& path, const std::vector<ConfidenceSample>& samples) {
+  std::ostringstream s;
+  s << "time_s,confidence,source\n" << std::setprecision(9);
+  for (const auto& c : samples) s << c.time_s << ',' << c.confidence << ',' << c.source << '\n';
+  write_file_atomic(path, s.str());
+}
+
+std::vector<ConfidenceSample> read_confidence_csv(const std::filesystem::path& path) {
+  std::ifstream f(path);
+  if (!f) throw ExperimentError("cannot read '" + path.string() + "': no such file");
+  std::string line;
+  std::getline(f, line);
+  if (line != "time_s,confidence,source") throw ExperimentError("'" + path.string() + "': unexpected header '" + line + "'");
+  std::vector<ConfidenceSample> out;
+  int row = 1;
+  while (std::getline(f, line)) {
+    ++row;
+    if (line.empty()) continue;
+    ConfidenceSample c;
+    int used = 0;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%n", &c.time_s, &c.confidence, &used) != 2 || used == 0) {
+      throw ExperimentError("'" + path.string() + "': row " + std::to_string(row) + " is not time_s,confidence,source");
+    }
+    c.source = line.substr(static_cast<std::size_t>(used));
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+report::Plot trajectory_plot(const std::string& title, const std::vector<PlotSeries>& series,
+                             const std::vector<Point2>& reference, const std::vector<PlotMarker>& markers) {
+  report::Plot plot;
+  plot.title = title;
+  plot.equal_axes = true;
+  for (const auto& ser : series) {
+    report::Series r{ser.name, ser.colour, {}, ser.dashed};
+    r.points.reserve(ser.samples.size());
+    for (const auto& p : ser.samples) r.points.push_back({p.x_m, p.y_m});
+    plot.series.push_back(std::move(r));
+  }
+  for (const auto& p : reference) plot.reference.push_back({p.x_m, p.y_m});
+  for (const auto& m : markers) plot.markers.push_back({{m.at.x_m, m.at.y_m}, m.label, m.colour});
+  return plot;
+}
+
 std::string svg_plot(const std::string& title, const std::vector<PlotSeries>& series,
                      const std::vector<Point2>& reference, const std::vector<PlotMarker>& markers) {
-  double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-  auto grow = [&](double x, double y) {
-    x0 = std::min(x0, x);
-    y0 = std::min(y0, y);
-    x1 = std::max(x1, x);
-    y1 = std::max(y1, y);
-  };
-  for (const auto& s : series)
-    for (const auto& p : s.samples) grow(p.x_m, p.y_m);
-  for (const auto& p : reference) grow(p.x_m, p.y_m);
-  for (const auto& m : markers) grow(m.at.x_m, m.at.y_m);
-  if (x0 > x1) x0 = y0 = 0, x1 = y1 = 1;
-  const double margin = 0.05 * std::max(x1 - x0, y1 - y0) + 0.2;
-  x0 -= margin, y0 -= margin, x1 += margin, y1 += margin;
-  const double size_px = 640, pad = 50;
-  const double scale = size_px / std::max(x1 - x0, y1 - y0);
-  // One legend row per distinct (name, colour, dash); unnamed series have none.
-  std::vector<const PlotSeries*> legend;
-  for (const auto& ser : series) {
-    if (ser.name.empty()) continue;
-    const bool seen = std::any_of(legend.begin(), legend.end(), [&](const PlotSeries* l) {
-      return l->name == ser.name && l->colour == ser.colour && l->dashed == ser.dashed;
-    });
-    if (!seen) legend.push_back(&ser);
-  }
-  const double w = (x1 - x0) * scale + 2 * pad, h = (y1 - y0) * scale + 2 * pad + 20.0 * legend.size();
-  auto X = [&](double x) { return pad + (x - x0) * scale; };
-  auto Y = [&](double y) { return pad + (y1 - y) * scale; };  // y up
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(2);
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h << "\" font-family=\"sans-serif\">\n";
-  s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  s << "<text x=\"" << pad << "\" y=\"25\" font-size=\"16\">" << title << "</text>\n";
-  // 1 m grid
-  for (double gx = std::ceil(x0); gx <= x1; gx += 1.0) {
-    s << "<line x1=\"" << X(gx) << "\" y1=\"" << Y(y0) << "\" x2=\"" << X(gx) << "\" y2=\"" << Y(y1)
-      << "\" stroke=\"#e0e0e0\" stroke-width=\"1\"/>\n";
-  }
-  for (double gy = std::ceil(y0); gy <= y1; gy += 1.0) {
-    s << "<line x1=\"" << X(x0) << "\" y1=\"" << Y(gy) << "\" x2=\"" << X(x1) << "\" y2=\"" << Y(gy)
-      << "\" stroke=\"#e0e0e0\" stroke-width=\"1\"/>\n";
-  }
-  s << "<text x=\"" << pad << "\" y=\"" << Y(y0) + 16 << "\" font-size=\"11\">grid 1 m; x east, y north (world)</text>\n";
-  if (!reference.empty()) {
-    s << "<polyline fill=\"none\" stroke=\"#bbbbbb\" stroke-width=\"6\" points=\"";
-    for (const auto& p : reference) s << X(p.x_m) << ',' << Y(p.y_m) << ' ';
-    s << "\"/>\n";
-  }
-  for (const auto& ser : series) {
-    s << "<polyline fill=\"none\" stroke=\"" << ser.colour << "\" stroke-width=\"1.5\""
-      << (ser.dashed ? " stroke-dasharray=\"6,4\"" : "") << " points=\"";
-    std::size_t step = std::max<std::size_t>(1, ser.samples.size() / 4000);
-    for (std::size_t i = 0; i < ser.samples.size(); i += step) s << X(ser.samples[i].x_m) << ',' << Y(ser.samples[i].y_m) << ' ';
-    s << "\"/>\n";
-  }
-  for (std::size_t i = 0; i < markers.size(); ++i) {
-    const PlotMarker& m = markers[i];
-    // Labels of markers at the same place (e.g. every loop's end) are stacked, not overprinted.
-    int same = 0;
-    for (std::size_t k = 0; k < i; ++k) {
-      if (std::abs(X(markers[k].at.x_m) - X(m.at.x_m)) < 2 && std::abs(Y(markers[k].at.y_m) - Y(m.at.y_m)) < 2) ++same;
-    }
-    s << "<circle cx=\"" << X(m.at.x_m) << "\" cy=\"" << Y(m.at.y_m) << "\" r=\"4\" fill=\"none\" stroke=\"" << m.colour
-      << "\" stroke-width=\"1.5\"/>\n";
-    s << "<text x=\"" << X(m.at.x_m) + 6 << "\" y=\"" << Y(m.at.y_m) - 6 - 13.0 * same << "\" font-size=\"11\" fill=\""
-      << m.colour << "\">" << m.label << "</text>\n";
-  }
-  int row = 0;
-  for (const PlotSeries* l : legend) {
-    const PlotSeries& ser = *l;
-    const double ly = Y(y0) + 36 + 20.0 * row++;
-    s << "<line x1=\"" << pad << "\" y1=\"" << ly - 4 << "\" x2=\"" << pad + 30 << "\" y2=\"" << ly - 4 << "\" stroke=\""
-      << ser.colour << "\" stroke-width=\"2\"" << (ser.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/>\n";
-    s << "<text x=\"" << pad + 38 << "\" y=\"" << ly << "\" font-size=\"12\">" << ser.name << "</text>\n";
-  }
-  s << "</svg>\n";
-  return s.str();
+  return report::svg_plot(trajectory_plot(title, series, reference, markers));
 }
 
 }  // namespace exabot::experiment

@@ -1,5 +1,5 @@
 // Middleware-free pieces of the closed-loop experiments: the scripted teach operator, route and
-// error geometry, trajectory files and the SVG plot. The DDS shells (operator components) and
+// error geometry, trajectory and confidence files and the SVG plot. The DDS shells (operator components) and
 // the exabot_experiment program are thin layers over these.
 #pragma once
 
@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "exabot/report/svg_plot.hpp"
 
 namespace exabot::experiment {
 
@@ -87,6 +89,16 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& tex
 void write_trajectory_csv(const std::filesystem::path& path, const std::vector<TrajectorySample>& samples);
 std::vector<TrajectorySample> read_trajectory_csv(const std::filesystem::path& path);  // throws ExperimentError
 
+// One confidence sample of the navigating component (landmark_navigator's histogram peak,
+// path_follower's detection, the mission's active primitive), 0..1, at simulated time_s.
+struct ConfidenceSample {
+  double time_s = 0.0;
+  double confidence = 0.0;
+  std::string source;  // the component (no commas)
+};
+void write_confidence_csv(const std::filesystem::path& path, const std::vector<ConfidenceSample>& samples);
+std::vector<ConfidenceSample> read_confidence_csv(const std::filesystem::path& path);  // throws ExperimentError
+
 struct PlotSeries {
   std::string name;    // legend entry; several series with the same name and colour share one, "" none
   std::string colour;  // SVG colour, e.g. "#1f77b4"
@@ -99,7 +111,10 @@ struct PlotMarker {
   std::string label;
   std::string colour = "#000000";
 };
-// An x-y plot of trajectories (equal axes, metres, grid, legend, markers) as an SVG document.
+// The trajectories as a plot of the report library (equal axes, metres, grid, legend, markers).
+report::Plot trajectory_plot(const std::string& title, const std::vector<PlotSeries>& series,
+                             const std::vector<Point2>& reference = {}, const std::vector<PlotMarker>& markers = {});
+// That plot as an SVG document (exabot::report::svg_plot, tools/report).
 std::string svg_plot(const std::string& title, const std::vector<PlotSeries>& series,
                      const std::vector<Point2>& reference = {}, const std::vector<PlotMarker>& markers = {});
 
