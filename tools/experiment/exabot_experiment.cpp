@@ -122,11 +122,10 @@ CLI::Option* add_flags(cli::App& app, Options& o) {
   r.add_option("--params-dir", o.params_dir,
                "folder of the experiment compositions (default params/experiments of the source tree)")
       ->type_name("DIR");
-  r.add_option("--report", o.report,
+  cli::add_report_flag(r, o.report,
                "write the run as one self-contained HTML page DIR/report.html: trajectories, error along the route "
                "and per loop, confidence over time, frames of the worst moments, every parameter (not with "
-               "--check-rerun)")
-      ->type_name("DIR");
+               "--check-rerun)");
   cli::add_check_rerun_flag(r, o.check_rerun,
                             "run the scenario twice (into DIR/run_0 and run_1) and compare every phase's true and "
                             "odometric trajectory byte for byte; JSON: identical, differing_files, runs; exit 1 "

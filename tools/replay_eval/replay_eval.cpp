@@ -88,10 +88,9 @@ void add_flags(cli::App& app, Options& o) {
       ->type_name("FILE");
   r.add_option("--save-map", o.save_map, "save the taught map there and replay the reloaded copy")->type_name("DIR");
   r.add_option("--debug-dir", o.debug_dir, "write the Fig. 5.2 overlay of every repeat frame as PNG")->type_name("DIR");
-  r.add_option("--report", o.report,
+  cli::add_report_flag(r, o.report,
                "write the evaluation as one self-contained HTML page DIR/report.html: offsets along the route, error "
-               "and confidence per frame, the overlays of the worst frames, every parameter (not with --stromovka)")
-      ->type_name("DIR");
+               "and confidence per frame, the overlays of the worst frames, every parameter (not with --stromovka)");
   // Short names for parameters (the profile's keys); --set KEY=VALUE reaches every key.
   o.features_option = cli::add_features_flag(r, o.features, "strongest keypoints per frame (parameter max_features)");
   o.aliases.add(r, "--detector", "NAME", "detector", "exabot_features detector");

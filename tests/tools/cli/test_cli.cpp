@@ -179,7 +179,7 @@ TEST_F(CliTest, GivenChoicesThenAnythingElseIsAUsageErrorListingThem) {
 }
 
 TEST_F(CliTest, GivenEverySharedFlagThenEachHasItsOneNameAndTheOldNamesAreGone) {
-  std::string json, extractor = "star_brief", repeat, profile;
+  std::string json, extractor = "star_brief", repeat, profile, report;
   int threads = 1, features = 1000, passes = 3;
   double duration_s = 0, rate_hz = 30;
   std::uint32_t domain = 0;
@@ -201,6 +201,7 @@ TEST_F(CliTest, GivenEverySharedFlagThenEachHasItsOneNameAndTheOldNamesAreGone) 
   cli::add_profile_flag(r, profile);
   cli::add_describe_flag(r, describe);
   cli::add_set_flag(r, sets);
+  cli::add_report_flag(r, report);
   std::set<std::string> added;
   for (const CLI::Option* o : r.get_options()) {
     if (o->get_name() != "--help") added.insert(o->get_name());
@@ -209,7 +210,7 @@ TEST_F(CliTest, GivenEverySharedFlagThenEachHasItsOneNameAndTheOldNamesAreGone) 
   for (const cli::SharedFlag& f : cli::shared_flags()) table.insert(std::string(f.name));
   EXPECT_EQ(added, table);
   EXPECT_EQ(table, (std::set<std::string>{"--json", "--threads", "--features", "--extractor", "--duration-s",
-                                          "--rate-hz", "--domain", "--seed", "--passes", "--check-rerun",
+                                          "--rate-hz", "--domain", "--seed", "--passes", "--check-rerun", "--report",
                                           "--repeat", "--profile", "--describe", "--set"}));
   for (const char* old : {"--max-features", "--descriptor", "--duration", "--seconds", "--repeats", "--hz"}) {
     err_.str("");

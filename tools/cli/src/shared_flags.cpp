@@ -27,6 +27,7 @@ constexpr std::array kShared{
     SharedFlag{"--profile", "NAME", "parameter profile: a name under params/profiles/ or a YAML file", "-"},
     SharedFlag{"--describe", "", "print every parameter (key, type, default, range, unit, doc) and exit", "-"},
     SharedFlag{"--set", "KEY=VALUE", "override one parameter (repeatable, applied in order)", "-"},
+    SharedFlag{"--report", "DIR", "write the run report DIR/report.html: one self-contained HTML page", "-"},
 };
 
 std::string help_or_default(const std::string& help, std::string_view name) {
@@ -62,6 +63,10 @@ const SharedFlag& shared_flag(std::string_view name) {
 
 CLI::Option* add_json_flag(CLI::App& app, std::string& path, const std::string& help) {
   return shared_text(app, "--json", path, help);
+}
+
+CLI::Option* add_report_flag(CLI::App& app, std::string& dir, const std::string& help) {
+  return shared_text(app, "--report", dir, help);
 }
 
 CLI::Option* add_threads_flag(CLI::App& app, int& threads, const std::string& help) {

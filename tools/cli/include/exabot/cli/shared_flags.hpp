@@ -28,6 +28,7 @@ const SharedFlag& shared_flag(std::string_view name);
 // Each adds the shared flag to `app` bound to `target`; an empty `help` uses the shared meaning.
 // Values are checked as the glossary says (a number flag's bad value exits 2 naming the flag).
 CLI::Option* add_json_flag(CLI::App& app, std::string& path, const std::string& help = {});
+CLI::Option* add_report_flag(CLI::App& app, std::string& dir, const std::string& help = {});
 CLI::Option* add_threads_flag(CLI::App& app, int& threads, const std::string& help = {});
 CLI::Option* add_features_flag(CLI::App& app, int& max_features, const std::string& help = {});
 CLI::Option* add_extractor_flag(CLI::App& app, std::string& name, std::vector<std::string> choices,
