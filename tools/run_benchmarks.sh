@@ -21,6 +21,20 @@ run() {
     status=1
   fi
 }
+# Google Benchmark programs write their JSON with --benchmark_out.
+gbench() {
+  local name="$1"; shift
+  local bin="$build/bin/$name"
+  if [ ! -x "$bin" ]; then
+    echo "skip $name (not built)" >&2
+    return
+  fi
+  echo "== $name $*" >&2
+  if ! "$bin" "$@" --benchmark_out="$out/$name.json" --benchmark_out_format=json; then
+    echo "FAILED: $name" >&2
+    status=1
+  fi
+}
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)" >&2
 run exabot_bench_path
 run exabot_bench_features
@@ -28,6 +42,9 @@ run exabot_bench_replay
 run exabot_bench_sim_render
 run exabot_bench_transport
 run exabot_bench_bag
+# The debug images with and without a subscriber (issue 14: free while nobody subscribes).
+gbench exabot_bench_path_follower_debug_image
+gbench exabot_bench_landmark_navigator_debug_image
 # exabot_bench_graph (tools/bench_graph/README.md): camera frame stamp -> the UDP datagram robot_io
 # sends for it, the whole graph in one process, 300 frames at 30 Hz, robot_io ticking at 100 Hz.
 # Shared 2-core VM, load 1.7-2.9, 18 Dec 2026: path_follower p50 9.7-10.4 / p99 14.8-18.3 ms (goal
