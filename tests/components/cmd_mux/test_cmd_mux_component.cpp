@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "../../executor/test_support.hpp"
+#include "exabot/executor/planar_pose.hpp"
 #include "exabot/testkit/dds_probe.hpp"
 #include "exabot/testkit/test_domain.hpp"
 
@@ -179,6 +180,58 @@ TEST(CmdMuxComponent, GivenTheMissionsSpeedScale_ThenThePrimitiveIsScaledAndTele
   run = false;
   sources.join();
   scale_ex.shutdown();
+  probe_ex.shutdown();
+  mux.shutdown();
+}
+
+// Issue 15 (untrusted bytes): a Twist with a NaN or infinite field is dropped as if it never
+// came. GIVEN the active primitive drives WHEN teleop sends only NaN / infinite commands THEN
+// teleop is never selected and /cmd_vel stays finite, carrying the primitive's command.
+TEST(CmdMuxComponent, GivenTeleopCommandsWithNanOrInfinity_ThenTheyAreDroppedAndThePrimitiveKeepsDriving) {
+  exabot::testing::claim_domain();
+  Executor mux(exabot::testing::one_component("cmd_mux", kLib, "exabot::cmd_mux::CmdMuxComponent",
+                                              "{teleop_timeout_s: 0.4, primitive_timeout_s: 0.4, rate_hz: 50, "
+                                              "initial_primitive: path_follower}",
+                                              "{cmd_vel: /cmd_vel}"));
+  Executor probe_ex(exabot::testing::one_component(
+      "probe", "builtin", "exabot::testing::DdsProbe",
+      "{twist_pub: [/teleop/cmd_vel, /path_follower/cmd_vel], twist_sub: [/cmd_vel], "
+      "latched_string_sub: [/cmd_mux/selected]}"));
+  mux.start();
+  probe_ex.start();
+  auto& probe = exabot::testing::probe_of(probe_ex);
+  ASSERT_TRUE(eventually([&] {
+    return probe.twist_pub["/teleop/cmd_vel"]->subscription_count() > 0 &&
+           probe.twist_pub["/path_follower/cmd_vel"]->subscription_count() > 0 && probe.publishers_of["/cmd_vel"]() > 0;
+  }));
+  std::atomic<bool> run{true};
+  std::thread sources([&] {
+    const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+    int i = 0;
+    while (run) {
+      probe.twist_pub["/path_follower/cmd_vel"]->publish(twist(0.3, 0.05));
+      geometry_msgs::msg::Twist bad = twist(0.1, 0.5);
+      if (i % 3 == 0) bad.linear().x(nan);
+      if (i % 3 == 1) bad.angular().z(-inf);
+      if (i % 3 == 2) bad.linear().y(nan);  // a field cmd_mux does not use is checked too
+      probe.twist_pub["/teleop/cmd_vel"]->publish(bad);
+      ++i;
+      std::this_thread::sleep_for(50ms);
+    }
+  });
+  auto& out = probe.twists["/cmd_vel"];
+  ASSERT_TRUE(eventually([&] {
+    auto t = out.last();
+    return t && t->linear().x() == 0.3 && t->angular().z() == 0.05;
+  }, 10000ms));
+  std::this_thread::sleep_for(1000ms);
+  run = false;
+  sources.join();
+  for (const auto& t : out.copy()) {
+    ASSERT_TRUE(exabot::twist_problem(*t).empty()) << exabot::twist_problem(*t);
+    EXPECT_NE(t->linear().x(), 0.1) << "a teleop command got through";
+  }
+  for (const auto& n : probe.strings["/cmd_mux/selected"].copy()) EXPECT_NE(n->data(), "teleop");
   probe_ex.shutdown();
   mux.shutdown();
 }

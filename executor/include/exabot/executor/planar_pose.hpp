@@ -2,6 +2,8 @@
 // Planar poses in ROS messages: the robot moves on the ground plane, so a pose is x, y and a
 // yaw about +z (REP 103: x forward, y left, yaw counter-clockwise, radians).
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "geometry_msgs/msg/Pose.h"
 #include "geometry_msgs/msg/Quaternion.h"
@@ -33,6 +35,20 @@ inline geometry_msgs::msg::Twist planar_twist(double linear_mps, double angular_
   t.linear().x(linear_mps);
   t.angular().z(angular_radps);
   return t;
+}
+
+// Why a received Twist cannot be used, naming the first field that is NaN or infinite
+// ("angular.z is NaN"), or "" when all six are finite. Consumers of velocity commands from the
+// network (cmd_mux, robot_io) drop such a message, count it and say so (issue 15).
+inline std::string twist_problem(const geometry_msgs::msg::Twist& t) {
+  const std::pair<const char*, double> fields[] = {{"linear.x", t.linear().x()},   {"linear.y", t.linear().y()},
+                                                   {"linear.z", t.linear().z()},   {"angular.x", t.angular().x()},
+                                                   {"angular.y", t.angular().y()}, {"angular.z", t.angular().z()}};
+  for (const auto& [name, v] : fields) {
+    if (std::isnan(v)) return std::string(name) + " is NaN";
+    if (std::isinf(v)) return std::string(name) + " is infinite";
+  }
+  return {};
 }
 
 }  // namespace exabot
