@@ -8,8 +8,9 @@
 // (std_msgs/Float32), both transient-local; /mission/mapper_command and
 // /mission/navigator_command (TeachCommand); /path_follower/seed_model (PathModel,
 // transient-local: a late path follower still gets the seed; empty = clear); /mission/route
-// (MissionRoute, transient-local); /mission/status (MissionStatus) on every change and at
-// status_rate_hz.
+// (MissionRoute, transient-local); /mission/map (MissionMap, transient-local: the places and
+// edges of the map being taught, else of the map loaded or saved; empty when there is none), on
+// every change of it; /mission/status (MissionStatus) on every change and at status_rate_hz.
 // Serves ~/go_to_place (exabot_msgs/srv/GoToPlace: as the place on /mission/goal, answered
 // with whether the mission took it) and ~/save_map (exabot_msgs/srv/SaveMap: as SAVE_MAP while
 // teaching, answered once the map is saved or the save failed: it may wait for the
@@ -68,6 +69,7 @@ class Mission : public Component {
     primitive_pub_ = ctx.create_publisher<std_msgs::msg::String>("/mission/active_primitive", QoS::transient_local());
     speed_pub_ = ctx.create_publisher<std_msgs::msg::Float32>("/mission/speed_scale", QoS::transient_local());
     route_pub_ = ctx.create_publisher<exabot_msgs::msg::MissionRoute>("/mission/route", QoS::transient_local());
+    map_pub_ = ctx.create_publisher<exabot_msgs::msg::MissionMap>("/mission/map", QoS::transient_local());
     status_pub_ = ctx.create_publisher<exabot_msgs::msg::MissionStatus>("/mission/status");
     mapper_pub_ = ctx.create_publisher<exabot_msgs::msg::TeachCommand>("/mission/mapper_command");
     navigator_pub_ = ctx.create_publisher<exabot_msgs::msg::TeachCommand>("/mission/navigator_command");
@@ -243,7 +245,72 @@ class Mission : public Component {
     }
     const Status s = core_->status();
     if (!published_ || status_changed(last_status_, s)) publish_status(s);
+    publish_map_if_changed();
     check_save_reply();
+  }
+
+  // The map as views show it (MissionMap without its header): the draft while teaching (its
+  // places and edges as taught so far), else the map loaded or saved, else empty.
+  struct MapView {
+    std::string path;
+    std::vector<uint32_t> node_ids;
+    std::vector<std::string> node_names;
+    std::vector<uint32_t> edge_ids, edge_from, edge_to;
+    std::vector<std::string> edge_primitives;
+    std::vector<float> edge_lengths_m;
+    friend bool operator==(const MapView&, const MapView&) = default;
+  };
+
+  MapView map_view() const {
+    MapView v;
+    v.path = core_->map_dir();
+    if (const auto& draft = core_->draft()) {
+      for (const maps::Node& n : draft->nodes()) {
+        v.node_ids.push_back(n.id);
+        v.node_names.push_back(n.name);
+      }
+      for (const DraftEdge& e : draft->edges()) {
+        v.edge_ids.push_back(e.id);
+        v.edge_from.push_back(e.from);
+        v.edge_to.push_back(e.to);
+        v.edge_primitives.push_back(to_string(e.landmark ? Primitive::kLandmarkNavigator : Primitive::kPathFollower));
+        v.edge_lengths_m.push_back(static_cast<float>(e.length_m));
+      }
+    } else if (const auto& map = core_->map()) {
+      for (const maps::Node& n : map->nodes()) {
+        v.node_ids.push_back(n.id);
+        v.node_names.push_back(n.name);
+      }
+      for (const maps::Edge& e : map->edges()) {
+        v.edge_ids.push_back(e.id);
+        v.edge_from.push_back(e.from);
+        v.edge_to.push_back(e.to);
+        v.edge_primitives.push_back(to_string(primitive_of(e)));
+        const double length_m = std::visit([](const auto& k) { return k.length_m; }, e.kind);
+        v.edge_lengths_m.push_back(static_cast<float>(length_m));
+      }
+    }
+    return v;
+  }
+
+  // /mission/map when the map has changed (and once at start: empty when there is no map). A
+  // draft has a handful of places, so building the view on every apply() is cheap.
+  void publish_map_if_changed() {
+    MapView v = map_view();
+    if (map_published_ && v == last_map_) return;
+    exabot_msgs::msg::MissionMap m;
+    m.header().stamp(ctx_.now().to_msg());
+    m.map_path(v.path);
+    m.node_ids(v.node_ids);
+    m.node_names(v.node_names);
+    m.edge_ids(v.edge_ids);
+    m.edge_from(v.edge_from);
+    m.edge_to(v.edge_to);
+    m.edge_primitives(v.edge_primitives);
+    m.edge_lengths_m(v.edge_lengths_m);
+    map_pub_->publish(std::move(m));
+    last_map_ = std::move(v);
+    map_published_ = true;
   }
 
   // The one place of file I/O for saving: the mapper's staging map in, the hybrid map out.
@@ -349,6 +416,7 @@ class Mission : public Component {
   Publisher<std_msgs::msg::String>::SharedPtr primitive_pub_;
   Publisher<std_msgs::msg::Float32>::SharedPtr speed_pub_;
   Publisher<exabot_msgs::msg::MissionRoute>::SharedPtr route_pub_;
+  Publisher<exabot_msgs::msg::MissionMap>::SharedPtr map_pub_;
   Publisher<exabot_msgs::msg::MissionStatus>::SharedPtr status_pub_;
   Publisher<exabot_msgs::msg::TeachCommand>::SharedPtr mapper_pub_, navigator_pub_;
   Publisher<exabot_msgs::msg::PathModel>::SharedPtr seed_pub_;
@@ -374,6 +442,8 @@ class Mission : public Component {
   double last_x_ = 0.0, last_y_ = 0.0, odometer_m_ = 0.0;
   Status last_status_;
   bool published_ = false;
+  MapView last_map_;
+  bool map_published_ = false;
 };
 
 }  // namespace exabot::mission

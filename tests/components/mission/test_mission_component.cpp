@@ -9,6 +9,8 @@
 //   2. Go to a place in that map: MissionRoute, the navigator command with the edge ids and the
 //      azimuth offset, the scripted navigator's "done", the seeded path edges ending by odometry.
 //   3. A save that fails ends the executor with exit code 1 (shutdown_after_save).
+//   1b. /mission/map (transient local) follows the teach: the draft's places and edges as taught,
+//      then the saved map with its path; a reader that joins late still gets it.
 //   4. Its services: ~/save_map answers once the map is saved (it waits for the mapper), refuses
 //      when not teaching; ~/go_to_place refuses while teaching, an unknown place, a second goal.
 #include <gtest/gtest.h>
@@ -60,6 +62,7 @@ class MissionProbe : public Component {
         nav_status(ctx.create_publisher<exabot_msgs::msg::LandmarkNavStatus>("/landmark_navigator/status", deep())) {
     record(ctx, "/mission/status", deep(), status);
     record(ctx, "/mission/route", QoS::transient_local(10), route);
+    record(ctx, "/mission/map", QoS::transient_local(10), map);
     record(ctx, "/mission/active_primitive", QoS::transient_local(10), primitive);
     record(ctx, "/mission/speed_scale", QoS::transient_local(10), speed);
     record(ctx, "/mission/navigator_command", deep(), nav_command);
@@ -76,6 +79,7 @@ class MissionProbe : public Component {
   Publisher<exabot_msgs::msg::LandmarkNavStatus>::SharedPtr nav_status;
   Recorded<exabot_msgs::msg::MissionStatus> status;
   Recorded<exabot_msgs::msg::MissionRoute> route;
+  Recorded<exabot_msgs::msg::MissionMap> map;
   Recorded<std_msgs::msg::String> primitive;
   Recorded<std_msgs::msg::Float32> speed;
   Recorded<exabot_msgs::msg::TeachCommand> nav_command;
@@ -282,11 +286,44 @@ TEST(MissionComponent, GivenATeachOverTopics_WhenSaved_ThenTheMapHasBothEdgeKind
   r.command(TC::ADD_PATH_EDGE, "far", 2.5F);
   ASSERT_TRUE(r.status_is([](const auto& s) { return s.from_place() == "far" && s.edge_count() == 3; })) << state_of(r);
 
+  // THEN /mission/map shows the draft as taught: 4 places, the landmark edge (its odometric
+  // length) and two path edges.
+  ASSERT_TRUE(eventually([&] { return p.map.last() && p.map.last()->edge_ids().size() == 3; }));
+  {
+    const auto m = p.map.last();
+    EXPECT_EQ(m->node_ids(), (std::vector<uint32_t>{0, 1, 2, 3}));
+    EXPECT_EQ(m->node_names(), (std::vector<std::string>{"start", "place_1", "mark_1", "far"}));
+    EXPECT_EQ(m->edge_ids(), (std::vector<uint32_t>{0, 1, 2}));
+    EXPECT_EQ(m->edge_from(), (std::vector<uint32_t>{0, 1, 2}));
+    EXPECT_EQ(m->edge_to(), (std::vector<uint32_t>{1, 2, 3}));
+    EXPECT_EQ(m->edge_primitives(), (std::vector<std::string>{"landmark_navigator", "path_follower", "path_follower"}));
+    ASSERT_EQ(m->edge_lengths_m().size(), 3U);
+    EXPECT_NEAR(m->edge_lengths_m()[0], 1.4F, 1e-4F);
+    EXPECT_NEAR(m->edge_lengths_m()[1], 3.0F, 1e-4F);
+    EXPECT_NEAR(m->edge_lengths_m()[2], 2.5F, 1e-4F);
+  }
+  const auto first_map = p.map.copy().front();
+  EXPECT_TRUE(first_map->node_ids().empty()) << "no map at start: an empty one";
+
   // WHEN "save" (SAVE_MAP without argument: the mission's map_path) THEN the mapper saves to the
   // staging directory and the mission writes the hybrid map.
   r.say("save");
   ASSERT_TRUE(r.status_is([&](const auto& s) { return s.message() == "map saved to '" + dir.string() + "'"; }))
       << state_of(r);
+  // THEN /mission/map names the saved map's directory; a reader that joins now still gets it
+  // (transient local), with the places and edges of the saved map.
+  ASSERT_TRUE(eventually([&] { return p.map.last() && p.map.last()->map_path() == dir.string(); }));
+  {
+    Executor late_ex(exabot::testing::one_component("late", "builtin", "MissionProbe", "{}"));
+    late_ex.start();
+    auto* late_probe = dynamic_cast<MissionProbe*>(late_ex.component("late"));
+    ASSERT_NE(late_probe, nullptr);
+    ASSERT_TRUE(eventually([&] { return late_probe->map.last() && late_probe->map.last()->map_path() == dir.string(); }))
+        << "a late reader of /mission/map gets the latest map";
+    EXPECT_EQ(late_probe->map.last()->node_names(), (std::vector<std::string>{"start", "place_1", "mark_1", "far"}));
+    EXPECT_EQ(late_probe->map.last()->edge_to(), (std::vector<uint32_t>{1, 2, 3}));
+    late_ex.shutdown();
+  }
   const maps::TopologicalMap staging = maps::load_map(dir.string() + "_staging");
   ASSERT_EQ(staging.edges().size(), 1U);
   const maps::TopologicalMap map = maps::load_map(dir);
