@@ -32,6 +32,9 @@ find_package(benchmark QUIET)
 enable_testing()
 
 # Folders in dependency order. Each holds a CMakeLists.txt; its tests live under tests/<folder>.
+# Where the web and Node.js tests find their npm packages and scripts (fixture web_node, tests/web).
+set(EXABOT_NODE_WEB_DIR ${PROJECT_BINARY_DIR}/node_web)
+
 set(EXABOT_FOLDERS
   idl
   executor

@@ -42,6 +42,7 @@ run exabot_bench_replay
 run exabot_bench_sim_render
 run exabot_bench_transport
 run exabot_bench_bag
+run exabot_bench_bridge
 # The debug images with and without a subscriber (issue 14: free while nobody subscribes).
 gbench exabot_bench_path_follower_debug_image
 gbench exabot_bench_landmark_navigator_debug_image

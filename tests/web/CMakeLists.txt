@@ -2,7 +2,6 @@
 # report tests: the npm packages (fixture web_node, into ${EXABOT_NODE_WEB_DIR}) and cdp.mjs, a
 # DevTools-protocol driver for headless Chromium. Tests that use them copy their .mjs files into
 # ${EXABOT_NODE_WEB_DIR}, run them from there and declare FIXTURES_REQUIRED web_node.
-set(EXABOT_NODE_WEB_DIR ${PROJECT_BINARY_DIR}/node_web CACHE INTERNAL "npm packages and scripts of the web tests")
 file(MAKE_DIRECTORY ${EXABOT_NODE_WEB_DIR})
 configure_file(cdp.mjs ${EXABOT_NODE_WEB_DIR}/cdp.mjs COPYONLY)
 configure_file(cdp_selftest.mjs ${EXABOT_NODE_WEB_DIR}/cdp_selftest.mjs COPYONLY)

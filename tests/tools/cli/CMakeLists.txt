@@ -11,7 +11,7 @@ function(exabot_cli_add_tool_test)
                      exabot_path_eval exabot_bench_path exabot_experiment exabot_replay_eval
                      exabot_bench_replay exabot_feature_eval exabot_train_grief exabot_bench_features
                      exabot_map exabot_bench_graph exabot_mission exabot_node exabot_param
-                     exabot_service)
+                     exabot_service exabot_bench_bridge)
     if(TARGET ${t})
       list(APPEND _tools ${t})
     endif()

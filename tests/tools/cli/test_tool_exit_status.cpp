@@ -61,6 +61,7 @@ const std::map<std::string, BadNumber>& bad_numbers() {
       {"exabot_sim_crop_texture",
        {{"--image", "i", "--rect", "0,0,1,1", "--out", "o.jpg", "--quality", "high"}, "--quality"}},
       {"exabot_bench_transport", {{"--rate-hz", "fast"}, "--rate-hz"}},
+      {"exabot_bench_bridge", {{"--rate-hz", "fast"}, "--rate-hz"}},
       {"exabot_sim_robot", {{"--slip", "0.1x"}, "--slip"}},
       {"exabot_path_eval", {{"--images", "d", "--process-width", "wide"}, "--process-width"}},
       {"exabot_bench_path", {{"--passes", "three"}, "--passes"}},
