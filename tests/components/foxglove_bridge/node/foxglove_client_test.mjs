@@ -9,7 +9,11 @@
 //      "base_link" and a finite pose,
 //   3. advertises the teleop topic (geometry_msgs/msg/Twist) and publishes a Twist with
 //      linear.x = V at 10 Hz for S seconds (the test checks that it reaches /cmd_vel through
-//      cmd_mux).
+//      cmd_mux),
+//   4. does what Foxglove's Parameters panel does (issue 17): getParameters of all names, finds
+//      cmd_mux's teleop_timeout_s as "/cmd_mux.teleop_timeout_s", subscribes to its updates,
+//      sets it to 0.45 and expects the new value both as the answer and as an update; an out of
+//      range value (-1) is refused with a status and the value stays.
 // Prints one JSON line (the summary) on stdout; exit 0 when every check passed, 1 otherwise.
 // Run from the folder holding node_modules (the build tree's node_web).
 import WebSocket from "ws";
@@ -46,7 +50,7 @@ function parseArgs(argv) {
 }
 
 const opts = parseArgs(process.argv);
-const summary = { ok: false, url: opts.url, channels: 0, server: null, camera: null, odom: null,
+const summary = { ok: false, url: opts.url, channels: 0, server: null, camera: null, odom: null, parameters: null,
                   teleop: { topic: opts.teleop, linear_x: opts.linearX, published: 0 }, statuses: [], failures: [] };
 const fail = (what) => summary.failures.push(what);
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
@@ -75,6 +79,8 @@ client.on("unadvertise", (ids) => { for (const [t, c] of channels) if (ids.inclu
 client.on("status", (s) => summary.statuses.push({ level: s.level, message: s.message }));
 client.on("error", (e) => errors.push(String(e?.message ?? e)));
 client.on("close", () => { closed = true; });
+const parameterAnswers = [];  // every parameterValues message, in order
+client.on("parameterValues", (m) => parameterAnswers.push(m));
 client.on("message", ({ subscriptionId, data }) => {
   const sub = decoded.get(subscriptionId);
   if (!sub || sub.messages.length >= 3) return;
@@ -201,6 +207,50 @@ async function main() {
   const refused = summary.statuses.filter((s) => s.level >= StatusLevel.WARNING && s.message.includes(opts.teleop));
   if (refused.length > 0) fail(`the bridge refused ${opts.teleop}: ${refused[0].message}`);
   if (closed) fail("the bridge closed the connection");
+  await checkParameters();
+}
+
+// What Foxglove's Parameters panel does, with the reference client's calls.
+async function checkParameters() {
+  const name = "/cmd_mux.teleop_timeout_s";
+  const out = { listed: 0, name, before: null, answer: null, update: null, refused: null, after_refusal: null };
+  summary.parameters = out;
+  if (!serverInfo.capabilities.includes("parameters")) fail("serverInfo lacks the parameters capability");
+  if (!serverInfo.capabilities.includes("parametersSubscribe")) fail("serverInfo lacks the parametersSubscribe capability");
+  const answer = async (id) => {
+    await until(() => parameterAnswers.some((m) => m.id === id), 8000);
+    return parameterAnswers.find((m) => m.id === id);
+  };
+  client.getParameters([], "all");
+  const all = await answer("all");
+  if (!all) return fail("no parameterValues answer to getParameters([])");
+  out.listed = all.parameters.length;
+  const before = all.parameters.find((p) => p.name === name);
+  if (!before) return fail(`${name} not among ${all.parameters.length} parameters: ${all.parameters.slice(0, 8).map((p) => p.name).join(", ")}`);
+  out.before = before.value;
+  client.subscribeParameterUpdates([name]);
+  await sleep(200);
+  const updatesFrom = parameterAnswers.length;
+  client.setParameters([{ name, value: 0.45 }], "set");
+  const set = await answer("set");
+  out.answer = set?.parameters.find((p) => p.name === name)?.value ?? null;
+  if (out.answer !== 0.45) fail(`setParameters answered ${JSON.stringify(set)}, expected ${name} = 0.45`);
+  await until(() => parameterAnswers.slice(updatesFrom).some((m) => m.id === undefined &&
+                                                              m.parameters.some((p) => p.name === name)), 8000);
+  const update = parameterAnswers.slice(updatesFrom).find((m) => m.id === undefined && m.parameters.some((p) => p.name === name));
+  out.update = update?.parameters.find((p) => p.name === name)?.value ?? null;
+  if (out.update !== 0.45) fail(`no update of ${name} to 0.45 after subscribeParameterUpdates (got ${JSON.stringify(update)})`);
+  const statusesFrom = summary.statuses.length;
+  client.setParameters([{ name, value: -1.0 }], "bad");
+  await answer("bad");
+  await until(() => summary.statuses.length > statusesFrom, 3000);
+  const refusal = summary.statuses.slice(statusesFrom).find((s) => s.level >= StatusLevel.WARNING);
+  out.refused = refusal?.message ?? null;
+  if (!refusal) fail(`setting ${name} = -1 was not refused with a status`);
+  client.getParameters([name], "after");
+  const after = await answer("after");
+  out.after_refusal = after?.parameters.find((p) => p.name === name)?.value ?? null;
+  if (out.after_refusal !== 0.45) fail(`${name} is ${out.after_refusal} after the refused set, expected 0.45`);
 }
 
 const watchdog = setTimeout(() => {

@@ -10,6 +10,8 @@
 
 #include "exabot/testkit/dds_probe.hpp"
 #include "exabot/testkit/test_domain.hpp"
+#include <cstdio>
+
 #include "node_test_support.hpp"
 
 using namespace std::chrono_literals;
@@ -53,6 +55,16 @@ TEST(FoxgloveBridgeNodeClient,
   EXPECT_EQ(summary["camera"].value("encoding", std::string()), "rgb8");
   ASSERT_TRUE(summary["odom"].is_object()) << summary.dump(2);
   EXPECT_EQ(summary["odom"].value("frame_id", std::string()), "odom");
+
+  // AND the Parameters panel's calls (issue 17): every node's parameters listed as /node.param,
+  // a set answered and announced as an update, an out-of-range set refused.
+  std::fprintf(stderr, "parameters: %s\n", summary["parameters"].dump().c_str());
+  ASSERT_TRUE(summary["parameters"].is_object()) << summary.dump(2);
+  EXPECT_GT(summary["parameters"].value("listed", 0), 10);
+  EXPECT_EQ(summary["parameters"].value("answer", 0.0), 0.45);
+  EXPECT_EQ(summary["parameters"].value("update", 0.0), 0.45);
+  EXPECT_EQ(summary["parameters"].value("after_refusal", 0.0), 0.45);
+  EXPECT_TRUE(summary["parameters"]["refused"].is_string()) << summary.dump(2);
 
   // AND the Twist it published on /teleop/cmd_vel came out of cmd_mux on /cmd_vel
   const auto carries_it = [&] {
