@@ -215,7 +215,11 @@ class FoxgloveBridge : public Component, private ServerHandler {
     std::lock_guard<std::mutex> lk(dds_mutex_);
     auto it = dds_topics_.find(dds_topic);
     if (it != dds_topics_.end()) return it->second;
-    const dds::TypeSupport ts(new bag::RawType(dds_type));
+    // Camera frames from an executor on this host come by data sharing when the reader's type
+    // is bounded as the writer's (no UDP fragments: measured with exabot_bench_bridge). The
+    // bridge only reads Image topics, it never writes them.
+    const dds::TypeSupport ts(dds_type == bag::kImageDdsType ? new bag::RawType(dds_type, bag::kFrameBoundBytes)
+                                                             : new bag::RawType(dds_type));
     ts.register_type(participant_);  // a second registration of the same name is harmless
     dds::Topic* t = participant_->create_topic(dds_topic, dds_type, dds::TOPIC_QOS_DEFAULT);
     if (t != nullptr) dds_topics_[dds_topic] = t;
@@ -349,7 +353,10 @@ class FoxgloveBridge : public Component, private ServerHandler {
       return;
     }
     dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
-    rq.reliability().kind = t.reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+    // Camera frames are read best effort, as the components read them: a viewer never makes the
+    // camera's writer wait or resend (the newest frame is what a view wants).
+    const bool frames = t.dds_type == bag::kImageDdsType;
+    rq.reliability().kind = t.reliable && !frames ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
     rq.durability().kind = t.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
     rq.history().kind = dds::KEEP_LAST_HISTORY_QOS;
     rq.history().depth = 10;

@@ -7,10 +7,10 @@ namespace exabot::bag {
 using eprosima::fastrtps::rtps::InstanceHandle_t;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 
-RawType::RawType(const std::string& dds_type_name) {
+RawType::RawType(const std::string& dds_type_name, uint32_t bound_bytes) : bounded_(bound_bytes > 0) {
   setName(dds_type_name.c_str());
-  // Only a hint: readers and writers use dynamic payload pools sized per sample.
-  m_typeSize = 4096 + 4;
+  // Unbounded: only a hint, readers and writers use dynamic payload pools sized per sample.
+  m_typeSize = bounded_ ? bound_bytes : 4096 + 4;
   m_isGetKeyDefined = false;
 }
 
