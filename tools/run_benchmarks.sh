@@ -8,33 +8,23 @@ out="${2:-$build/bench}"
 mkdir -p "$out"
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-57}"
 status=0
-run() {
-  local name="$1"; shift
+# bench NAME OUTPUT_FLAG ARGS...: runs build/bin/NAME ARGS... OUTPUT_FLAG (its JSON into $out).
+bench() {
+  local name="$1" output_flag="$2"; shift 2
   local bin="$build/bin/$name"
   if [ ! -x "$bin" ]; then
     echo "skip $name (not built)" >&2
     return
   fi
   echo "== $name $*" >&2
-  if ! "$bin" "$@" --json "$out/$name.json"; then
-    echo "FAILED: $name" >&2
-    status=1
+  if [ "$output_flag" = "--json" ]; then
+    "$bin" "$@" --json "$out/$name.json" || { echo "FAILED: $name" >&2; status=1; }
+  else
+    "$bin" "$@" --benchmark_out="$out/$name.json" --benchmark_out_format=json || { echo "FAILED: $name" >&2; status=1; }
   fi
 }
-# Google Benchmark programs write their JSON with --benchmark_out.
-gbench() {
-  local name="$1"; shift
-  local bin="$build/bin/$name"
-  if [ ! -x "$bin" ]; then
-    echo "skip $name (not built)" >&2
-    return
-  fi
-  echo "== $name $*" >&2
-  if ! "$bin" "$@" --benchmark_out="$out/$name.json" --benchmark_out_format=json; then
-    echo "FAILED: $name" >&2
-    status=1
-  fi
-}
+run() { local name="$1"; shift; bench "$name" --json "$@"; }          # our tools: --json FILE
+gbench() { local name="$1"; shift; bench "$name" --benchmark_out "$@"; }  # Google Benchmark programs
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)" >&2
 run exabot_bench_path
 run exabot_bench_features

@@ -26,6 +26,7 @@
 #include "exabot/maps/map_storage.hpp"
 #include "exabot/testkit/dds_probe.hpp"
 #include "exabot/testkit/eventually.hpp"
+#include "exabot/testkit/frame_path_bench.hpp"
 #include "exabot/testkit/image_message.hpp"
 #include "exabot/testkit/messages.hpp"
 #include "exabot/testkit/test_domain.hpp"
@@ -112,20 +113,7 @@ void BM_NavigatorOverlay(benchmark::State& state) {
 }
 BENCHMARK(BM_NavigatorOverlay)->Arg(320)->Arg(640)->ArgName("width")->Unit(benchmark::kMicrosecond);
 
-// Counts the statuses the probe receives; wait() returns once `n` arrived.
-struct Arrivals {
-  std::mutex mutex;
-  std::condition_variable cv;
-  std::size_t count = 0;
-  void add() {
-    { std::lock_guard<std::mutex> lock(mutex); ++count; }
-    cv.notify_all();
-  }
-  bool wait(std::size_t n) {
-    std::unique_lock<std::mutex> lock(mutex);
-    return cv.wait_for(lock, std::chrono::seconds(5), [&] { return count >= n; });
-  }
-};
+using exabot::testing::Arrivals;  // exabot/testkit/frame_path_bench.hpp
 
 // range(0): width (height = 3/4), range(1): readers of ~/debug_image in another participant.
 void BM_NavigatorComponentFramePath(benchmark::State& state) {
@@ -171,33 +159,8 @@ void BM_NavigatorComponentFramePath(benchmark::State& state) {
         std::make_shared<sensor_msgs::msg::Image>(*frame)));
     return arrivals.wait(++expected);
   };
-  std::unique_ptr<Executor> viewer;
-  exabot::testing::Recorded<sensor_msgs::msg::Image>* overlays = nullptr;
-  if (viewer_on) {
-    viewer = std::make_unique<Executor>(exabot::testing::one_component(
-        "viewer", "builtin", "exabot::testing::DdsProbe", "{image_sub: [/landmark_navigator/debug_image]}"));
-    viewer->start();
-    overlays = &exabot::testing::probe_of(*viewer, "viewer").images["/landmark_navigator/debug_image"];
-    if (!exabot::testing::eventually([&] { return one_frame() && overlays->size() > 0; }, 15000ms)) {
-      state.SkipWithError("the remote reader never got an overlay");
-      return;
-    }
-  }
-  for (int i = 0; i < 5; ++i) one_frame();  // warm-up
-  const std::size_t overlays_before = overlays ? overlays->size() : 0;
-  for (auto _ : state) {
-    if (!one_frame()) {
-      state.SkipWithError("no status within 5 s");
-      break;
-    }
-  }
-  if (overlays) {
-    state.counters["overlays_per_frame"] =
-        static_cast<double>(overlays->size() - overlays_before) / static_cast<double>(state.iterations());
-  }
-  state.SetLabel(std::to_string(size.width) + "x" + std::to_string(size.height) +
-                 (viewer_on ? " 1 remote reader" : " no subscriber"));
-  if (viewer) viewer->shutdown();
+  exabot::testing::time_frame_path(state, one_frame, "/landmark_navigator/debug_image", viewer_on, 5,
+                                   std::to_string(size.width) + "x" + std::to_string(size.height), "status");
   ex.shutdown();
   std::filesystem::remove_all(dir_name);
 }

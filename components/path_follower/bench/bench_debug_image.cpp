@@ -22,6 +22,7 @@
 #include "exabot/path_follower/path_detector.hpp"
 #include "exabot/testkit/dds_probe.hpp"
 #include "exabot/testkit/eventually.hpp"
+#include "exabot/testkit/frame_path_bench.hpp"
 #include "exabot/testkit/image_message.hpp"
 #include "exabot/testkit/test_domain.hpp"
 
@@ -37,20 +38,7 @@ cv::Mat trail_frame(cv::Size size) {
   return img;
 }
 
-// Counts the detections the probe receives; wait() returns once `n` arrived.
-struct Arrivals {
-  std::mutex mutex;
-  std::condition_variable cv;
-  std::size_t count = 0;
-  void add() {
-    { std::lock_guard<std::mutex> lock(mutex); ++count; }
-    cv.notify_all();
-  }
-  bool wait(std::size_t n) {
-    std::unique_lock<std::mutex> lock(mutex);
-    return cv.wait_for(lock, 5s, [&] { return count >= n; });
-  }
-};
+using exabot::testing::Arrivals;  // exabot/testkit/frame_path_bench.hpp
 
 // range(0): width (height = 3/4), range(1): readers of ~/debug_image in another participant.
 void BM_PathFollowerFramePath(benchmark::State& state) {
@@ -76,35 +64,8 @@ void BM_PathFollowerFramePath(benchmark::State& state) {
     pub->publish(frame);
     return arrivals.wait(++sent);
   };
-  std::unique_ptr<Executor> viewer;
-  exabot::testing::Recorded<sensor_msgs::msg::Image>* overlays = nullptr;
-  if (viewer_on) {
-    viewer = std::make_unique<Executor>(exabot::testing::one_component(
-        "viewer", "builtin", "exabot::testing::DdsProbe", "{image_sub: [/path_follower/debug_image]}"));
-    viewer->start();
-    overlays = &exabot::testing::probe_of(*viewer, "viewer").images["/path_follower/debug_image"];
-    if (!exabot::testing::eventually([&] { return one_frame() && overlays->size() > 0; }, 15000ms)) {
-      state.SkipWithError("the remote reader never got an overlay");
-      return;
-    }
-  }
-  for (int i = 0; i < 10; ++i) one_frame();  // warm-up: buffers at their size
-  const std::size_t overlays_before = overlays ? overlays->size() : 0;
-  for (auto _ : state) {
-    if (!one_frame()) {
-      state.SkipWithError("no detection within 5 s");
-      break;
-    }
-  }
-  // Overlays the reader got per measured frame (camera QoS keeps the newest: some may be
-  // replaced before the reader takes them).
-  if (overlays) {
-    state.counters["overlays_per_frame"] =
-        static_cast<double>(overlays->size() - overlays_before) / static_cast<double>(state.iterations());
-  }
-  state.SetLabel(std::to_string(size.width) + "x" + std::to_string(size.height) +
-                 (viewer_on ? " 1 remote reader" : " no subscriber"));
-  if (viewer) viewer->shutdown();
+  exabot::testing::time_frame_path(state, one_frame, "/path_follower/debug_image", viewer_on, 10,
+                                   std::to_string(size.width) + "x" + std::to_string(size.height), "detection");
   ex.shutdown();
 }
 BENCHMARK(BM_PathFollowerFramePath)

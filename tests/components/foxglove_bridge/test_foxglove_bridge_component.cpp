@@ -18,6 +18,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "exabot/testkit/free_port.hpp"
 #include "exabot/testkit/harness.hpp"
 #include "typed_cdr.hpp"
 #include "ws_test_client.hpp"
@@ -33,20 +34,7 @@ namespace {
 constexpr const char* kClass = "exabot::foxglove_bridge::FoxgloveBridge";
 
 // A TCP port nobody listens on now (the OS's choice for port 0, released again).
-uint16_t free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = 0;
-  socklen_t n = sizeof a;
-  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n) != 0) {
-    throw std::runtime_error("free_port: no socket");
-  }
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
+uint16_t free_port() { return static_cast<uint16_t>(exabot::testing::free_tcp_port()); }
 
 std::string frames_folder() {
   char tmpl[] = "/tmp/exabot_foxglove_frames_XXXXXX";

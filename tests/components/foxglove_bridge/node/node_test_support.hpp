@@ -2,9 +2,6 @@
 // What the Node.js tests of the Foxglove bridge share: the bridge in an exabot_executor child
 // process (its port read from its "listening on ws://..." log line), a Node.js script of the
 // build tree's node_web folder in another child, and their output.
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -20,6 +17,7 @@
 
 #include "exabot/testkit/child_process.hpp"
 #include "exabot/testkit/eventually.hpp"
+#include "exabot/testkit/free_port.hpp"
 
 namespace exabot::foxglove_bridge::node_test {
 
@@ -30,24 +28,8 @@ inline const std::string kNode = EXABOT_NODE_EXECUTABLE;                 // node
 inline const fs::path kNodeWeb = EXABOT_BUILD_DIR "/node_web";            // node_modules + the scripts
 inline const fs::path kCompositions = EXABOT_SOURCE_DIR "/tests/components/foxglove_bridge/node";
 
-// A UDP port nobody holds right now (the simulated robot's, shared by the simulator and robot_io).
-inline int free_udp_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) throw std::runtime_error("free_udp_port: socket failed");
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = 0;
-  socklen_t len = sizeof(a);
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0 ||
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
-    ::close(fd);
-    throw std::runtime_error("free_udp_port: bind failed");
-  }
-  const int port = ntohs(a.sin_port);
-  ::close(fd);
-  return port;
-}
+using testing::free_tcp_port;  // exabot/testkit/free_port.hpp
+using testing::free_udp_port;
 
 // A folder of its own under the temporary directory for one test's logs.
 inline fs::path test_dir(const std::string& name) {

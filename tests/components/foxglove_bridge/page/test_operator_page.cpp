@@ -20,10 +20,7 @@
 // starts again on the same port; the page reconnects by itself and then sends the STOP.
 #include <gtest/gtest.h>
 
-#include <arpa/inet.h>
 #include <signal.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -42,9 +39,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "../node/node_test_support.hpp"
 #include "exabot/testkit/child_process.hpp"
 #include "exabot/testkit/dds_probe.hpp"
 #include "exabot/testkit/eventually.hpp"
+#include "exabot/testkit/free_port.hpp"
 #include "exabot/testkit/test_domain.hpp"
 
 namespace fs = std::filesystem;
@@ -60,40 +59,6 @@ const std::string kNode = EXABOT_NODE_EXECUTABLE;
 const fs::path kNodeWeb = EXABOT_BUILD_DIR "/node_web";
 const fs::path kComposition = EXABOT_SOURCE_DIR "/tests/components/foxglove_bridge/page/operator_page_sim.yaml";
 
-int free_udp_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) throw std::runtime_error("free_udp_port: socket failed");
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof(a);
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0 ||
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
-    ::close(fd);
-    throw std::runtime_error("free_udp_port: bind failed");
-  }
-  const int port = ntohs(a.sin_port);
-  ::close(fd);
-  return port;
-}
-
-int free_tcp_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  if (fd < 0) throw std::runtime_error("free_tcp_port: socket failed");
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t len = sizeof(a);
-  if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0 ||
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) {
-    ::close(fd);
-    throw std::runtime_error("free_tcp_port: bind failed");
-  }
-  const int port = ntohs(a.sin_port);
-  ::close(fd);
-  return port;
-}
-
 // "http://HOST:PORT/" from the bridge's log line "listening on ws://HOST:PORT ...".
 std::optional<std::string> page_url(const std::string& log) {
   static const std::regex line("listening on ws://([0-9A-Za-z.\\-]+:[0-9]+)");
@@ -102,22 +67,9 @@ std::optional<std::string> page_url(const std::string& log) {
   return std::nullopt;
 }
 
-// The last stdout line of the script that parses as a JSON object (null if none).
-nlohmann::json summary_of(const std::string& out) {
-  nlohmann::json last;
-  std::size_t start = 0;
-  while (start < out.size()) {
-    std::size_t end = out.find('\n', start);
-    if (end == std::string::npos) end = out.size();
-    const std::string line = out.substr(start, end - start);
-    if (!line.empty() && line.front() == '{') {
-      auto j = nlohmann::json::parse(line, nullptr, false);
-      if (!j.is_discarded()) last = j;
-    }
-    start = end + 1;
-  }
-  return last;
-}
+using exabot::foxglove_bridge::node_test::summary_of;
+using exabot::testing::free_tcp_port;
+using exabot::testing::free_udp_port;
 
 bool zero(const geometry_msgs::msg::Twist& t) {
   return t.linear().x() == 0.0 && t.linear().y() == 0.0 && t.angular().z() == 0.0;

@@ -22,6 +22,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "exabot/testkit/free_port.hpp"
 #include "exabot/testkit/dds_probe.hpp"
 #include "exabot/testkit/test_domain.hpp"
 #include "exabot/executor/executor.hpp"
@@ -103,18 +104,7 @@ struct Controller {
 
 const std::string kWorlds = std::string(EXABOT_SOURCE_DIR) + "/params/worlds/";
 
-int free_udp_port() {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  a.sin_port = 0;
-  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  ::close(fd);
-  return ntohs(a.sin_port);
-}
+using exabot::testing::free_udp_port;  // exabot/testkit/free_port.hpp
 
 struct SimSetup {
   std::string world = kWorlds + "square.yaml";
