@@ -342,27 +342,26 @@ void add_flags(cli::App& app, Args& a) {
   add_wait(*echo, a, "wait up to S seconds for a writer of TOPIC (default 5)");
   echo->add_flag("--full", a.full, "print every array item");
 
+  // hz and bw take the same flags: TOPIC, --window, --duration-s, --wait-s, --json.
+  const auto add_rate_flags = [&](CLI::App& verb, const std::string& window_help) {
+    verb.add_option("TOPIC", a.topic, topic_help)->required()->transform(ros_name_transform());
+    cli::add_number(verb, "-w,--window", a.window, "N", window_help)->check(cli::in_range(2L, 1000000L));
+    cli::add_duration_flag(verb, a.duration_s, "end after S seconds and print a summary (default: until SIGINT)");
+    add_wait(verb, a, "wait up to S seconds for a writer of TOPIC (default 5)");
+    cli::add_json_flag(verb, a.json, "write the summary to FILE as JSON (with --duration-s)");
+  };
+
   auto* hz = root.add_subcommand(
       "hz",
       "message rate of TOPIC every second as `ros2 topic hz` prints it (over the last --window messages), and the "
       "latency from header.stamp to reception (same host clock) for types whose first field is a std_msgs/msg/Header");
-  hz->add_option("TOPIC", a.topic, topic_help)->required()->transform(ros_name_transform());
-  cli::add_number(*hz, "-w,--window", a.window, "N", "messages the statistics cover (default 10000)")
-      ->check(cli::in_range(2L, 1000000L));
-  cli::add_duration_flag(*hz, a.duration_s, "end after S seconds and print a summary (default: until SIGINT)");
-  add_wait(*hz, a, "wait up to S seconds for a writer of TOPIC (default 5)");
-  cli::add_json_flag(*hz, a.json, "write the summary to FILE as JSON (with --duration-s)");
+  add_rate_flags(*hz, "messages the statistics cover (default 10000)");
 
   auto* bw = root.add_subcommand(
       "bw",
       "bandwidth of TOPIC every second as `ros2 topic bw` prints it: bytes/s over the last --window messages, and "
       "their mean, min and max serialized size (B, KB, MB of 1000)");
-  bw->add_option("TOPIC", a.topic, topic_help)->required()->transform(ros_name_transform());
-  cli::add_number(*bw, "-w,--window", a.window, "N", "messages the numbers cover (default 100)")
-      ->check(cli::in_range(2L, 1000000L));
-  cli::add_duration_flag(*bw, a.duration_s, "end after S seconds and print a summary (default: until SIGINT)");
-  add_wait(*bw, a, "wait up to S seconds for a writer of TOPIC (default 5)");
-  cli::add_json_flag(*bw, a.json, "write the summary to FILE as JSON (with --duration-s)");
+  add_rate_flags(*bw, "messages the numbers cover (default 100)");
 
   auto* pub = root.add_subcommand(
       "pub",

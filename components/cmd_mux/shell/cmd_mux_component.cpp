@@ -14,6 +14,7 @@
 #include "exabot/cmd_mux/cmd_mux.hpp"
 #include "exabot/executor/component.hpp"
 #include "exabot/executor/planar_pose.hpp"
+#include "exabot/executor/twist_check.hpp"
 
 namespace exabot::cmd_mux {
 
@@ -37,14 +38,14 @@ class CmdMuxComponent : public Component {
     selected_pub_ = ctx.create_publisher<std_msgs::msg::String>("~/selected", QoS::transient_local());
     teleop_sub_ = ctx.create_subscription<geometry_msgs::msg::Twist>(
         "teleop/cmd_vel", QoS::default_profile(), [this](std::shared_ptr<const geometry_msgs::msg::Twist> m) {
-          if (rejected(*m, teleop_sub_->topic())) return;
+          if (!twist_check_.accept(*m, teleop_sub_->topic(), ctx_.logger())) return;  // dropped: NaN / inf
           mux_->teleop(to_command(*m), now_s());
           forward_if_selected("teleop");
         });
     for (const std::string& name : config.primitives) {
       primitive_subs_.push_back(ctx.create_subscription<geometry_msgs::msg::Twist>(
           name + "/cmd_vel", QoS::default_profile(), [this, name](std::shared_ptr<const geometry_msgs::msg::Twist> m) {
-            if (rejected(*m, name + "/cmd_vel")) return;
+            if (!twist_check_.accept(*m, name + "/cmd_vel", ctx_.logger())) return;
             mux_->primitive(name, to_command(*m), now_s());
             forward_if_selected(name);
           }));
@@ -79,18 +80,6 @@ class CmdMuxComponent : public Component {
  private:
   static VelocityCommand to_command(const geometry_msgs::msg::Twist& t) { return {t.linear().x(), t.angular().z()}; }
 
-  // A command with a NaN or infinite field is dropped (as if it never came: its source times
-  // out), counted, and reported at most every 5 s per topic.
-  bool rejected(const geometry_msgs::msg::Twist& t, const std::string& topic) {
-    const std::string why = twist_problem(t);
-    if (why.empty()) return false;
-    ++rejected_commands_;
-    ctx_.logger().throttled(LogLevel::Warn, "rejected " + topic, std::chrono::seconds(5),
-                            "rejected a Twist on " + topic + ": " + why + " (" + std::to_string(rejected_commands_) +
-                                " rejected since start)");
-    return true;
-  }
-
   double now_s() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   }
@@ -119,7 +108,8 @@ class CmdMuxComponent : public Component {
   std::unique_ptr<CmdMux> mux_;
   std::string initial_primitive_;
   double rate_hz_ = 20.0;
-  std::uint64_t rejected_commands_ = 0;  // Twists with a NaN or infinite field, all topics
+  // A command with a NaN or infinite field is dropped as if it never came (its source times out).
+  TwistCheck twist_check_;
   Publisher<geometry_msgs::msg::Twist>::SharedPtr cmd_pub_;
   Publisher<std_msgs::msg::String>::SharedPtr selected_pub_;
   Subscription<geometry_msgs::msg::Twist>::SharedPtr teleop_sub_;

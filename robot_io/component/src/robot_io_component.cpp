@@ -35,6 +35,7 @@
 #include "exabot/robot_io/robot_driver.hpp"
 #include "exabot/executor/message_pool.hpp"
 #include "exabot/executor/planar_pose.hpp"
+#include "exabot/executor/twist_check.hpp"
 
 namespace exabot::robot_io {
 
@@ -142,13 +143,7 @@ class RobotIo : public Component {
         "cmd_vel", QoS::default_profile(), [this](std::shared_ptr<const geometry_msgs::msg::Twist> m) {
           // A command with a NaN or infinite field is dropped and counted (the watchdog then
           // stops the robot if no good one follows), reported at most every 5 s.
-          if (const std::string why = twist_problem(*m); !why.empty()) {
-            ++rejected_commands_;
-            ctx_.logger().throttled(LogLevel::Warn, "rejected cmd_vel", std::chrono::seconds(5),
-                                    "rejected a Twist on " + cmd_sub_->topic() + ": " + why + " (" +
-                                        std::to_string(rejected_commands_) + " rejected since start)");
-            return;
-          }
+          if (!twist_check_.accept(*m, cmd_sub_->topic(), ctx_.logger())) return;
           driver_->on_cmd_vel(m->linear().x(), m->angular().z(), driver_now());
         });
     odom_pub_ = ctx.create_publisher<nav_msgs::msg::Odometry>("odom", QoS::default_profile());
@@ -451,7 +446,7 @@ class RobotIo : public Component {
   Service<std_srvs::srv::SetBool>::SharedPtr power_service_;
 
   MessagePool<nav_msgs::msg::Odometry> odom_pool_;
-  std::uint64_t rejected_commands_ = 0;  // /cmd_vel messages with a NaN or infinite field
+  TwistCheck twist_check_;  // /cmd_vel messages with a NaN or infinite field
   static constexpr std::chrono::seconds kRejectedReportPeriod{5};
   std::uint64_t rejected_reported_ = 0;                   // rejected datagrams already reported
   std::optional<Clock::time_point> rejected_reported_at_;  // when they were
