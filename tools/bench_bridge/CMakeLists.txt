@@ -10,7 +10,7 @@ exabot_add_benchmark(exabot_bench_bridge
   SOURCES src/bench_bridge_main.cpp src/bench_camera.cpp src/ws_client.cpp src/foxglove_frame.cpp
   LIBS exabot_runtime exabot_cli exabot_bench_transport_core nlohmann_json::nlohmann_json
        opencv_imgcodecs opencv_imgproc Threads::Threads)
-target_compile_definitions(exabot_bench_bridge PRIVATE ASIO_STANDALONE)
+target_compile_definitions(exabot_bench_bridge PRIVATE ASIO_STANDALONE EXABOT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(exabot_bench_bridge PRIVATE ${WEBSOCKETPP_INCLUDE_DIR}
   ${PROJECT_SOURCE_DIR}/executor/testkit/include)
 # It starts exabot_executor with these components from the build tree.

@@ -186,13 +186,9 @@ struct ScenarioResult {
   uint64_t bridge_dropped = 0;  // sum of "dropped K" of the bridge's client-left lines
 };
 
-std::string bridge_yaml(const Options& o) {
-  return "name: bench_bridge\nthreads: 2\ntransport: camera\ncomponents:\n"
-         "  - name: foxglove_bridge\n"
-         "    plugin: {library: exabot_foxglove_bridge_component, class: exabot::foxglove_bridge::FoxgloveBridge}\n"
-         "    parameters: {port: 0, address: 127.0.0.1, jpeg_quality: " +
-         std::to_string(o.jpeg_quality) + "}\n";
-}
+// The bridge is the shipped composition (what ships is what is measured), on a free port and
+// with the benchmark's JPEG quality.
+const fs::path kBridgeComposition = EXABOT_SOURCE_DIR "/params/foxglove_bridge.yaml";
 
 std::string baseline_yaml(const fs::path& records, std::size_t expected) {
   return "name: bench_bridge_baseline\nthreads: 2\ntransport: camera\ncomponents:\n"
@@ -220,15 +216,16 @@ ScenarioResult run_scenario(const Options& o, const Scenario& s, BenchCamera& ca
   ScenarioResult r;
   r.s = s;
   const std::string executor = program_beside("exabot_executor").string();
-  const fs::path bridge_file = dir / (s.name() + "_bridge.yaml"), bridge_log = dir / (s.name() + "_bridge.log");
+  const fs::path bridge_log = dir / (s.name() + "_bridge.log");
   const fs::path base_file = dir / (s.name() + "_baseline.yaml"), base_log = dir / (s.name() + "_baseline.log");
   const fs::path records = dir / (s.name() + "_baseline.records");
   const auto expected = static_cast<std::size_t>(o.rate_hz * (o.duration_s + o.warmup_s + 60.0));
-  write_text(bridge_file, bridge_yaml(o));
   write_text(base_file, baseline_yaml(records, expected));
 
   ChildProcess baseline({executor, base_file.string()}, ChildOptions{{}, base_log.string(), base_log.string(), "/dev/null"});
-  ChildProcess bridge({executor, bridge_file.string()}, ChildOptions{{}, bridge_log.string(), bridge_log.string(), "/dev/null"});
+  ChildProcess bridge({executor, kBridgeComposition.string(), "--set", "foxglove_bridge.port=0", "--set",
+                       "foxglove_bridge.jpeg_quality=" + std::to_string(o.jpeg_quality)},
+                      ChildOptions{{}, bridge_log.string(), bridge_log.string(), "/dev/null"});
   std::optional<std::string> url;
   if (!wait_until([&] { return (url = bridge_url(slurp(bridge_log))).has_value() || !bridge.running(); },
                   std::chrono::seconds(30)) || !url) {
